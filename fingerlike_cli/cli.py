@@ -1,0 +1,129 @@
+"""The `fingerlike` command line: parse arguments, call the library, print, exit.
+
+Exit codes: 0 success; 1 the network is invalid, ill-posed or fails a check;
+2 the command line is wrong; 3 an internal error (a bug).  Errors go to stderr
+as ``path:line:col: error: message``.  Nothing here imports SymPy at start-up,
+so ``fingerlike --help`` is quick.
+"""
+
+from __future__ import annotations
+
+import functools
+import json
+import sys
+
+import click
+
+from . import __version__
+
+
+def _report_errors(command):
+    """Turn the library's errors into exit codes and located messages, never tracebacks."""
+
+    @functools.wraps(command)
+    def wrapper(*args, **kwargs):
+        from .errors import FingerlikeError
+
+        try:
+            return command(*args, **kwargs)
+        except FingerlikeError as exc:
+            for diagnostic in exc.diagnostics:
+                click.echo(diagnostic.format(), err=True)
+            sys.exit(1)
+        except (click.exceptions.ClickException, click.exceptions.Exit, click.exceptions.Abort):
+            raise
+        except KeyboardInterrupt:
+            click.echo("interrupted", err=True)
+            sys.exit(130)
+        except Exception as exc:  # a bug: say so, with what a report needs
+            import traceback
+
+            click.echo(f"internal error (a bug in fingerlike {__version__}, please report it): "
+                       f"{type(exc).__name__}: {exc}", err=True)
+            click.echo("".join(traceback.format_exception(exc)[-3:]), err=True)
+            sys.exit(3)
+
+    return wrapper
+
+
+def _resolve(argument: str) -> str:
+    from .resources import find_network
+
+    path, bundled = find_network(argument)
+    if bundled:
+        click.echo(f"fingerlike: using the bundled network {path}", err=True)
+    return path
+
+
+@click.group(context_settings={"help_option_names": ["-h", "--help"]})
+@click.version_option(__version__, prog_name="fingerlike")
+def main():
+    """Joint torques τ = G(θ)u + S(θ) of tendon- and cable-driven mechanisms.
+
+    NETWORK is a network file (YAML, see the README) or the name of a bundled
+    network (`fingerlike examples` lists them).
+    """
+
+
+@main.command()
+@click.argument("network")
+@click.option("--format", "output_format", type=click.Choice(["text", "latex", "json"]),
+              default="text", show_default=True, help="How to print G and S.")
+@click.option("--at", "at", metavar="NAME=VALUE,...",
+              help="Evaluate numerically; values missing here come from the file's parameters.")
+@_report_errors
+def solve(network, output_format, at):
+    """Solve the tableau of NETWORK and print G(θ) and S(θ)."""
+    from .errors import IllPosedError
+    from .expectations import compare_expectation
+    from .model import load_network
+    from .numeric import AssignmentError, evaluate, parse_assignments
+    from .render import solve_json, solve_latex, solve_text
+    from .torques import actuator_torques
+
+    model = load_network(_resolve(network))
+    try:
+        assignments = parse_assignments(at, model)
+    except AssignmentError as exc:
+        raise click.BadParameter(str(exc), param_hint="--at") from None
+    try:
+        torques = actuator_torques(model)
+    except IllPosedError as exc:
+        if output_format == "json":
+            click.echo(json.dumps(solve_json(model, None, exc.diagnostics), indent=2))
+        raise
+    numeric = None
+    if at is not None:
+        numeric = {"G": evaluate(torques.G, model, assignments),
+                   "S": evaluate(torques.S, model, assignments),
+                   "at": {k: float(v) for k, v in assignments.items()}}
+    if output_format == "json":
+        click.echo(json.dumps(solve_json(model, torques, numeric=numeric), indent=2))
+    elif output_format == "latex":
+        if numeric is not None:
+            raise click.BadParameter("--at is not available with --format latex", param_hint="--at")
+        click.echo(solve_latex(model, torques), nl=False)
+    else:
+        click.echo(solve_text(model, torques, compare_expectation(model, torques), numeric), nl=False)
+
+
+@main.command()
+@_report_errors
+def examples():
+    """List the bundled networks (usable by name from any folder)."""
+    from .loader import load_file
+    from .resources import bundled_directory, bundled_networks
+
+    root = bundled_directory("networks")
+    for path in bundled_networks():
+        relative = path.relative_to(root).with_suffix("")
+        try:
+            title = load_file(str(path)).get("title")
+            text = title.text if title is not None else ""
+        except Exception:  # a broken bundled file must not hide the others
+            text = "(unreadable)"
+        click.echo(f"{str(relative):<22} {text}")
+
+
+if __name__ == "__main__":  # pragma: no cover
+    main()

@@ -1,0 +1,120 @@
+"""Errors and diagnostics: the one exception hierarchy of fingerlike.
+
+Everything a user can get wrong is reported as a :class:`Diagnostic` with a
+:class:`SourceLocation` (``path:line:col``, both 1-based).  Stages collect
+their diagnostics in a :class:`DiagnosticSink` so that one run reports every
+problem it can find, then raise a single :class:`NetworkError`.  The CLI maps
+:class:`FingerlikeError` to exit code 1 and anything else to exit code 3.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+
+@dataclass(frozen=True, order=True)
+class SourceLocation:
+    """A place in a network file: 1-based line and column."""
+
+    path: str
+    line: int = 0
+    col: int = 0
+
+    def shifted(self, columns: int) -> "SourceLocation":
+        """The location ``columns`` characters further along the same line."""
+        return SourceLocation(self.path, self.line, self.col + columns)
+
+    def __str__(self) -> str:
+        if self.line <= 0:
+            return self.path
+        return f"{self.path}:{self.line}:{self.col}"
+
+
+@dataclass(frozen=True)
+class Diagnostic:
+    """One problem found in a network: where, how bad, what."""
+
+    location: SourceLocation | None
+    message: str
+    severity: str = "error"  # "error" or "warning"
+    code: str = "invalid"  # a short machine-readable kind, e.g. "ill-posed"
+    notes: tuple[str, ...] = field(default=())
+
+    def format(self) -> str:
+        where = f"{self.location}: " if self.location is not None else ""
+        text = f"{where}{self.severity}: {self.message}"
+        for note in self.notes:
+            text += f"\n    note: {note}"
+        return text
+
+    def to_json(self) -> dict:
+        loc = self.location
+        return {
+            "severity": self.severity,
+            "code": self.code,
+            "message": self.message,
+            "file": loc.path if loc else None,
+            "line": loc.line if loc else None,
+            "col": loc.col if loc else None,
+            "notes": list(self.notes),
+        }
+
+
+class FingerlikeError(Exception):
+    """Base of every error fingerlike raises on purpose (exit code 1)."""
+
+    def __init__(self, diagnostics: list[Diagnostic] | Diagnostic | str):
+        if isinstance(diagnostics, str):
+            diagnostics = [Diagnostic(None, diagnostics)]
+        elif isinstance(diagnostics, Diagnostic):
+            diagnostics = [diagnostics]
+        self.diagnostics = list(diagnostics)
+        super().__init__("\n".join(d.format() for d in self.diagnostics))
+
+
+class NetworkError(FingerlikeError):
+    """The network file is invalid: syntax, schema, names, expressions, laws."""
+
+
+class IllPosedError(FingerlikeError):
+    """The tableau of the network is singular: no unique solution (section 3.2)."""
+
+
+class EvaluationError(FingerlikeError):
+    """A numeric evaluation is impossible: a symbol has no value, a value is not finite."""
+
+
+class DiagnosticSink:
+    """Collects diagnostics of one stage, then raises them all at once."""
+
+    def __init__(self) -> None:
+        self.diagnostics: list[Diagnostic] = []
+
+    def error(self, location: SourceLocation | None, message: str, *, code: str = "invalid",
+              notes: tuple[str, ...] = ()) -> None:
+        self.diagnostics.append(Diagnostic(location, message, "error", code, notes))
+
+    def extend(self, diagnostics: list[Diagnostic]) -> None:
+        self.diagnostics.extend(diagnostics)
+
+    @property
+    def has_errors(self) -> bool:
+        return any(d.severity == "error" for d in self.diagnostics)
+
+    def raise_if_errors(self, error_type: type[FingerlikeError] = NetworkError) -> None:
+        if self.has_errors:
+            ordered = sorted(self.diagnostics, key=_diagnostic_order)
+            raise error_type(ordered)
+
+
+def _diagnostic_order(d: Diagnostic):
+    loc = d.location
+    return (loc.path, loc.line, loc.col) if loc else ("", 0, 0)
+
+
+def did_you_mean(name: str, candidates) -> str:
+    """`` (did you mean `x`?)`` for the closest candidate, or an empty string."""
+    import difflib
+
+    close = difflib.get_close_matches(name, sorted(candidates), n=1, cutoff=0.6)
+    return f" (did you mean `{close[0]}`?)" if close else ""

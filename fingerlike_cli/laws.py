@@ -1,0 +1,124 @@
+"""Branch laws: from a branch's type and keys to the affine law of the tableau.
+
+Every branch law is brought to the form of the device-law rows of equation (5),
+
+    Γ(θ) x + Λ(θ) f = Φ(θ) u + μ(θ),
+
+one row per branch: ``gamma`` and ``lam`` map branch names to coefficients,
+``phi`` maps inputs to coefficients, ``mu`` is the rest.  A law that is not
+affine in the branch variables (or in the inputs) is an error naming the
+offending term.  The rules of the design on where θ may appear are enforced
+here: a controlled displacement generator, a spring's rest length, and the
+constant part of a ``law`` that involves displacements may not depend on θ,
+since the torque formula of Theorem 2 would miss their power.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from .expr import branch_variable
+
+
+@dataclass(frozen=True)
+class BranchLaw:
+    """One device-law row: Σ gamma[b] x_b + Σ lam[b] f_b = Σ phi[u] u + mu."""
+
+    gamma: dict
+    lam: dict
+    phi: dict
+    mu: object
+
+    @property
+    def is_independent_displacement(self) -> bool:
+        """x_own = μ(θ) with no other branch variable and no input (a torque-branch candidate)."""
+        return not self.lam and not self.phi and len(self.gamma) == 1
+
+    @property
+    def references(self) -> set[str]:
+        return set(self.gamma) | set(self.lam)
+
+
+class LawError(ValueError):
+    """A law is not affine, or θ appears where it may not; ``args[0]`` is the message."""
+
+
+def residual_of(branch_type: str, own: str, exprs: dict):
+    """The expression whose vanishing is the branch law, for each branch type."""
+    x_own, f_own = branch_variable("x", own), branch_variable("f", own)
+    if branch_type == "force":
+        return f_own - exprs["value"]
+    if branch_type == "displacement":
+        return x_own - exprs["value"]
+    if branch_type == "spring":
+        return f_own - exprs["stiffness"] * (x_own - exprs.get("rest_length", 0))
+    if branch_type == "law":
+        return exprs["law"]
+    raise AssertionError(branch_type)
+
+
+def affine_law(residual, branch_names, input_symbols, configuration_symbols) -> BranchLaw:
+    """Split ``residual == 0`` into Γ, Λ, Φ, μ; raise :class:`LawError` if it is not affine."""
+    import sympy
+
+    variables = {}
+    for name in branch_names:
+        variables[branch_variable("x", name)] = ("x", name)
+        variables[branch_variable("f", name)] = ("f", name)
+    present = [v for v in residual.free_symbols if v in variables]
+    gamma, lam = {}, {}
+    for var in sorted(present, key=str):
+        coefficient = sympy.diff(residual, var)
+        if coefficient.free_symbols & set(present):
+            raise LawError(_not_affine(residual, present, "the branch variables"))
+        if coefficient.free_symbols & set(input_symbols):
+            raise LawError(f"the gain `{coefficient}` of `{var}` depends on an input; "
+                           "inputs may only enter a law additively")
+        if coefficient != 0:
+            kind, name = variables[var]
+            (gamma if kind == "x" else lam)[name] = coefficient
+    rest = residual.xreplace({v: sympy.S.Zero for v in present})
+    phi = {}
+    inputs = [u for u in input_symbols if u in rest.free_symbols]
+    for u in inputs:
+        coefficient = sympy.diff(rest, u)
+        if coefficient.free_symbols & set(inputs):
+            raise LawError(_not_affine(rest, inputs, "the inputs"))
+        if coefficient != 0:
+            phi[u.name] = -coefficient
+    mu = -rest.xreplace({u: sympy.S.Zero for u in inputs})
+    if not gamma and not lam:
+        raise LawError("the law involves no branch displacement or force")
+    return BranchLaw(gamma, lam, phi, mu)
+
+
+def check_configuration_use(branch_type: str, own: str, law: BranchLaw, exprs: dict,
+                            configuration_symbols) -> None:
+    """Enforce where θ may appear (the design's 'Where θ may appear')."""
+    theta = set(configuration_symbols)
+
+    def depends(expr) -> bool:
+        return bool(getattr(expr, "free_symbols", set()) & theta)
+
+    if branch_type == "spring" and depends(exprs.get("rest_length", 0)):
+        raise LawError("a spring's `rest_length` may not depend on the configuration; write the "
+                       "spring in series with a displacement generator of that length instead")
+    constant_part = [law.mu, *law.phi.values()]
+    if branch_type == "displacement" and law.references != {own} and depends(exprs["value"]):
+        raise LawError("a controlled displacement generator may not depend on the configuration: "
+                       "only independent displacement generators (torque branches) carry θ")
+    if branch_type == "law" and law.gamma and any(depends(e) for e in constant_part):
+        raise LawError("the constant part of a law that involves displacements may not depend on "
+                       "the configuration: write that length as an independent displacement "
+                       "generator (a torque branch)")
+
+
+def _not_affine(expr, variables, what: str) -> str:
+    import sympy
+
+    for term in sympy.Add.make_args(sympy.expand(expr)):
+        inside = [v for v in variables if v in term.free_symbols]
+        for v in inside:
+            if sympy.diff(term, v).free_symbols & set(variables):
+                return f"the law is not affine in {what}: offending term `{term}`"
+    return f"the law is not affine in {what}"

@@ -1,0 +1,198 @@
+"""YAML text -> a tree of located values (``file:line:col`` on every key and value).
+
+The loader uses PyYAML only to *compose* the document (no object construction,
+so no tags can run code); it then turns the node graph into :class:`YMap`,
+:class:`YSeq` and :class:`YScalar`.  Scalars keep the text as written: numbers
+and expressions are interpreted later from that text (``1e3`` is a thousand),
+never by YAML's implicit typing.  Duplicate keys, explicit tags, merge keys and
+alias expansion beyond a bound are errors.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from .errors import DiagnosticSink, NetworkError, SourceLocation
+
+# Bounds that keep hostile input cheap (an alias bomb expands exponentially).
+MAX_FILE_BYTES = 5_000_000
+MAX_TREE_NODES = 200_000
+
+_STANDARD_TAGS = {
+    "tag:yaml.org,2002:str", "tag:yaml.org,2002:int", "tag:yaml.org,2002:float",
+    "tag:yaml.org,2002:bool", "tag:yaml.org,2002:null", "tag:yaml.org,2002:map",
+    "tag:yaml.org,2002:seq", "tag:yaml.org,2002:timestamp", "tag:yaml.org,2002:binary",
+    "tag:yaml.org,2002:merge", "tag:yaml.org,2002:value",
+}
+
+
+@dataclass(frozen=True)
+class YScalar:
+    """A scalar as written: ``text`` is the YAML value string, ``kind`` the YAML type."""
+
+    text: str
+    kind: str  # "str", "int", "float", "bool", "null", ...
+    quoted: bool
+    loc: SourceLocation
+    single_line: bool = True
+
+    def column_of(self, offset: int) -> SourceLocation:
+        """The location of character ``offset`` of ``text`` when it is written verbatim."""
+        if not self.single_line:
+            return self.loc
+        return self.loc.shifted(offset + (1 if self.quoted else 0))
+
+    def describe(self) -> str:
+        return "null" if self.kind == "null" else f"`{self.text}`"
+
+
+@dataclass(frozen=True)
+class YSeq:
+    items: tuple
+    loc: SourceLocation
+
+    def describe(self) -> str:
+        return "a list"
+
+
+@dataclass(frozen=True)
+class YMap:
+    """A mapping; ``entries`` keep file order as (key scalar, value) pairs."""
+
+    entries: tuple
+    loc: SourceLocation
+
+    def describe(self) -> str:
+        return "a mapping"
+
+    def keys(self) -> list[str]:
+        return [k.text for k, _ in self.entries]
+
+    def get(self, key: str):
+        for k, v in self.entries:
+            if k.text == key:
+                return v
+        return None
+
+    def key_node(self, key: str):
+        for k, _ in self.entries:
+            if k.text == key:
+                return k
+        return None
+
+
+def describe_type(value) -> str:
+    """A phrase for error messages: 'a mapping', 'a list', '`abc`'."""
+    return value.describe()
+
+
+def load_text(text: str | bytes, path: str) -> YMap:
+    """Compose ``text`` and convert it; raises :class:`NetworkError` on any problem."""
+    import yaml
+
+    sink = DiagnosticSink()
+    top = SourceLocation(path, 1, 1)
+    if isinstance(text, bytes):
+        if len(text) > MAX_FILE_BYTES:
+            raise NetworkError(_too_big(top, len(text)))
+        try:
+            text = text.decode("utf-8")
+        except UnicodeDecodeError as exc:
+            line = text[: exc.start].count(b"\n") + 1
+            col = exc.start - (text.rfind(b"\n", 0, exc.start) + 1) + 1
+            sink.error(SourceLocation(path, line, col),
+                       f"the file is not valid UTF-8 (byte 0x{text[exc.start]:02x})")
+            sink.raise_if_errors()
+    if len(text) > MAX_FILE_BYTES:
+        raise NetworkError(_too_big(top, len(text)))
+    try:
+        node = yaml.compose(text, Loader=yaml.SafeLoader)
+    except yaml.MarkedYAMLError as exc:
+        mark = exc.problem_mark or exc.context_mark
+        loc = SourceLocation(path, mark.line + 1, mark.column + 1) if mark else top
+        problem = exc.problem or exc.context or "invalid YAML"
+        context = f" ({exc.context})" if exc.context and exc.problem else ""
+        raise NetworkError(_diag(loc, f"YAML syntax error: {problem}{context}")) from None
+    except yaml.YAMLError as exc:  # e.g. a reader error on control characters
+        raise NetworkError(_diag(top, f"YAML error: {exc}")) from None
+    except RecursionError:
+        raise NetworkError(_diag(top, "the YAML document is nested too deeply")) from None
+    if node is None:
+        raise NetworkError(_diag(top, "the file is empty: expected a mapping with `fingerlike: 1`"))
+    converter = _Converter(path, sink)
+    try:
+        tree = converter.convert(node, depth=0)
+    except _TooLarge as exc:
+        raise NetworkError(_diag(exc.loc, exc.message)) from None
+    sink.raise_if_errors()
+    if not isinstance(tree, YMap):
+        raise NetworkError(_diag(tree.loc, f"the document must be a mapping, not {tree.describe()}"))
+    return tree
+
+
+def load_file(path: str) -> YMap:
+    """Read and load a network file; a missing or unreadable file is a :class:`NetworkError`."""
+    try:
+        with open(path, "rb") as handle:
+            data = handle.read(MAX_FILE_BYTES + 1)
+    except OSError as exc:
+        raise NetworkError(_diag(SourceLocation(path), f"cannot read the file: {exc.strerror}")) from None
+    return load_text(data, path)
+
+
+class _TooLarge(Exception):
+    def __init__(self, loc: SourceLocation, message: str):
+        self.loc, self.message = loc, message
+
+
+def _diag(loc, message):
+    from .errors import Diagnostic
+
+    return Diagnostic(loc, message)
+
+
+def _too_big(loc, size):
+    return _diag(loc, f"the file is too large ({size} bytes; the limit is {MAX_FILE_BYTES})")
+
+
+class _Converter:
+    def __init__(self, path: str, sink: DiagnosticSink):
+        self.path, self.sink, self.count = path, sink, 0
+
+    def loc(self, node) -> SourceLocation:
+        return SourceLocation(self.path, node.start_mark.line + 1, node.start_mark.column + 1)
+
+    def convert(self, node, depth: int):
+        import yaml
+
+        self.count += 1
+        if self.count > MAX_TREE_NODES:
+            raise _TooLarge(self.loc(node), f"the document has more than {MAX_TREE_NODES} values "
+                            "(an alias expanding too often?)")
+        if depth > 100:
+            raise _TooLarge(self.loc(node), "the document is nested more than 100 levels deep")
+        if node.tag not in _STANDARD_TAGS and not node.tag.startswith("tag:yaml.org,2002:"):
+            self.sink.error(self.loc(node), f"YAML tags are not supported (`{node.tag}`)")
+        if isinstance(node, yaml.ScalarNode):
+            kind = node.tag.rsplit(":", 1)[-1]
+            single = node.start_mark.line == node.end_mark.line and node.style in (None, "'", '"')
+            return YScalar(node.value, kind, node.style in ("'", '"'), self.loc(node), single)
+        if isinstance(node, yaml.SequenceNode):
+            return YSeq(tuple(self.convert(item, depth + 1) for item in node.value), self.loc(node))
+        entries, seen = [], {}
+        for key_node, value_node in node.value:
+            key = self.convert(key_node, depth + 1)
+            value = self.convert(value_node, depth + 1)
+            if not isinstance(key, YScalar):
+                self.sink.error(key.loc, "a mapping key must be a plain name, not " + key.describe())
+                continue
+            if key.kind == "merge":
+                self.sink.error(key.loc, "YAML merge keys (`<<`) are not supported")
+                continue
+            if key.text in seen:
+                first = seen[key.text]
+                self.sink.error(key.loc, f"duplicate key `{key.text}` (first given at line {first.line})")
+                continue
+            seen[key.text] = key.loc
+            entries.append((key, value))
+        return YMap(tuple(entries), self.loc(node))

@@ -1,0 +1,806 @@
+"""The network model: frozen dataclasses built from the located YAML tree, validated.
+
+:func:`build_network` reads the tree of :mod:`loader`, checks the schema of the
+design (required and unknown keys, types, names, one reference node, hinges,
+branch endpoints, incidence lists, torque branches, ``expect``), parses every
+expression with :mod:`expr`, resolves ``definitions`` (cycles are errors) and
+brings every branch law to its affine form with :mod:`laws`.  All problems of a
+file are collected and raised together as one :class:`NetworkError`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from .errors import DiagnosticSink, SourceLocation, did_you_mean
+from .expr import (RESERVED_NAMES, ExpressionError, is_identifier, parse_equation,
+                   parse_expression, parse_number, source_of, symbol)
+from .laws import BranchLaw, LawError, affine_law, check_configuration_use, residual_of
+from .loader import YMap, YScalar, YSeq
+
+TOP_KEYS = ("fingerlike", "name", "title", "description", "configuration", "inputs",
+            "parameters", "definitions", "nodes", "branches", "geometry", "hinge",
+            "torque_branches", "expect")
+REQUIRED_TOP_KEYS = ("fingerlike", "name", "configuration", "inputs", "nodes", "branches")
+NODE_KINDS = ("reference", "mechanical", "actuator")
+BRANCH_TYPES = {  # type -> (required keys, optional keys) beyond the common ones
+    "force": (("value",), ()),
+    "displacement": (("value",), ()),
+    "spring": (("stiffness",), ("rest_length",)),
+    "law": (("law",), ()),
+}
+BRANCH_COMMON_KEYS = ("type", "between", "from", "to", "cable", "label", "description")
+PARAMETER_KEYS = ("value", "unit", "latex", "description")
+
+
+@dataclass(frozen=True)
+class Parameter:
+    name: str
+    value: object  # an exact SymPy number, or None when symbolic only
+    unit: str | None
+    latex: str | None
+    description: str | None
+    loc: SourceLocation
+
+
+@dataclass(frozen=True)
+class Node:
+    name: str
+    kind: str  # "reference", "mechanical" or "actuator"
+    sides: tuple | None  # the nodal incidence list: two tuples of branch names
+    loc: SourceLocation
+    side_locations: tuple | None = None  # where each listed branch name was written
+
+
+@dataclass(frozen=True)
+class Branch:
+    name: str
+    type: str
+    tail: str | None  # `from` (after hinging); None in the undirected form
+    head: str | None  # `to`
+    between: tuple | None  # the undirected pair (after hinging)
+    law: BranchLaw
+    cable: bool
+    label: str | None
+    description: str | None
+    loc: SourceLocation
+
+
+@dataclass(frozen=True)
+class Expectation:
+    """The `expect:` block: the printed result a network must reproduce."""
+
+    G: tuple | None  # rows of SymPy expressions
+    S: tuple | None
+    loc: SourceLocation
+
+
+@dataclass(frozen=True)
+class Network:
+    path: str
+    name: str
+    title: str | None
+    description: str | None
+    configuration: tuple  # names
+    inputs: tuple
+    parameters: tuple  # Parameter, in file order
+    definitions: dict  # name -> resolved SymPy expression
+    nodes: tuple  # Node, in file order (hinged names removed)
+    branches: tuple  # Branch, in file order
+    reference: str
+    torque_branches: tuple | None  # None: the undirected form
+    attachments: dict = field(default_factory=dict)  # node -> expression
+    loops: dict = field(default_factory=dict)  # closing branch -> expression
+    hinge: dict = field(default_factory=dict)  # alias -> canonical node
+    expect: Expectation | None = None
+    symbols: dict = field(default_factory=dict)  # every user name -> SymPy symbol
+
+    @property
+    def is_directed(self) -> bool:
+        return self.torque_branches is not None
+
+    def branch(self, name: str) -> Branch:
+        return self._branch_map()[name]
+
+    def node(self, name: str) -> Node:
+        return {n.name: n for n in self.nodes}[name]
+
+    def _branch_map(self) -> dict:
+        return {b.name: b for b in self.branches}
+
+    @property
+    def configuration_symbols(self) -> tuple:
+        return tuple(self.symbols[n] for n in self.configuration)
+
+    @property
+    def input_symbols(self) -> tuple:
+        return tuple(self.symbols[n] for n in self.inputs)
+
+    @property
+    def parameter_values(self) -> dict:
+        return {p.name: p.value for p in self.parameters}
+
+
+def build_network(tree: YMap, path: str) -> Network:
+    """Validate ``tree`` and build the :class:`Network`; raises :class:`NetworkError`."""
+    return _Builder(tree, path).build()
+
+
+def load_network(path: str) -> Network:
+    """Load and validate the network file at ``path``."""
+    from .loader import load_file
+
+    return build_network(load_file(path), path)
+
+
+class _Builder:
+    def __init__(self, tree: YMap, path: str):
+        self.tree, self.path, self.sink = tree, path, DiagnosticSink()
+
+    # -- small typed accessors; each reports a located error and returns None --
+    def error(self, loc, message, **kwargs):
+        self.sink.error(loc, message, **kwargs)
+
+    def mapping(self, value, what) -> YMap | None:
+        if isinstance(value, YMap):
+            return value
+        self.error(value.loc, f"{what} must be a mapping, not {value.describe()}")
+        return None
+
+    def sequence(self, value, what) -> YSeq | None:
+        if isinstance(value, YSeq):
+            return value
+        self.error(value.loc, f"{what} must be a list, not {value.describe()}")
+        return None
+
+    def text(self, value, what) -> str | None:
+        if isinstance(value, YScalar) and value.kind != "null":
+            return value.text
+        self.error(value.loc, f"{what} must be a text, not {value.describe()}")
+        return None
+
+    def identifier(self, value, what) -> str | None:
+        if not isinstance(value, YScalar) or value.kind == "null" or not is_identifier(value.text):
+            shown = value.describe()
+            self.error(value.loc, f"{what} must be a name (letters, digits, `_`), not {shown}")
+            return None
+        return value.text
+
+    def check_keys(self, mapping: YMap, allowed, what, required=()):
+        for key, _ in mapping.entries:
+            if key.text not in allowed:
+                self.error(key.loc, f"unknown key `{key.text}` in {what}"
+                           f"{did_you_mean(key.text, allowed)}")
+        for key in required:
+            if mapping.get(key) is None:
+                self.error(mapping.loc, f"{what} is missing the required key `{key}`")
+
+    def name_list(self, key: str, what: str) -> list[tuple[str, SourceLocation]]:
+        value = self.tree.get(key)
+        if value is None:
+            return []
+        seq = self.sequence(value, f"`{key}`")
+        if seq is None:
+            return []
+        names = []
+        for item in seq.items:
+            name = self.identifier(item, f"each entry of `{key}`")
+            if name is not None:
+                names.append((name, item.loc))
+        return names
+
+    # -- the build --
+    def build(self) -> Network:
+        tree = self.tree
+        self.check_keys(tree, TOP_KEYS, "the network file", REQUIRED_TOP_KEYS)
+        self.check_version()
+        name = self.network_name()
+        title = self.optional_text("title")
+        description = self.optional_text("description")
+        self.symbols: dict = {}
+        self.declared: dict = {}  # name -> (role, loc)
+        configuration = self.declare(self.name_list("configuration", "configuration variable"),
+                                     "configuration variable")
+        inputs = self.declare(self.name_list("inputs", "input"), "input")
+        if tree.get("configuration") is not None and not configuration and not self.sink.has_errors:
+            self.error(tree.get("configuration").loc, "`configuration` must name at least one variable")
+        parameters = self.parameters()
+        definitions = self.definitions()
+        nodes, reference, hinge = self.nodes()
+        branch_entries = self.branch_entries()
+        directed = tree.get("torque_branches") is not None
+        branches = self.branches(branch_entries, nodes, hinge, directed)
+        torque = self.torque_branches(branches) if directed else None
+        attachments, loops = self.geometry(directed, nodes, branches)
+        self.check_incidence_lists(nodes, branches, directed)
+        expect = self.expectation(len(configuration), len(inputs))
+        self.sink.raise_if_errors()
+        return Network(
+            path=self.path, name=name, title=title, description=description,
+            configuration=tuple(configuration), inputs=tuple(inputs),
+            parameters=tuple(parameters), definitions=definitions,
+            nodes=tuple(nodes.values()), branches=tuple(branches.values()),
+            reference=reference, torque_branches=torque, attachments=attachments,
+            loops=loops, hinge=hinge, expect=expect, symbols=dict(self.symbols))
+
+    def check_version(self):
+        value = self.tree.get("fingerlike")
+        if value is None:
+            return
+        if not (isinstance(value, YScalar) and value.kind == "int" and value.text.strip() == "1"):
+            self.error(value.loc, f"unsupported schema version {value.describe()}: "
+                       "this fingerlike reads `fingerlike: 1`")
+
+    def network_name(self) -> str:
+        value = self.tree.get("name")
+        if value is None:
+            return "network"
+        name = self.identifier(value, "`name`")
+        return name or "network"
+
+    def optional_text(self, key):
+        value = self.tree.get(key)
+        return None if value is None else self.text(value, f"`{key}`")
+
+    def declare(self, names, role) -> list[str]:
+        kept = []
+        for name, loc in names:
+            if name in RESERVED_NAMES:
+                self.error(loc, f"`{name}` is reserved and cannot name a {role}")
+                continue
+            if name in self.declared:
+                other_role, other_loc = self.declared[name]
+                self.error(loc, f"`{name}` is already declared as a {other_role} "
+                           f"(line {other_loc.line})")
+                continue
+            self.declared[name] = (role, loc)
+            self.symbols[name] = symbol(name)
+            kept.append(name)
+        return kept
+
+    def names_for(self, *, inputs: bool) -> dict:
+        """The SymPy objects an expression may use; inputs only in branch laws."""
+        allowed = {}
+        for name, (role, _) in self.declared.items():
+            if role == "input" and not inputs:
+                continue
+            if role == "definition":
+                continue
+            allowed[name] = self.symbols[name]
+        allowed.update(getattr(self, "resolved", {}))
+        return allowed
+
+    def forbidden_inputs(self) -> dict:
+        return {n: f"the input `{n}` may only appear in branch laws"
+                for n, (role, _) in self.declared.items() if role == "input"}
+
+    def parse(self, scalar, names, what, **kwargs):
+        """Parse one expression-valued YAML scalar; a number or a text."""
+        if not isinstance(scalar, YScalar) or scalar.kind == "null":
+            self.error(scalar.loc, f"{what} must be an expression, not {scalar.describe()}")
+            return None
+        if scalar.kind == "bool":
+            self.error(scalar.loc, f"{what} must be an expression, not the boolean `{scalar.text}`")
+            return None
+        try:
+            return parse_expression(source_of(scalar), names, what=what, **kwargs)
+        except ExpressionError as exc:
+            self.sink.extend(exc.diagnostics)
+            return None
+
+    def parameters(self) -> list[Parameter]:
+        value = self.tree.get("parameters")
+        if value is None:
+            return []
+        mapping = self.mapping(value, "`parameters`")
+        if mapping is None:
+            return []
+        names = [(k.text, k.loc) for k, _ in mapping.entries if self.identifier(k, "a parameter")]
+        declared = set(self.declare(names, "parameter"))
+        result = []
+        for key, spec in mapping.entries:
+            if key.text not in declared:
+                continue
+            number, unit, latex, description = None, None, None, None
+            if isinstance(spec, YMap):
+                self.check_keys(spec, PARAMETER_KEYS, f"parameter `{key.text}`")
+                if spec.get("value") is not None and spec.get("value").kind != "null":
+                    number = self.parameter_value(spec.get("value"), key.text)
+                unit = self.optional_field_text(spec, "unit")
+                latex = self.optional_field_text(spec, "latex")
+                description = self.optional_field_text(spec, "description")
+            elif isinstance(spec, YScalar):
+                if spec.kind != "null":
+                    number = self.parameter_value(spec, key.text)
+            else:
+                self.error(spec.loc, f"parameter `{key.text}` must be a number or a mapping "
+                           "with `value`, `unit`, `latex`, `description`")
+            result.append(Parameter(key.text, number, unit, latex, description, key.loc))
+        return result
+
+    def optional_field_text(self, spec: YMap, key: str):
+        value = spec.get(key)
+        return None if value is None else self.text(value, f"`{key}`")
+
+    def parameter_value(self, scalar, name):
+        """A parameter's value: an exact number, possibly written as `pi/180` or `1e3`."""
+        if isinstance(scalar, YScalar) and scalar.kind in ("int", "float"):
+            try:
+                return parse_number(scalar.text, source_of(scalar))
+            except ExpressionError:
+                pass
+        everything = {n: "a parameter value must be a number (it may use `pi`, `E`, functions)"
+                      for n in self.declared}
+        value = self.parse(scalar, {}, f"the value of `{name}`", forbidden=everything)
+        return value
+
+    def definitions(self) -> dict:
+        self.resolved = {}
+        value = self.tree.get("definitions")
+        if value is None:
+            return {}
+        mapping = self.mapping(value, "`definitions`")
+        if mapping is None:
+            return {}
+        names = [(k.text, k.loc) for k, _ in mapping.entries
+                 if self.identifier(k, "a definition")]
+        declared = set(self.declare(names, "definition"))
+        placeholders = {n: symbol(n) for n in declared}
+        allowed = dict(self.names_for(inputs=False))
+        allowed.update(placeholders)
+        parsed, where = {}, {}
+        for key, spec in mapping.entries:
+            if key.text in declared:
+                expr = self.parse(spec, allowed, f"definition `{key.text}`",
+                                  forbidden=self.forbidden_inputs())
+                if expr is not None:
+                    parsed[key.text], where[key.text] = expr, key.loc
+        order = self.definition_order(parsed, placeholders, where)
+        for name in order:
+            self.resolved[name] = parsed[name].xreplace(
+                {placeholders[d]: self.resolved[d] for d in self.uses(parsed[name], placeholders)
+                 if d in self.resolved})
+        return dict(self.resolved)
+
+    @staticmethod
+    def uses(expr, placeholders) -> list[str]:
+        return sorted(n for n, s in placeholders.items() if s in expr.free_symbols)
+
+    def definition_order(self, parsed, placeholders, where) -> list[str]:
+        """Topological order of the definitions; a cycle is an error naming it."""
+        order, state = [], {}
+
+        def visit(name, trail):
+            if state.get(name) == "done":
+                return
+            if state.get(name) == "active":
+                cycle = trail[trail.index(name):] + [name]
+                self.error(where[cycle[0]], "circular definition: " + " -> ".join(cycle))
+                raise _Cycle
+            state[name] = "active"
+            for dep in self.uses(parsed[name], placeholders):
+                if dep in parsed:
+                    visit(dep, trail + [name])
+            state[name] = "done"
+            order.append(name)
+
+        for name in parsed:
+            try:
+                visit(name, [])
+            except _Cycle:
+                return [n for n in order]
+        return order
+
+    def nodes(self):
+        value = self.tree.get("nodes")
+        nodes: dict[str, Node] = {}
+        if value is None:
+            return nodes, "", {}
+        mapping = self.mapping(value, "`nodes`")
+        if mapping is None:
+            return nodes, "", {}
+        for key, spec in mapping.entries:
+            name = self.identifier(key, "a node")
+            if name is None:
+                continue
+            node = self.node(name, key, spec)
+            if node is not None:
+                nodes[name] = node
+        hinge = self.hinge(nodes)
+        for alias in hinge:
+            nodes.pop(alias, None)
+        references = [n for n in nodes.values() if n.kind == "reference"]
+        if not references and nodes:
+            self.error(mapping.loc, "no reference node: mark exactly one node `reference`")
+        for extra in references[1:]:
+            self.error(extra.loc, f"a second reference node `{extra.name}` (the reference is "
+                       f"`{references[0].name}`); join them with `hinge:` if they are one")
+        return nodes, (references[0].name if references else ""), hinge
+
+    def node(self, name, key, spec) -> Node | None:
+        if isinstance(spec, YScalar) and spec.kind == "str":
+            if spec.text in NODE_KINDS:
+                return Node(name, spec.text, None, key.loc)
+            self.error(spec.loc, f"unknown node kind `{spec.text}` for node `{name}`"
+                       f"{did_you_mean(spec.text, NODE_KINDS)}; use reference, mechanical or actuator")
+            return None
+        if isinstance(spec, YMap):
+            self.check_keys(spec, ("actuator",), f"node `{name}`", ("actuator",))
+            lists = spec.get("actuator")
+            listed = self.incidence_list(lists, name) if lists is not None else None
+            if listed is None:
+                return Node(name, "actuator", None, key.loc)
+            sides = tuple(tuple(n for n, _ in side) for side in listed)
+            locations = tuple(tuple(loc for _, loc in side) for side in listed)
+            return Node(name, "actuator", sides, key.loc, locations)
+        self.error(spec.loc, f"node `{name}` must be `reference`, `mechanical`, `actuator` or "
+                   "`{actuator: [[...], [...]]}`, not " + spec.describe())
+        return None
+
+    def incidence_list(self, value, node) -> tuple | None:
+        seq = self.sequence(value, f"the incidence list of `{node}`")
+        if seq is None:
+            return None
+        if len(seq.items) != 2:
+            self.error(seq.loc, f"the incidence list of `{node}` must have two sides, "
+                       f"[[...], [...]], not {len(seq.items)}")
+            return None
+        sides = []
+        for side in seq.items:
+            side_seq = self.sequence(side, f"a side of the incidence list of `{node}`")
+            if side_seq is None:
+                return None
+            names = []
+            for item in side_seq.items:
+                branch = self.identifier(item, f"a branch in the incidence list of `{node}`")
+                if branch is not None:
+                    names.append((branch, item.loc))
+            sides.append(tuple(names))
+        return tuple(sides)
+
+    def hinge(self, nodes) -> dict:
+        value = self.tree.get("hinge")
+        if value is None:
+            return {}
+        seq = self.sequence(value, "`hinge`")
+        aliases: dict[str, str] = {}
+        for group in (seq.items if seq else ()):
+            group_seq = self.sequence(group, "each `hinge` group")
+            if group_seq is None:
+                continue
+            members = []
+            for item in group_seq.items:
+                name = self.identifier(item, "a hinged node")
+                if name is None:
+                    continue
+                if name not in nodes:
+                    self.error(item.loc, f"unknown node `{name}` in `hinge`{did_you_mean(name, nodes)}")
+                elif name in aliases or any(name == m for m, _ in members) or name in aliases.values():
+                    self.error(item.loc, f"node `{name}` is hinged twice")
+                else:
+                    members.append((name, item.loc))
+            if len(members) < 2:
+                if members:
+                    self.error(group_seq.loc, "a `hinge` group joins at least two nodes")
+                continue
+            first = members[0][0]
+            for name, loc in members[1:]:
+                if nodes[name].kind == "reference":
+                    self.error(loc, f"the reference `{name}` must come first in its `hinge` group")
+                elif nodes[name].sides is not None:
+                    self.error(loc, f"`{name}` has an incidence list and cannot be hinged onto `{first}`")
+                aliases[name] = first
+        return aliases
+
+    def branch_entries(self) -> list:
+        value = self.tree.get("branches")
+        if value is None:
+            return []
+        mapping = self.mapping(value, "`branches`")
+        if mapping is None:
+            return []
+        entries = []
+        for key, spec in mapping.entries:
+            name = self.identifier(key, "a branch")
+            if name is None:
+                continue
+            if name in RESERVED_NAMES:
+                self.error(key.loc, f"`{name}` is reserved and cannot name a branch")
+                continue
+            spec_map = self.mapping(spec, f"branch `{name}`")
+            if spec_map is not None:
+                entries.append((name, key, spec_map))
+        if not entries and not self.sink.has_errors:
+            self.error(mapping.loc, "the network has no branches")
+        return entries
+
+    def branches(self, entries, nodes, hinge, directed) -> dict:
+        names = {name: None for name, _, _ in entries}
+        law_names = dict(self.names_for(inputs=True))
+        configuration_symbols = [self.symbols[n] for n, (r, _) in self.declared.items()
+                                 if r == "configuration variable"]
+        input_symbols = [self.symbols[n] for n, (r, _) in self.declared.items() if r == "input"]
+        result = {}
+        for name, key, spec in entries:
+            branch_type = self.branch_type(name, spec)
+            if branch_type is None:
+                continue
+            required, optional = BRANCH_TYPES[branch_type]
+            allowed = BRANCH_COMMON_KEYS + required + optional
+            for k, _ in spec.entries:
+                if k.text in allowed:
+                    continue
+                owner = [t for t, (r, o) in BRANCH_TYPES.items() if k.text in r + o]
+                if owner:
+                    self.error(k.loc, f"`{k.text}` is not a key of a `{branch_type}` branch "
+                               f"(it belongs to `{owner[0]}`)")
+                else:
+                    self.error(k.loc, f"unknown key `{k.text}` in branch `{name}`"
+                               f"{did_you_mean(k.text, allowed)}")
+            for k in required:
+                if spec.get(k) is None:
+                    self.error(spec.loc, f"branch `{name}` ({branch_type}) is missing `{k}`")
+            tail, head, between = self.endpoints(name, spec, nodes, hinge, directed)
+            exprs = {}
+            for k in required + optional:
+                if spec.get(k) is None:
+                    continue
+                what = f"the {k.replace('_', ' ')} of branch `{name}`"
+                if k == "law":
+                    exprs[k] = self.parse_law(spec.get(k), law_names, names, name)
+                else:
+                    exprs[k] = self.parse(spec.get(k), law_names, what, branches=names, own_branch=name)
+            if any(exprs.get(k) is None for k in required):
+                continue
+            law = self.branch_law(name, branch_type, exprs, spec, names,
+                                  input_symbols, configuration_symbols)
+            if law is None:
+                continue
+            cable = self.flag(spec.get("cable"), "`cable`")
+            label = self.optional_field_text(spec, "label")
+            description = self.optional_field_text(spec, "description")
+            result[name] = Branch(name, branch_type, tail, head, between, law, cable, label,
+                                  description, key.loc)
+        return result
+
+    def branch_type(self, name, spec) -> str | None:
+        value = spec.get("type")
+        if value is None:
+            self.error(spec.loc, f"branch `{name}` has no `type` (one of "
+                       + ", ".join(BRANCH_TYPES) + ")")
+            return None
+        text = value.text if isinstance(value, YScalar) else None
+        if text not in BRANCH_TYPES:
+            shown = value.describe()
+            hint = did_you_mean(text, BRANCH_TYPES) if text else ""
+            self.error(value.loc, f"unknown branch type {shown} for `{name}`{hint}; use "
+                       + ", ".join(BRANCH_TYPES))
+            return None
+        return text
+
+    def parse_law(self, scalar, names, branches, own):
+        if not isinstance(scalar, YScalar) or scalar.kind == "null":
+            self.error(scalar.loc, f"the law of branch `{own}` must be a text `lhs == rhs`")
+            return None
+        try:
+            return parse_equation(source_of(scalar), names, branches=branches, own_branch=own,
+                                  what=f"law of branch `{own}`")
+        except ExpressionError as exc:
+            self.sink.extend(exc.diagnostics)
+            return None
+
+    def branch_law(self, name, branch_type, exprs, spec, names, inputs, configuration):
+        where_key = {"force": "value", "displacement": "value", "spring": "stiffness",
+                     "law": "law"}[branch_type]
+        loc = spec.get(where_key).loc
+        try:
+            law = affine_law(residual_of(branch_type, name, exprs), names, inputs, configuration)
+            check_configuration_use(branch_type, name, law, exprs, configuration)
+        except LawError as exc:
+            self.error(loc, f"branch `{name}`: {exc.args[0]}")
+            return None
+        return law
+
+    def flag(self, value, what) -> bool:
+        if value is None:
+            return False
+        if isinstance(value, YScalar) and value.kind == "bool":
+            return value.text.lower() in ("true", "yes", "on", "y")
+        self.error(value.loc, f"{what} must be true or false, not {value.describe()}")
+        return False
+
+    def endpoints(self, name, spec, nodes, hinge, directed):
+        between, tail, head = spec.get("between"), spec.get("from"), spec.get("to")
+
+        def node_name(value, what):
+            ident = self.identifier(value, what)
+            if ident is None:
+                return None
+            canonical = hinge.get(ident, ident)
+            if canonical not in nodes:
+                self.error(value.loc, f"branch `{name}` is on undeclared node `{ident}`"
+                           f"{did_you_mean(ident, nodes)}")
+                return None
+            return canonical
+
+        if between is not None and (tail is not None or head is not None):
+            self.error(between.loc, f"branch `{name}` has both `between` and `from`/`to`; give one")
+            return None, None, None
+        if between is not None:
+            if directed:
+                self.error(between.loc, f"branch `{name}` uses `between`, but a file with "
+                           "`torque_branches` is a directed G*: give `from` and `to`")
+            seq = self.sequence(between, f"`between` of branch `{name}`")
+            if seq is None:
+                return None, None, None
+            if len(seq.items) != 2:
+                self.error(seq.loc, f"`between` of branch `{name}` must name two nodes")
+                return None, None, None
+            pair = tuple(node_name(v, "a node") for v in seq.items)
+            return None, None, pair
+        if tail is None or head is None:
+            missing = "`from`" if tail is None else "`to`"
+            if tail is None and head is None:
+                missing = "`between` (or `from` and `to`)"
+            self.error(spec.loc, f"branch `{name}` is missing {missing}")
+            return None, None, None
+        tail_name, head_name = node_name(tail, "`from`"), node_name(head, "`to`")
+        if tail_name is not None and tail_name == head_name and directed:
+            self.error(tail.loc, f"branch `{name}` starts and ends at node `{tail_name}`")
+        return tail_name, head_name, None
+
+    def torque_branches(self, branches) -> tuple:
+        value = self.tree.get("torque_branches")
+        seq = self.sequence(value, "`torque_branches`")
+        if seq is None:
+            return ()
+        result = []
+        for item in seq.items:
+            name = self.identifier(item, "a torque branch")
+            if name is None:
+                continue
+            if name in result:
+                self.error(item.loc, f"torque branch `{name}` is listed twice")
+                continue
+            if name not in branches:
+                self.error(item.loc, f"unknown torque branch `{name}`{did_you_mean(name, branches)}")
+                continue
+            if not branches[name].law.is_independent_displacement:
+                self.error(item.loc, f"torque branch `{name}` must be an independent displacement "
+                           "generator (Theorem 2: x = P(θ))")
+                continue
+            result.append(name)
+        if not result and not self.sink.has_errors:
+            self.error(seq.loc, "`torque_branches` must name at least one branch")
+        configuration = {self.symbols[n] for n, (r, _) in self.declared.items()
+                         if r == "configuration variable"}
+        for branch in branches.values():
+            if branch.name not in result and branch.law.is_independent_displacement and \
+                    branch.law.mu.free_symbols & configuration:
+                self.error(branch.loc, f"branch `{branch.name}` depends on the configuration but "
+                           "is not in `torque_branches`: its power would be missing from τ")
+        return tuple(result)
+
+    def geometry(self, directed, nodes, branches):
+        value = self.tree.get("geometry")
+        if value is None:
+            return {}, {}
+        if directed:
+            self.error(value.loc, "`geometry` belongs to the undirected form; a file with "
+                       "`torque_branches` is a directed G* with its augmenting branches written out")
+            return {}, {}
+        mapping = self.mapping(value, "`geometry`")
+        if mapping is None:
+            return {}, {}
+        self.check_keys(mapping, ("attachments", "loops"), "`geometry`")
+        names = self.names_for(inputs=False)
+        parts = []
+        for key, known in (("attachments", nodes), ("loops", branches)):
+            entries = {}
+            sub = mapping.get(key)
+            sub_map = self.mapping(sub, f"`geometry.{key}`") if sub is not None else None
+            for k, v in (sub_map.entries if sub_map else ()):
+                if k.text not in known:
+                    kind = "node" if key == "attachments" else "branch"
+                    self.error(k.loc, f"unknown {kind} `{k.text}` in `geometry.{key}`"
+                               f"{did_you_mean(k.text, known)}")
+                    continue
+                expr = self.parse(v, names, f"`geometry.{key}.{k.text}`",
+                                  forbidden=self.forbidden_inputs())
+                if expr is not None:
+                    entries[k.text] = expr
+            parts.append(entries)
+        return parts[0], parts[1]
+
+    def check_incidence_lists(self, nodes, branches, directed):
+        """Each list partitions the node's branches; in G* the sides have opposite signs."""
+        at_node: dict[str, list[str]] = {n: [] for n in nodes}
+        for b in branches.values():
+            for end in ((b.tail, b.head) if b.between is None else b.between):
+                if end in at_node and b.name not in at_node[end]:
+                    at_node[end].append(b.name)
+        for node in nodes.values():
+            if node.sides is None:
+                continue
+            if node.kind != "actuator":
+                continue
+            listed = [(n, loc) for side, locs in zip(node.sides, node.side_locations)
+                      for n, loc in zip(side, locs)]
+            seen = set()
+            for name, loc in listed:
+                if name in seen:
+                    self.error(loc, f"branch `{name}` appears twice in the incidence list of `{node.name}`")
+                elif name not in at_node[node.name]:
+                    self.error(loc, f"branch `{name}` in the incidence list of `{node.name}` is not "
+                               f"incident on `{node.name}`")
+                seen.add(name)
+            for name in at_node[node.name]:
+                if name not in seen:
+                    self.error(node.loc, f"the incidence list of `{node.name}` is missing branch `{name}`")
+            if directed:
+                self.check_sides(node, branches)
+
+    def check_sides(self, node, branches):
+        signs = []
+        for side_index, side in enumerate(node.sides):
+            for name in side:
+                b = branches.get(name)
+                if b is None or b.tail is None:
+                    continue
+                sign = 1 if b.head == node.name else -1
+                signs.append((side_index, sign, name))
+        if not signs:
+            return
+        first_side, first_sign, first = signs[0]
+        for side_index, sign, name in signs[1:]:
+            expected = first_sign if side_index == first_side else -first_sign
+            if sign != expected:
+                relation = "the same side as" if side_index == first_side else "the other side from"
+                enters = lambda s: "enters" if s > 0 else "leaves"  # noqa: E731
+                self.error(node.loc, f"directions contradict the incidence list of `{node.name}`: "
+                           f"`{first}` {enters(first_sign)} it and `{name}` {enters(sign)} it, but "
+                           f"`{name}` is on {relation} `{first}`")
+                return
+
+    def expectation(self, n_config, n_inputs) -> Expectation | None:
+        value = self.tree.get("expect")
+        if value is None:
+            return None
+        mapping = self.mapping(value, "`expect`")
+        if mapping is None:
+            return None
+        self.check_keys(mapping, ("G", "S"), "`expect`")
+        names = self.names_for(inputs=False)
+        forbidden = {n: f"the input `{n}` cannot appear in G or S"
+                     for n, (role, _) in self.declared.items() if role == "input"}
+        G = S = None
+        if mapping.get("G") is not None:
+            rows = self.sequence(mapping.get("G"), "`expect.G`")
+            if rows is not None:
+                if len(rows.items) != n_config:
+                    self.error(rows.loc, f"`expect.G` has {len(rows.items)} rows; G has one per "
+                               f"configuration variable ({n_config})")
+                parsed_rows = []
+                for row in rows.items:
+                    row_seq = self.sequence(row, "a row of `expect.G`")
+                    if row_seq is None:
+                        continue
+                    if len(row_seq.items) != n_inputs:
+                        self.error(row_seq.loc, f"this row of `expect.G` has {len(row_seq.items)} "
+                                   f"entries; G has one column per input ({n_inputs})")
+                    parsed_rows.append(tuple(self.parse(e, names, "an entry of `expect.G`",
+                                                        forbidden=forbidden) for e in row_seq.items))
+                G = tuple(parsed_rows)
+        if mapping.get("S") is not None:
+            seq = self.sequence(mapping.get("S"), "`expect.S`")
+            if seq is not None:
+                if len(seq.items) != n_config:
+                    self.error(seq.loc, f"`expect.S` has {len(seq.items)} entries; S has one per "
+                               f"configuration variable ({n_config})")
+                S = tuple(self.parse(e, names, "an entry of `expect.S`", forbidden=forbidden)
+                          for e in seq.items)
+        return Expectation(G, S, mapping.loc)
+
+
+class _Cycle(Exception):
+    pass

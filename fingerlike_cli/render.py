@@ -1,0 +1,144 @@
+"""What `fingerlike solve` prints: text, LaTeX and the JSON contract of the design.
+
+The JSON object (``solve --format json``) is a contract: ``configuration``,
+``inputs``, ``parameters`` (in file order), ``parameter_values`` (name -> number
+or null), ``G`` (rows of expression strings our parser reads back), ``S``,
+``torque_branches``, ``well_posed`` and, when it is false, ``diagnostics``.
+With ``--at`` G and S are numbers.
+"""
+
+from __future__ import annotations
+
+
+def expression_text(expr) -> str:
+    """An expression in the file's syntax (names as written, ``**`` powers)."""
+    import sympy
+
+    return sympy.sstr(expr, order="lex")
+
+
+def json_number(value):
+    if value is None:
+        return None
+    if value.is_Integer:
+        return int(value)
+    return float(value)
+
+
+def network_summary(network) -> dict:
+    """Counts for the summary line: nodes, branches, independent loops, torque branches.
+
+    A well-posed network is connected (every part meets the reference), so the
+    number of independent loops is branches − nodes + 1.
+    """
+    kinds = [n.kind for n in network.nodes]
+    n_nodes, n_branches = len(network.nodes), len(network.branches)
+    return {
+        "nodes": n_nodes,
+        "mechanical": kinds.count("mechanical"),
+        "actuator": kinds.count("actuator"),
+        "branches": n_branches,
+        "loops": n_branches - n_nodes + 1,
+        "torque_branches": list(network.torque_branches or ()),
+    }
+
+
+def solve_json(network, torques=None, diagnostics=(), numeric=None) -> dict:
+    """The design's JSON object for one solved (or ill-posed) network."""
+    result = {
+        "name": network.name,
+        "title": network.title,
+        "configuration": list(network.configuration),
+        "inputs": list(network.inputs),
+        "parameters": [p.name for p in network.parameters],
+        "parameter_values": {p.name: json_number(p.value) for p in network.parameters},
+        "torque_branches": list(network.torque_branches or ()),
+        "well_posed": torques is not None,
+    }
+    if numeric is not None:
+        result["G"], result["S"] = numeric["G"], [row[0] for row in numeric["S"]]
+        result["at"] = numeric["at"]
+    elif torques is not None:
+        result["G"] = [[expression_text(torques.G[i, j]) for j in range(torques.G.cols)]
+                       for i in range(torques.G.rows)]
+        result["S"] = [expression_text(s) for s in torques.S]
+    else:
+        result["G"], result["S"] = None, None
+    result["summary"] = network_summary(network)
+    if diagnostics:
+        result["diagnostics"] = [d.to_json() for d in diagnostics]
+    return result
+
+
+def _label(name: str, *indices: int) -> str:
+    if all(i < 10 for i in indices):
+        return f"{name}_{''.join(str(i) for i in indices)}"
+    return f"{name}_{','.join(str(i) for i in indices)}"
+
+
+def solve_text(network, torques, expectation_problems=(), numeric=None) -> str:
+    """G and S pretty-printed entry by entry, after a short summary."""
+    summary = network_summary(network)
+    lines = [f"{network.name}: {network.title}" if network.title else network.name]
+    lines.append(
+        f"  nodes {summary['nodes']} ({summary['mechanical']} mechanical, {summary['actuator']} "
+        f"actuator, reference {network.reference}), branches {summary['branches']}, "
+        f"loops {summary['loops']}")
+    lines.append(f"  torque branches {len(summary['torque_branches'])}: "
+                 + ", ".join(summary["torque_branches"]))
+    lines.append(f"  configuration: {', '.join(network.configuration)}; inputs: "
+                 f"{', '.join(network.inputs) or '(none)'}")
+    lines.append("  well-posed: yes")
+    if network.expect is not None:
+        if expectation_problems:
+            lines.append(f"  expect: {len(expectation_problems)} entries differ")
+            lines += [f"    {d.message}" for d in expectation_problems]
+        else:
+            lines.append("  expect: G and S match the file's `expect:` block")
+    lines.append("")
+    lines.append("τ = G(θ)·u + S(θ)")
+    if numeric is not None:
+        at = ", ".join(f"{k}={v}" for k, v in numeric["at"].items())
+        lines.append(f"at {at}" if at else "at the file's parameter values")
+        lines.append("")
+        width = max([len(f"{v:.6g}") for row in numeric["G"] + numeric["S"] for v in row] + [1])
+        lines.append("G =")
+        lines += ["  [" + "  ".join(f"{v:>{width}.6g}" for v in row) + "]" for row in numeric["G"]]
+        lines.append("S =")
+        lines += ["  [" + f"{row[0]:>{width}.6g}" + "]" for row in numeric["S"]]
+        return "\n".join(lines) + "\n"
+    lines.append("")
+    for i in range(torques.G.rows):
+        for j in range(torques.G.cols):
+            lines.append(_pretty_equation(_label("G", i + 1, j + 1), torques.G[i, j]))
+    lines.append("")
+    for i in range(torques.S.rows):
+        lines.append(_pretty_equation(_label("S", i + 1), torques.S[i]))
+    return "\n".join(lines) + "\n"
+
+
+def _pretty_equation(label, expr) -> str:
+    import sympy
+
+    return sympy.pretty(sympy.Eq(sympy.Symbol(label), expr, evaluate=False), use_unicode=True,
+                        num_columns=100)
+
+
+def latex_symbol_names(network) -> dict:
+    """Symbol -> LaTeX from each parameter's `latex:` key (others: SymPy's default)."""
+    return {network.symbols[p.name]: p.latex for p in network.parameters if p.latex}
+
+
+def solve_latex(network, torques) -> str:
+    """G and S as a LaTeX fragment (``align*``), for pasting into a document."""
+    import sympy
+
+    names = latex_symbol_names(network)
+    G = sympy.latex(torques.G, symbol_names=names, mat_delim="(")
+    S = sympy.latex(torques.S, symbol_names=names, mat_delim="(")
+    theta = ", ".join(sympy.latex(s) for s in network.configuration_symbols)
+    return (f"% {network.name}: tau = G({theta}) u + S({theta})\n"
+            "\\begin{align*}\n"
+            f"G &= {G} \\\\\n"
+            f"S &= {S}\n"
+            "\\end{align*}\n")

@@ -1,0 +1,573 @@
+"""The symbolic solution of the tableau (Lemma 1): e, x, f affine in u.
+
+The solver is built for the structure of finger-like tableaus rather than for a
+dense matrix:
+
+* x = Aᵀe is substituted first, leaving the node positions e and the branch
+  forces f as unknowns (equation 5 without its middle block row);
+* parts of the network that share only the reference (and no law refers across
+  them) are solved independently, so a hand of k fingers costs k fingers;
+* the sources stay opaque: each device-law row's right-hand side Φu + μ is a
+  column of its own, so the elimination works only with the gains of T (mostly
+  ±1) over an exact rational-function field; the sources are combined at the end;
+* elimination is sparse Gaussian elimination with Markowitz pivoting that
+  prefers constant pivots, followed by back substitution.
+
+All arithmetic is exact (:class:`RationalField`): the gains in a small
+fraction field, everything else in a polynomial ring over it; anything that is
+not a rational function (``sin(theta)``, ``sqrt(K)``, ``pi``) becomes an opaque
+generator of its own.  Results are therefore exact and canonical, with no
+simplification guesswork.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from functools import cached_property
+
+from .errors import Diagnostic, IllPosedError
+from .tableau import Tableau, structural_problems
+
+
+class RationalField:
+    """Exact arithmetic for one tableau: a small field for the gains, a ring for the rest.
+
+    The elimination only ever meets the gains of T (the entries of Γ and Λ), so
+    it runs in the fraction field ``QQ(gains)``, where GCDs are cheap.  The
+    sources (Φ, μ) and the Jacobian of the torque branches live in the
+    polynomial ring ``QQ(gains)[others]`` over it; any symbol that appears in a
+    denominator anywhere joins the gains, so every expression is a polynomial
+    there.  Parts that are not rational functions (``sin(theta)``, ``sqrt(K)``,
+    ``pi``) become opaque generators of their own.
+    """
+
+    def __init__(self, gains, others=()):
+        import sympy
+        from sympy.polys.domains import QQ
+
+        self._atoms: dict = {}  # opaque subexpression -> placeholder symbol
+        gain_symbols: set = set()
+        other_symbols: set = set()
+        denominators: set = set()
+        for expr in gains:
+            self._collect(sympy.sympify(expr), gain_symbols, denominators)
+        for expr in others:
+            self._collect(sympy.sympify(expr), other_symbols, denominators)
+        small = gain_symbols | denominators
+        large = other_symbols - small
+
+        def ordered(symbols):
+            return tuple(sorted(symbols, key=lambda s: (s.name.startswith("_opaque"), s.name)))
+
+        self.coefficient_gens, self.ring_gens = ordered(small), ordered(large)
+        self.coefficients = QQ.frac_field(*self.coefficient_gens) if small else QQ
+        # a ring needs a generator: an unused placeholder when every symbol is a gain
+        self.ring = self.coefficients.poly_ring(*(self.ring_gens or (sympy.Symbol("_unit"),)))
+        self._back = {p: a for a, p in self._atoms.items()}
+        self._cache: dict = {}
+        every = self.coefficient_gens + self.ring_gens
+        self._zero_monomial = (0,) * len(every)
+        self._unit_monomials = {g: tuple(int(i == k) for i in range(len(every)))
+                                for k, g in enumerate(every)}
+
+    def _collect(self, expr, symbols, denominators):
+        import sympy
+
+        if expr.is_Symbol:
+            symbols.add(expr)
+        elif expr.is_Rational:
+            return
+        elif expr.is_Add or expr.is_Mul:
+            for arg in expr.args:
+                self._collect(arg, symbols, denominators)
+        elif expr.is_Pow and expr.exp.is_Integer:
+            inner: set = set()
+            self._collect(expr.base, inner, denominators)
+            symbols |= inner
+            if expr.exp < 0:
+                denominators |= inner
+        else:
+            if expr not in self._atoms:
+                self._atoms[expr] = sympy.Symbol(f"_opaque{len(self._atoms)}")
+            symbols.add(self._atoms[expr])
+
+    def _opaque(self, expr):
+        if expr.is_Symbol or expr.is_Rational:
+            return expr
+        if expr.is_Add or expr.is_Mul:
+            return expr.func(*[self._opaque(a) for a in expr.args])
+        if expr.is_Pow and expr.exp.is_Integer:
+            return self._opaque(expr.base) ** expr.exp
+        return self._atoms[expr]
+
+    def coefficient(self, expr):
+        """A gain as an element of the coefficient field (it was among ``gains``)."""
+        import sympy
+
+        return self.coefficients.from_sympy(self._opaque(sympy.sympify(expr)))
+
+    def element(self, expr):
+        """``expr`` as an element of the ring (every part of it was seen at construction)."""
+        import sympy
+
+        expr = sympy.sympify(expr)
+        if expr not in self._cache:
+            self._cache[expr] = self._to_ring(self._opaque(expr))
+        return self._cache[expr]
+
+    def _to_ring(self, expr):
+        """Polynomial expressions go through plain rational dictionaries (no field GCDs)."""
+        try:
+            terms = self._monomials(expr)
+        except _NotPolynomial:
+            return self.ring.from_sympy(expr)
+        field = self.coefficients
+        n_small = len(self.coefficient_gens)
+        grouped: dict = {}
+        for monom, c in terms.items():
+            grouped.setdefault(monom[n_small:], {})[monom[:n_small]] = c
+        if not n_small:
+            return self.ring.ring.from_dict({m: field.convert(d[()]) for m, d in grouped.items()}) \
+                if self.ring_gens else self.ring.ring.ground_new(field.convert(terms.get((), 0)))
+        small_ring = field.field.ring
+        coefficients = {m: field.field.raw_new(small_ring.from_dict(d), small_ring.one)
+                        for m, d in grouped.items()}
+        if not self.ring_gens:  # the placeholder generator carries no exponent
+            return self.ring.ring.ground_new(coefficients.get((), field.zero))
+        return self.ring.ring.from_dict(coefficients)
+
+    def _monomials(self, expr) -> dict:
+        """``expr`` as {exponent tuple over all generators: rational}."""
+        from sympy.polys.domains import QQ
+
+        if expr.is_Rational:
+            return {self._zero_monomial: QQ(expr.p, expr.q)} if expr != 0 else {}
+        if expr.is_Symbol:
+            return {self._unit_monomials[expr]: QQ(1)}
+        if expr.is_Add:
+            total: dict = {}
+            for arg in expr.args:
+                for m, c in self._monomials(arg).items():
+                    total[m] = total.get(m, 0) + c
+            return {m: c for m, c in total.items() if c}
+        if expr.is_Mul:
+            product = {self._zero_monomial: QQ(1)}
+            for arg in expr.args:
+                product = _poly_multiply(product, self._monomials(arg))
+            return product
+        if expr.is_Pow and expr.exp.is_Integer and expr.exp >= 0:
+            base, result = self._monomials(expr.base), {self._zero_monomial: QQ(1)}
+            for _ in range(int(expr.exp)):
+                result = _poly_multiply(result, base)
+            return result
+        raise _NotPolynomial
+
+    def derivative(self, expr, symbol):
+        """d expr / d symbol, exactly, in the ring.
+
+        Differentiation happens on the ring element when ``expr`` is rational in
+        ``symbol`` (the usual polynomial path lengths); where ``symbol`` sits
+        inside an opaque part (``sin(theta)``) SymPy differentiates and the
+        result must have been among the expressions given at construction.
+        """
+        import sympy
+
+        expr = sympy.sympify(expr)
+        if any(symbol in atom.free_symbols for atom in self._atoms if atom in _subexpressions(expr)):
+            return self.element(sympy.diff(expr, symbol))
+        element = self.element(expr)
+        if symbol in self.ring_gens:
+            return element.diff(self.ring.ring.gens[self.ring_gens.index(symbol)])
+        if symbol in self.coefficient_gens:
+            field = self.coefficients.field
+            gen = field.gens[self.coefficient_gens.index(symbol)]
+            return self.ring.ring.from_dict({m: c.diff(gen) for m, c in element.terms()})
+        return self.ring.zero
+
+    def is_zero(self, expr) -> bool:
+        """Whether ``expr`` (seen at construction) is identically zero, opaque parts aside."""
+        return not self.element(expr)
+
+    def lift(self, coefficient):
+        """A coefficient-field element as a (constant) ring element."""
+        return self.ring.ring.ground_new(coefficient)
+
+    def expression(self, element):
+        """A ring element as one SymPy fraction N/D (D the gains' common denominator)."""
+        import sympy
+
+        ring = self.ring.ring
+        gens = [self._back.get(g, g) for g in (self.ring_gens or (sympy.S.One,))]
+        if not self.coefficient_gens:
+            expr = self.ring.to_sympy(element)
+            return expr.xreplace(self._back) if self._back else expr
+        terms = element.terms()
+        if not terms:
+            return sympy.S.Zero
+        common = terms[0][1].denom
+        for _, c in terms[1:]:
+            common = common.lcm(c.denom)
+        numerator = sympy.Add(*[
+            (c.numer * common.exquo(c.denom)).as_expr()
+            * sympy.Mul(*[g ** k for g, k in zip(gens, monom) if k]) for monom, c in terms])
+        denominator = common.as_expr()
+        expr = numerator / denominator
+        return expr.xreplace(self._back) if self._back else expr
+
+    @property
+    def zero(self):
+        return self.ring.zero
+
+    @staticmethod
+    def is_constant(coefficient) -> bool:
+        numer = getattr(coefficient, "numer", None)
+        if numer is None:
+            return True
+        return numer.is_ground and coefficient.denom.is_ground
+
+
+class _NotPolynomial(Exception):
+    pass
+
+
+def _subexpressions(expr) -> set:
+    import sympy
+
+    return set(sympy.preorder_traversal(expr))
+
+
+def needs_symbolic_derivative(expr, symbols) -> bool:
+    """Whether ``expr`` depends on one of ``symbols`` through a non-rational part."""
+    for node in _subexpressions(expr):
+        if node.is_Symbol or node.is_Rational or node.is_Add or node.is_Mul:
+            continue
+        if node.is_Pow and node.exp.is_Integer:
+            continue
+        if node.free_symbols & set(symbols):
+            return True
+    return False
+
+
+def _poly_multiply(a: dict, b: dict) -> dict:
+    result: dict = {}
+    for ma, ca in a.items():
+        for mb, cb in b.items():
+            m = tuple(x + y for x, y in zip(ma, mb))
+            result[m] = result.get(m, 0) + ca * cb
+    return {m: c for m, c in result.items() if c}
+
+
+@dataclass
+class Solution:
+    """e, x, f of the tableau as affine functions of u (Lemma 1).
+
+    Internally every unknown is a linear combination of source columns (one per
+    branch whose law has a right-hand side); ``domain`` is the exact field of
+    the coefficients.  The SymPy views are computed on first use.
+    """
+
+    tableau: Tableau
+    domain: RationalField
+    combinations: dict  # ("e", node) / ("f", branch) -> {source branch: field element}
+    sources: dict  # branch -> (mu element, [phi element per input])
+    _affine_cache: dict = field(default_factory=dict, repr=False)
+
+    @property
+    def layout(self):
+        return self.tableau.layout
+
+    def combination(self, kind: str, name: str) -> dict:
+        """The source combination of e_node (kind 'e'), x_branch ('x') or f_branch ('f')."""
+        if kind != "x":
+            return self.combinations.get((kind, name), {})
+        head, tail = self.tableau.head[name], self.tableau.tail[name]
+        result = dict(self.combination("e", head)) if head != self.layout.reference else {}
+        if tail != self.layout.reference:
+            for col, value in self.combination("e", tail).items():
+                result[col] = result[col] - value if col in result else -value
+        return {c: v for c, v in result.items() if v}
+
+    def affine(self, kind: str, name: str):
+        """(P, [Q per input]) of one variable, as field elements: value = P + Q·u."""
+        key = (kind, name)
+        if key not in self._affine_cache:
+            zero = self.domain.zero
+            P, Q = zero, [zero] * len(self.layout.inputs)
+            for col, coefficient in self.combination(kind, name).items():
+                mu, phi = self.sources[col]
+                c = self.domain.lift(coefficient)
+                P += c * mu
+                Q = [q + c * p for q, p in zip(Q, phi)]
+            self._affine_cache[key] = (P, Q)
+        return self._affine_cache[key]
+
+    def _matrices(self, kind: str, names):
+        import sympy
+
+        rows = [self.affine(kind, n) for n in names]
+        P = sympy.Matrix([[self.domain.expression(p)] for p, _ in rows]) if rows else sympy.zeros(0, 1)
+        Q = sympy.Matrix([[self.domain.expression(q) for q in qs] for _, qs in rows]) if rows \
+            else sympy.zeros(0, len(self.layout.inputs))
+        return P, Q
+
+    def _values(self, kind: str, names) -> dict:
+        import sympy
+
+        u = sympy.Matrix([self.tableau.network.symbols[n] for n in self.layout.inputs])
+        result = {}
+        for name in names:
+            P, Q = self.affine(kind, name)
+            value = self.domain.expression(P)
+            for q, ui in zip(Q, u):
+                value += self.domain.expression(q) * ui
+            result[name] = value
+        return result
+
+    # Lemma 1: e = P_e + Q_e u, x = Aᵀ P_e + Aᵀ Q_e u, f = P_f + Q_f u.
+    @cached_property
+    def e(self) -> dict:
+        return self._values("e", self.layout.nodes)
+
+    @cached_property
+    def x(self) -> dict:
+        return self._values("x", self.layout.branches)
+
+    @cached_property
+    def f(self) -> dict:
+        return self._values("f", self.layout.branches)
+
+    @cached_property
+    def node_parts(self):
+        """(P_e, Q_e) as SymPy matrices, rows in node order."""
+        return self._matrices("e", self.layout.nodes)
+
+    @cached_property
+    def displacement_parts(self):
+        """(P_x, Q_x) = (Aᵀ P_e, Aᵀ Q_e), rows in branch order."""
+        return self._matrices("x", self.layout.branches)
+
+    @cached_property
+    def force_parts(self):
+        """(P_f, Q_f), rows in branch order."""
+        return self._matrices("f", self.layout.branches)
+
+    @property
+    def P_e(self):
+        return self.node_parts[0]
+
+    @property
+    def Q_e(self):
+        return self.node_parts[1]
+
+    @property
+    def P_f(self):
+        return self.force_parts[0]
+
+    @property
+    def Q_f(self):
+        return self.force_parts[1]
+
+
+def solve_tableau(tableau: Tableau, extra_expressions=()) -> Solution:
+    """Solve T w = (0, 0, Φu + μ) symbolically; raises :class:`IllPosedError` if T is singular.
+
+    ``extra_expressions`` are brought into the same exact field (the torque
+    module passes the derivatives of the torque branches' displacements).
+    """
+    problems = structural_problems(tableau)
+    if problems:
+        raise IllPosedError(problems)
+    network, layout = tableau.network, tableau.layout
+    inputs = [network.symbols[u] for u in layout.inputs]
+    gains, others = [], list(inputs) + list(extra_expressions)
+    for law in tableau.laws.values():
+        gains += list(law.gamma.values()) + list(law.lam.values())
+        others += list(law.phi.values()) + [law.mu]
+    domain = RationalField(gains, others)
+    sources = {}
+    for b, law in tableau.laws.items():
+        if law.mu != 0 or law.phi:
+            sources[b] = (domain.element(law.mu),
+                          [domain.element(law.phi.get(u, 0)) for u in layout.inputs])
+    combinations: dict = {}
+    for nodes, branches in independent_parts(tableau):
+        combinations.update(_solve_part(tableau, domain, nodes, branches))
+    return Solution(tableau, domain, combinations, sources)
+
+
+def independent_parts(tableau: Tableau):
+    """Groups (nodes, branches) sharing only the reference and no law reference across them."""
+    parent = {b: b for b in tableau.layout.branches}
+
+    def root(b):
+        while parent[b] != b:
+            parent[b] = parent[parent[b]]
+            b = parent[b]
+        return b
+
+    def join(a, b):
+        ra, rb = root(a), root(b)
+        if ra != rb:
+            parent[ra] = rb
+
+    at_node: dict = {}
+    reference = tableau.layout.reference
+    for b in tableau.layout.branches:
+        for n in (tableau.tail[b], tableau.head[b]):
+            if n == reference:
+                continue
+            if n in at_node:
+                join(b, at_node[n])
+            else:
+                at_node[n] = b
+        for other in tableau.laws[b].references:
+            join(b, other)
+    groups: dict = {}
+    for b in tableau.layout.branches:
+        groups.setdefault(root(b), []).append(b)
+    parts = []
+    for branches in groups.values():
+        nodes = [n for n in tableau.layout.nodes if at_node.get(n) is not None
+                 and root(at_node[n]) == root(branches[0])]
+        parts.append((nodes, branches))
+    return parts
+
+
+def _solve_part(tableau, domain, nodes, branches) -> dict:
+    """Eliminate one independent part: unknowns e (its nodes) and f (its branches)."""
+    K = domain.coefficients
+    reference = tableau.layout.reference
+    one = K.one
+    rows, rhs = [], []
+    # node force balance: Σ ±f = 0 (first block row of equation 5)
+    for n in nodes:
+        row = {}
+        for b in branches:
+            sign = tableau.incidence(n, b)
+            if sign:
+                row[("f", b)] = one if sign > 0 else -one
+        rows.append(row)
+        rhs.append({})
+    # device laws with x = Aᵀe substituted: Σ Γ (e_head − e_tail) + Σ Λ f = Φu + μ
+    for b in branches:
+        law = tableau.laws[b]
+        row: dict = {}
+        for c, gain in law.gamma.items():
+            g = domain.coefficient(gain)
+            for end, sign in ((tableau.head[c], 1), (tableau.tail[c], -1)):
+                if end != reference:
+                    key = ("e", end)
+                    row[key] = row.get(key, K.zero) + (g if sign > 0 else -g)
+        for c, gain in law.lam.items():
+            key = ("f", c)
+            row[key] = row.get(key, K.zero) + domain.coefficient(gain)
+        rows.append({k: v for k, v in row.items() if v})
+        rhs.append({b: one} if (law.mu != 0 or law.phi) else {})
+    unknowns = [("e", n) for n in nodes] + [("f", b) for b in branches]
+    return _sparse_solve(rows, rhs, unknowns, K, tableau)
+
+
+def _sparse_solve(rows, rhs, unknowns, K, tableau) -> dict:
+    """Gaussian elimination with Markowitz pivoting (constant pivots preferred), then back substitution."""
+    order = {u: i for i, u in enumerate(unknowns)}
+    one = K.one
+    column_count = {u: 0 for u in unknowns}
+    for row in rows:
+        for u in row:
+            column_count[u] += 1
+    remaining = set(range(len(rows)))
+    pivots = []
+    while remaining:
+        best, best_key = None, None
+        for r in sorted(remaining):
+            row = rows[r]
+            for u, v in row.items():
+                key = ((len(row) - 1) * (column_count[u] - 1),
+                       0 if RationalField.is_constant(v) else 1, order[u])
+                if best_key is None or key < best_key:
+                    best, best_key = (r, u), key
+        if best is None:  # every remaining row is zero: dependent equations
+            break
+        r, u = best
+        remaining.discard(r)
+        pivot_row, pivot_value = rows[r], rows[r][u]
+        for other in sorted(remaining):
+            target = rows[other]
+            if u not in target:
+                continue
+            factor = _divide(target[u], pivot_value, one)
+            for v, a in pivot_row.items():
+                updated = target.get(v, K.zero) - _multiply(factor, a, one)
+                had = v in target
+                if updated:
+                    target[v] = updated
+                    if not had:
+                        column_count[v] += 1
+                elif had:
+                    del target[v]
+                    column_count[v] -= 1
+            for col, a in rhs[r].items():
+                updated = rhs[other].get(col, K.zero) - _multiply(factor, a, one)
+                if updated:
+                    rhs[other][col] = updated
+                else:
+                    rhs[other].pop(col, None)
+        for v in pivot_row:
+            column_count[v] -= 1
+        pivots.append((r, u))
+    solved = {u for _, u in pivots}
+    if len(solved) < len(unknowns):
+        raise IllPosedError(_singular_diagnostic(tableau, [u for u in unknowns if u not in solved]))
+    values: dict = {}
+    for r, u in reversed(pivots):
+        row = rows[r]
+        combination = dict(rhs[r])
+        for v, a in row.items():
+            if v == u:
+                continue
+            for col, c in values[v].items():
+                updated = combination.get(col, K.zero) - _multiply(a, c, one)
+                if updated:
+                    combination[col] = updated
+                else:
+                    combination.pop(col, None)
+        pivot = row[u]
+        values[u] = {col: _divide(c, pivot, one) for col, c in combination.items()}
+    return values
+
+
+def _multiply(a, b, one):
+    """a*b with the ±1 entries that dominate T short-circuited (field products cancel GCDs)."""
+    if a == one:
+        return b
+    if b == one:
+        return a
+    if a == -one:
+        return -b
+    if b == -one:
+        return -a
+    return a * b
+
+
+def _divide(a, b, one):
+    if b == one:
+        return a
+    if b == -one:
+        return -a
+    return a / b
+
+
+def _singular_diagnostic(tableau, undetermined) -> Diagnostic:
+    network = tableau.network
+    forces = [name for kind, name in undetermined if kind == "f"]
+    positions = [name for kind, name in undetermined if kind == "e"]
+    parts = []
+    if forces:
+        parts.append("the forces of " + ", ".join(forces))
+    if positions:
+        parts.append("the positions of " + ", ".join(positions))
+    first = forces[0] if forces else None
+    loc = network.branch(first).loc if first else network.node(positions[0]).loc
+    return Diagnostic(loc, "ill-posed: the tableau is singular for every value of the parameters; "
+                      + " and ".join(parts) + " are not determined by the laws", code="ill-posed",
+                      notes=("check the controlled sources and laws that tie these branches together",))

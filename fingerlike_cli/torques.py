@@ -1,0 +1,91 @@
+"""Joint torques (Theorem 2): τ = (D_θ P_a)ᵀ f_a = G(θ) u + S(θ).
+
+:func:`actuator_torques` is the main entry: it solves the tableau of a directed
+network and returns G and S, computed in the solver's exact field.  The three
+functions named after the memo's Mathematica package (appendix B.2) work on any
+:class:`~fingerlike_cli.solve.Solution` and any set of branches:
+:func:`fingerlike_torques`, :func:`fingerlike_extensions`, :func:`fingerlike_matrices`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from .solve import Solution, needs_symbolic_derivative, solve_tableau
+from .tableau import Tableau, build_tableau
+
+
+@dataclass(frozen=True)
+class Torques:
+    """τ = G u + S at the network's torque branches, with the solution behind it."""
+
+    network: object
+    solution: Solution
+    G: object  # SymPy Matrix, one row per configuration variable, one column per input
+    S: object  # SymPy Matrix (column)
+    torque_branches: tuple
+
+    @property
+    def tau(self):
+        import sympy
+
+        u = sympy.Matrix(self.network.input_symbols)
+        return self.G * u + self.S if u.shape[0] else self.S
+
+
+def actuator_torques(network, tableau: Tableau | None = None) -> Torques:
+    """Build and solve the tableau of ``network``; G and S of Theorem 2."""
+    import sympy
+
+    tableau = tableau or build_tableau(network)
+    theta = network.configuration_symbols
+    displacement = {a: tableau.torque_displacement(a) for a in tableau.torque_branches}
+    extra = list(displacement.values())
+    for P in displacement.values():  # derivatives the ring cannot take itself
+        if needs_symbolic_derivative(P, theta):
+            extra += [sympy.diff(P, t) for t in theta]
+    solution = solve_tableau(tableau, extra)
+    domain = solution.domain
+    # D_θ P_a, one row per torque branch (the virtual-work Jacobian of Theorem 2)
+    jacobian = {a: [domain.derivative(P, t) for t in theta] for a, P in displacement.items()}
+    n_inputs = len(network.inputs)
+    G_elements = [[domain.zero] * n_inputs for _ in theta]
+    S_elements = [domain.zero for _ in theta]
+    for a in tableau.torque_branches:
+        P, Q = solution.affine("f", a)
+        for i, d in enumerate(jacobian[a]):
+            if not d:
+                continue
+            S_elements[i] += d * P
+            for j in range(n_inputs):
+                G_elements[i][j] += d * Q[j]
+    G = sympy.Matrix(len(theta), n_inputs,
+                     [domain.expression(g) for row in G_elements for g in row])
+    S = sympy.Matrix([domain.expression(s) for s in S_elements])
+    return Torques(network, solution, G, S, tableau.torque_branches)
+
+
+def fingerlike_extensions(solution: Solution, branches) -> list:
+    """The displacements x of ``branches`` (``FingerlikeExtensions``)."""
+    return [solution.x[b] for b in branches]
+
+
+def fingerlike_torques(solution: Solution, branches, configuration) -> list:
+    """τ = (D_θ x_B)ᵀ f_B over the given branches (``FingerlikeTorques``)."""
+    import sympy
+
+    x = sympy.Matrix([solution.x[b] for b in branches])
+    f = sympy.Matrix([solution.f[b] for b in branches])
+    jacobian = x.jacobian(list(configuration))
+    return list(jacobian.T * f)
+
+
+def fingerlike_matrices(tau, inputs):
+    """Split τ into G and S with τ = S + G u (``FingerlikeMatrices``)."""
+    import sympy
+
+    inputs = list(inputs)
+    rows = [sympy.expand(t) for t in tau]
+    G = sympy.Matrix([[sympy.diff(t, u) for u in inputs] for t in rows])
+    S = sympy.Matrix([t.xreplace({u: sympy.S.Zero for u in inputs}) for t in rows])
+    return G, S
