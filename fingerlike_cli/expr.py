@@ -215,9 +215,16 @@ class _Converter:
                       f"not {len(node.args)}")
         args = [self.convert(a, depth + 1) for a in node.args]
         result = getattr(sympy, func.id)(*args)
+        shown = ast.get_source_segment(self.source.text, node)
         if result.has(sympy.zoo, sympy.nan, sympy.oo, -sympy.oo):
-            self.fail(node, f"`{ast.get_source_segment(self.source.text, node)}` is undefined or infinite")
+            self.fail(node, f"`{shown}` is undefined or infinite")
+        self.check_real(node, result, shown)
         return result
+
+    def check_real(self, node, value, shown):
+        """Symbols are real; a value that is certainly not real (sqrt(-1)) is an error."""
+        if value.is_real is False and value.is_finite is not False:
+            self.fail(node, f"`{shown}` is not a real number")
 
     def branch_reference(self, node, kind):
         if self.branches is None:
@@ -249,6 +256,7 @@ class _Converter:
         result = sympy.Pow(base, exponent)
         if result.has(sympy.zoo, sympy.nan):
             self.fail(node, "the power is undefined")
+        self.check_real(node, result, ast.get_source_segment(self.source.text, node))
         return result
 
 
@@ -279,11 +287,15 @@ def _parse_tree(source: Source, what: str):
     try:
         tree = ast.parse(body, mode="eval")
     except SyntaxError as exc:
-        offset = (exc.offset or 1) - 1
+        offset = (exc.offset or 0) - 1
+        if offset < 0 or offset > len(body):  # reported at the end of the text
+            offset = len(body.rstrip())
         message = exc.msg
         if "too many nested" in message or "too complex" in message:
             message = f"the {what} is nested too deeply"
-        raise ExpressionError(Diagnostic(source.at(lead + max(offset, 0)),
+        elif "Exceeds the limit" in message:
+            message = "a number in it is too large to work with"
+        raise ExpressionError(Diagnostic(source.at(lead + offset),
                                          f"syntax error in the {what}: {message}")) from None
     except (RecursionError, MemoryError, ValueError):
         raise ExpressionError(Diagnostic(source.loc, f"the {what} is nested too deeply")) from None

@@ -71,9 +71,10 @@ def affine_law(residual, branch_names, input_symbols, configuration_symbols) -> 
         coefficient = sympy.diff(residual, var)
         if coefficient.free_symbols & set(present):
             raise LawError(_not_affine(residual, present, "the branch variables"))
-        if coefficient.free_symbols & set(input_symbols):
-            raise LawError(f"the gain `{coefficient}` of `{var}` depends on an input; "
-                           "inputs may only enter a law additively")
+        used = sorted(u.name for u in coefficient.free_symbols & set(input_symbols))
+        if used:
+            raise LawError(f"the law is not affine: the coefficient of `{var}` depends on the "
+                           f"input `{used[0]}`; inputs may only be added to a law (Φ(θ)u)")
         if coefficient != 0:
             kind, name = variables[var]
             (gamma if kind == "x" else lam)[name] = coefficient
@@ -120,5 +121,6 @@ def _not_affine(expr, variables, what: str) -> str:
         inside = [v for v in variables if v in term.free_symbols]
         for v in inside:
             if sympy.diff(term, v).free_symbols & set(variables):
-                return f"the law is not affine in {what}: offending term `{term}`"
+                shown = -term if term.could_extract_minus_sign() else term
+                return f"the law is not affine in {what}: offending term `{shown}`"
     return f"the law is not affine in {what}"

@@ -171,7 +171,7 @@ class _Converter:
                             "(an alias expanding too often?)")
         if depth > 100:
             raise _TooLarge(self.loc(node), "the document is nested more than 100 levels deep")
-        if node.tag not in _STANDARD_TAGS and not node.tag.startswith("tag:yaml.org,2002:"):
+        if node.tag not in _STANDARD_TAGS:
             self.sink.error(self.loc(node), f"YAML tags are not supported (`{node.tag}`)")
         if isinstance(node, yaml.ScalarNode):
             kind = node.tag.rsplit(":", 1)[-1]

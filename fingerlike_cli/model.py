@@ -171,9 +171,10 @@ class _Builder:
             if key.text not in allowed:
                 self.error(key.loc, f"unknown key `{key.text}` in {what}"
                            f"{did_you_mean(key.text, allowed)}")
-        for key in required:
-            if mapping.get(key) is None:
-                self.error(mapping.loc, f"{what} is missing the required key `{key}`")
+        missing = [f"`{key}`" for key in required if mapping.get(key) is None]
+        if missing:
+            keys = "key " + missing[0] if len(missing) == 1 else "keys " + ", ".join(missing)
+            self.error(mapping.loc, f"{what} is missing the required {keys}")
 
     def name_list(self, key: str, what: str) -> list[tuple[str, SourceLocation]]:
         value = self.tree.get(key)
@@ -210,6 +211,7 @@ class _Builder:
         branch_entries = self.branch_entries()
         directed = tree.get("torque_branches") is not None
         branches = self.branches(branch_entries, nodes, hinge, directed)
+        self.declared_branches = {name for name, _, _ in branch_entries}
         torque = self.torque_branches(branches) if directed else None
         attachments, loops = self.geometry(directed, nodes, branches)
         self.check_incidence_lists(nodes, branches, directed)
@@ -663,7 +665,9 @@ class _Builder:
                 self.error(item.loc, f"torque branch `{name}` is listed twice")
                 continue
             if name not in branches:
-                self.error(item.loc, f"unknown torque branch `{name}`{did_you_mean(name, branches)}")
+                if name not in self.declared_branches:  # else its own error was reported
+                    self.error(item.loc, f"unknown torque branch `{name}`"
+                               f"{did_you_mean(name, self.declared_branches)}")
                 continue
             if not branches[name].law.is_independent_displacement:
                 self.error(item.loc, f"torque branch `{name}` must be an independent displacement "

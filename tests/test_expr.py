@@ -1,0 +1,121 @@
+"""The safe expression parser: exact numbers, the whitelist, located errors, bounded work."""
+
+import time
+
+import pytest
+import sympy
+
+from fingerlike_cli.errors import SourceLocation
+from fingerlike_cli.expr import (ExpressionError, Source, branch_variable, parse_equation,
+                                 parse_expression, parse_number, symbol)
+
+NAMES = {n: symbol(n) for n in ("a", "b", "theta", "K", "R12p")}
+a, b, theta, K = (NAMES[n] for n in ("a", "b", "theta", "K"))
+
+
+def parse(text, **kwargs):
+    return parse_expression(Source(text, SourceLocation("f.yaml", 3, 10)), NAMES, **kwargs)
+
+
+def error_of(text, **kwargs):
+    with pytest.raises(ExpressionError) as info:
+        parse(text, **kwargs)
+    (diagnostic,) = info.value.diagnostics
+    return diagnostic.format()
+
+
+@pytest.mark.parametrize("text, expected", [
+    ("0.5", sympy.Rational(1, 2)),
+    ("0.1", sympy.Rational(1, 10)),  # the decimal as written, not the binary double
+    ("1e3", sympy.Integer(1000)),
+    ("-1.5e-3", sympy.Rational(-3, 2000)),
+    ("1_000.5", sympy.Rational(2001, 2)),
+    ("2**-2", sympy.Rational(1, 4)),
+    ("a*b + K/2", a * b + K / 2),
+    ("-(a - b)**2", -(a - b) ** 2),
+    ("sin(theta)**2 + cos(theta)", sympy.sin(theta) ** 2 + sympy.cos(theta)),
+    ("atan2(a, b) + sqrt(K) + exp(E) + log(pi)", sympy.atan2(a, b) + sympy.sqrt(K) + sympy.exp(sympy.E) + sympy.log(sympy.pi)),
+    ("R12p*theta", NAMES["R12p"] * theta),
+])
+def test_values_are_exact(text, expected):
+    assert parse(text) == expected
+
+
+def test_symbols_are_real():
+    assert parse("a").is_real
+
+
+def test_parse_number_matches_the_decimal_text():
+    assert parse_number("0.012") == sympy.Rational(12, 1000)
+    assert parse_number("-2") == -2
+    assert parse_number("+3.") == 3
+
+
+def test_branch_references_and_own_branch():
+    expr = parse("K*x(b1) + f()", branches={"b1": None, "b2": None}, own_branch="b2")
+    assert expr == K * branch_variable("x", "b1") + branch_variable("f", "b2")
+
+
+def test_law_equation_is_lhs_minus_rhs():
+    law = parse_equation(Source("f() == K*x()", SourceLocation("f.yaml", 1, 1)), NAMES,
+                         branches={"b": None}, own_branch="b")
+    assert law == branch_variable("f", "b") - K * branch_variable("x", "b")
+
+
+@pytest.mark.parametrize("text, message", [
+    ("a.b", "f.yaml:3:10: error: attribute access (`.`) is not allowed in an expression"),
+    ("a[0]", "f.yaml:3:10: error: subscripts (`[...]`) are not allowed in an expression"),
+    ("lambda: 1", "f.yaml:3:10: error: `lambda` is not allowed in an expression"),
+    ("__import__('os').system('ls')",
+     "f.yaml:3:10: error: only the whitelisted functions may be called: acos, asin, atan, atan2, "
+     "cos, cosh, exp, log, sin, sinh, sqrt, tan, tanh"),
+    ("open('x')", "f.yaml:3:10: error: `open` is not an allowed function; allowed: acos, asin, "
+     "atan, atan2, cos, cosh, exp, log, sin, sinh, sqrt, tan, tanh"),
+    ("'text'", "f.yaml:3:10: error: a string is not allowed in an expression"),
+    ("1 + thetaa", "f.yaml:3:14: error: unknown name `thetaa` (did you mean `theta`?)"),
+    ("sinn(a)", "f.yaml:3:10: error: `sinn` is not an allowed function (did you mean `sin`?); "
+     "allowed: acos, asin, atan, atan2, cos, cosh, exp, log, sin, sinh, sqrt, tan, tanh"),
+    ("a // b", "f.yaml:3:10: error: the operator `//` is not allowed (use + - * / ** and parentheses)"),
+    ("a < b", "f.yaml:3:10: error: a comparison is not allowed here (only a `law` is written `lhs == rhs`)"),
+    ("1/0", "f.yaml:3:10: error: division by zero in the expression"),
+    ("log(0)", "f.yaml:3:10: error: `log(0)` is undefined or infinite"),
+    ("sqrt(-1)", "f.yaml:3:10: error: `sqrt(-1)` is not a real number"),
+    ("sin(a, b)", "f.yaml:3:10: error: `sin` takes 1 argument, not 2"),
+    ("a +", "f.yaml:3:13: error: syntax error in the expression: invalid syntax"),
+    ("x(b1)", "f.yaml:3:10: error: `x(...)` branch references are not allowed in a expression"),
+    ("1e401", "f.yaml:3:10: error: the number `1e401` is too large to work with"),
+    ("a**65", "f.yaml:3:10: error: the exponent 65 is too large (at most 64 in magnitude)"),
+])
+def test_rejected_with_a_located_message(text, message):
+    assert error_of(text) == message
+
+
+def test_unknown_branch_is_located_at_the_argument():
+    assert error_of("2*x(b11)", branches={"b1": None}) == \
+        "f.yaml:3:14: error: unknown branch `b11` (did you mean `b1`?)"
+
+
+def test_forbidden_names_give_their_reason():
+    message = error_of("F1 + a", forbidden={"F1": "the input `F1` may only appear in branch laws"})
+    assert message == "f.yaml:3:10: error: the input `F1` may only appear in branch laws"
+
+
+@pytest.mark.parametrize("text", [
+    "9**9**9**9", "2**10**6", "10**(10**5)", "(10**900)**30", "9" * 5000,
+    "(" * 300 + "a" + ")" * 300, "+".join(["a"] * 6000), "-" * 5000 + "a",
+])
+def test_hostile_input_fails_fast(text):
+    start = time.perf_counter()
+    with pytest.raises(ExpressionError):
+        parse(text)
+    assert time.perf_counter() - start < 2.0
+
+
+def test_quoted_scalar_columns_point_into_the_text():
+    from fingerlike_cli.loader import load_text
+    from fingerlike_cli.expr import source_of
+
+    tree = load_text('v: "1 + nosuch"\n', "q.yaml")
+    with pytest.raises(ExpressionError) as info:
+        parse_expression(source_of(tree.get("v")), NAMES)
+    assert info.value.diagnostics[0].format() == "q.yaml:1:9: error: unknown name `nosuch`"

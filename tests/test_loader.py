@@ -1,0 +1,74 @@
+"""The located YAML loader: positions, duplicate keys, and hostile documents."""
+
+import time
+
+import pytest
+
+from fingerlike_cli.errors import NetworkError
+from fingerlike_cli.loader import YMap, YScalar, YSeq, load_text
+
+
+def messages(text, path="t.yaml"):
+    with pytest.raises(NetworkError) as info:
+        load_text(text, path)
+    return [d.format() for d in info.value.diagnostics]
+
+
+def test_positions_of_keys_and_values():
+    tree = load_text("a: 1\nb:\n  - x\n  - {c: 0.5}\n", "t.yaml")
+    assert isinstance(tree, YMap) and tree.keys() == ["a", "b"]
+    assert tree.key_node("b").loc.line == 2 and tree.key_node("b").loc.col == 1
+    seq = tree.get("b")
+    assert isinstance(seq, YSeq)
+    assert (seq.items[0].loc.line, seq.items[0].loc.col) == (3, 5)
+    inner = seq.items[1].get("c")
+    assert isinstance(inner, YScalar) and inner.text == "0.5" and inner.kind == "float"
+    assert (inner.loc.line, inner.loc.col) == (4, 9)
+
+
+def test_scalars_keep_their_text():
+    tree = load_text("v: 1e3\nw: 0.10\n", "t.yaml")
+    assert tree.get("v").text == "1e3" and tree.get("w").text == "0.10"
+
+
+def test_duplicate_keys_are_all_reported():
+    assert messages("a: 1\nb: 2\na: 3\nb: 4\n") == [
+        "t.yaml:3:1: error: duplicate key `a` (first given at line 1)",
+        "t.yaml:4:1: error: duplicate key `b` (first given at line 2)",
+    ]
+
+
+def test_syntax_error_is_located():
+    assert messages("a: [1, 2\nb: 3\n") == [
+        "t.yaml:2:2: error: YAML syntax error: expected ',' or ']', but got ':' "
+        "(while parsing a flow sequence)"]
+
+
+def test_alias_bomb_is_bounded():
+    levels = ['a: &a ["x","x","x","x","x","x","x","x","x"]']
+    for i, name in enumerate("bcdefgh"):
+        prev = "abcdefgh"[i]
+        levels.append(f"{name}: &{name} [" + ",".join([f"*{prev}"] * 9) + "]")
+    start = time.perf_counter()
+    (message,) = messages("\n".join(levels) + "\n")
+    assert "more than 200000 values" in message
+    assert time.perf_counter() - start < 5
+
+
+def test_tags_cannot_construct_objects():
+    assert messages("a: !!python/object:os.system ls\n") == [
+        "t.yaml:1:4: error: YAML tags are not supported (`tag:yaml.org,2002:python/object:os.system`)"]
+
+
+def test_non_utf8_bytes_are_located():
+    assert messages(b"a: 1\nname: \xff\n") == ["t.yaml:2:7: error: the file is not valid UTF-8 (byte 0xff)"]
+
+
+@pytest.mark.parametrize("text, expected", [
+    ("", "t.yaml:1:1: error: the file is empty: expected a mapping with `fingerlike: 1`"),
+    ("- 1\n", "t.yaml:1:1: error: the document must be a mapping, not a list"),
+    ("a: " + "[" * 150 + "]" * 150 + "\n", "t.yaml:1:104: error: the document is nested more than 100 levels deep"),
+    ("a: 1\n<<: {b: 2}\n", "t.yaml:2:1: error: YAML merge keys (`<<`) are not supported"),
+])
+def test_unusable_documents(text, expected):
+    assert messages(text) == [expected]
