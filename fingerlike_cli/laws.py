@@ -22,8 +22,9 @@ from .expr import branch_variable
 
 @dataclass(frozen=True)
 class BranchLaw:
-    """One device-law row: Σ gamma[b] x_b + Σ lam[b] f_b = Σ phi[u] u + mu."""
+    """One device-law row of branch ``own``: Σ gamma[b] x_b + Σ lam[b] f_b = Σ phi[u] u + mu."""
 
+    own: str
     gamma: dict
     lam: dict
     phi: dict
@@ -32,7 +33,7 @@ class BranchLaw:
     @property
     def is_independent_displacement(self) -> bool:
         """x_own = μ(θ) with no other branch variable and no input (a torque-branch candidate)."""
-        return not self.lam and not self.phi and len(self.gamma) == 1
+        return not self.lam and not self.phi and list(self.gamma) == [self.own]
 
     @property
     def references(self) -> set[str]:
@@ -57,7 +58,7 @@ def residual_of(branch_type: str, own: str, exprs: dict):
     raise AssertionError(branch_type)
 
 
-def affine_law(residual, branch_names, input_symbols, configuration_symbols) -> BranchLaw:
+def affine_law(own, residual, branch_names, input_symbols) -> BranchLaw:
     """Split ``residual == 0`` into Γ, Λ, Φ, μ; raise :class:`LawError` if it is not affine."""
     import sympy
 
@@ -90,7 +91,7 @@ def affine_law(residual, branch_names, input_symbols, configuration_symbols) -> 
     mu = -rest.xreplace({u: sympy.S.Zero for u in inputs})
     if not gamma and not lam:
         raise LawError("the law involves no branch displacement or force")
-    return BranchLaw(gamma, lam, phi, mu)
+    return BranchLaw(own, gamma, lam, phi, mu)
 
 
 def check_configuration_use(branch_type: str, own: str, law: BranchLaw, exprs: dict,
@@ -108,7 +109,8 @@ def check_configuration_use(branch_type: str, own: str, law: BranchLaw, exprs: d
     if branch_type == "displacement" and law.references != {own} and depends(exprs["value"]):
         raise LawError("a controlled displacement generator may not depend on the configuration: "
                        "only independent displacement generators (torque branches) carry θ")
-    if branch_type == "law" and law.gamma and any(depends(e) for e in constant_part):
+    if branch_type == "law" and law.gamma and not law.is_independent_displacement and \
+            any(depends(e) for e in constant_part):
         raise LawError("the constant part of a law that involves displacements may not depend on "
                        "the configuration: write that length as an independent displacement "
                        "generator (a torque branch)")

@@ -596,7 +596,7 @@ class _Builder:
                      "law": "law"}[branch_type]
         loc = spec.get(where_key).loc
         try:
-            law = affine_law(residual_of(branch_type, name, exprs), names, inputs, configuration)
+            law = affine_law(name, residual_of(branch_type, name, exprs), names, inputs)
             check_configuration_use(branch_type, name, law, exprs, configuration)
         except LawError as exc:
             self.error(loc, f"branch `{name}`: {exc.args[0]}")

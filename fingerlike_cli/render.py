@@ -118,10 +118,10 @@ def solve_text(network, torques, expectation_problems=(), numeric=None) -> str:
 
 
 def _pretty_equation(label, expr) -> str:
-    import sympy
+    from .printing import unicode_text
 
-    return sympy.pretty(sympy.Eq(sympy.Symbol(label), expr, evaluate=False), use_unicode=True,
-                        num_columns=100)
+    name, _, indices = label.partition("_")
+    return f"{name}{indices.translate(str.maketrans('0123456789', '₀₁₂₃₄₅₆₇₈₉'))} = {unicode_text(expr)}"
 
 
 def latex_symbol_names(network) -> dict:
