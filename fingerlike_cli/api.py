@@ -37,7 +37,17 @@ def evaluate(torques, **values) -> dict:
     from .numeric import evaluate as evaluate_matrix
 
     network = torques.network
-    exact = {k: sympy.nsimplify(v) if isinstance(v, float) else sympy.sympify(v)
-             for k, v in values.items()}
+    exact = {name: _exact(value) for name, value in values.items()}
     return {"G": evaluate_matrix(torques.G, network, exact),
             "S": [row[0] for row in evaluate_matrix(torques.S, network, exact)]}
+
+
+def _exact(value):
+    """A Python or SymPy number as an exact SymPy number (a float by its decimal repr)."""
+    import sympy
+
+    if isinstance(value, sympy.Basic):
+        return value
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise TypeError(f"expected a number, not {value!r}")
+    return sympy.Integer(value) if isinstance(value, int) else sympy.Rational(repr(value))

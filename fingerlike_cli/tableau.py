@@ -182,9 +182,7 @@ def structural_problems(tableau: Tableau) -> list[Diagnostic]:
     loop = _find_loop(tableau, free_force)
     if loop is not None:
         nodes, branches = loop
-        kinds = {network.branch(b).type for b in branches}
-        what = "displacement generators" if kinds == {"displacement"} else \
-            "branches whose forces no law determines"
+        what = _generators(network, branches, "displacement", "branches whose forces no law determines")
         problems.append(_ill_posed(network, branches[0], (
             f"the loop {' -> '.join(nodes)} ({', '.join(branches)}) is made only of {what}: "
             "the tension circulating in it is undetermined, and the lengths around it must sum "
@@ -193,15 +191,19 @@ def structural_problems(tableau: Tableau) -> list[Diagnostic]:
     cut = _find_cutset(tableau, fixed_free)
     if cut is not None:
         side, branches = cut
-        kinds = {network.branch(b).type for b in branches}
-        what = "force generators" if kinds == {"force"} else \
-            "branches whose displacements no law determines"
+        what = _generators(network, branches, "force", "branches whose displacements no law determines")
         problems.append(_ill_posed(network, branches[0], (
             f"the branches {', '.join(branches)} form a cutset made only of {what}: they "
             f"separate {', '.join(side)} from the reference, whose position is then undetermined "
             "and whose forces must balance"),
             ("connect that part to the reference through a displacement generator or a spring",)))
     return problems
+
+
+def _generators(network, branches, branch_type, otherwise) -> str:
+    """'force generators' when every branch is of that type, else the general phrase."""
+    types = {network.branch(b).type for b in branches}
+    return f"{branch_type} generators" if types == {branch_type} else otherwise
 
 
 def _ill_posed(network, branch, message, notes=()):
