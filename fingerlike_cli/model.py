@@ -213,6 +213,8 @@ class _Builder:
         branches = self.branches(branch_entries, nodes, hinge, directed)
         self.declared_branches = {name for name, _, _ in branch_entries}
         torque = self.torque_branches(branches) if directed else None
+        if torque:
+            self.check_mechanical_nodes(nodes, branches, torque)
         attachments, loops = self.geometry(directed, nodes, branches)
         self.check_incidence_lists(nodes, branches, directed)
         expect = self.expectation(len(configuration), len(inputs))
@@ -684,6 +686,15 @@ class _Builder:
                 self.error(branch.loc, f"branch `{branch.name}` depends on the configuration but "
                            "is not in `torque_branches`: its power would be missing from τ")
         return tuple(result)
+
+    def check_mechanical_nodes(self, nodes, branches, torque):
+        """In G* every mechanical node meets a torque branch (section 3.2, augmentation)."""
+        touched = {end for name in torque for end in (branches[name].tail, branches[name].head)}
+        for node in nodes.values():
+            if node.kind == "mechanical" and node.name not in touched:
+                self.error(node.loc, f"mechanical node `{node.name}` meets no torque branch: in G* "
+                           "each mechanical node is tied to the reference by an augmenting "
+                           "displacement generator listed in `torque_branches`")
 
     def geometry(self, directed, nodes, branches):
         value = self.tree.get("geometry")

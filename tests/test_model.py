@@ -122,3 +122,12 @@ def test_rules_of_the_design(old, new, expected):
 def test_geometry_is_not_part_of_a_directed_file():
     messages = errors_of(listing("example1") + "geometry: {attachments: {n1: P1}}\n")
     assert any("`geometry` belongs to the undirected form" in m for m in messages)
+
+
+def test_every_mechanical_node_meets_a_torque_branch():
+    text = listing("example1").replace("  n5: actuator", "  n5: actuator\n  n9: mechanical") \
+        .replace("  b7: {type", "  b8: {type: displacement, value: 0, from: n5, to: n9}\n  b7: {type")
+    messages = errors_of(text)
+    assert messages == ["m.yaml:27:3: error: mechanical node `n9` meets no torque branch: in G* each "
+                        "mechanical node is tied to the reference by an augmenting displacement "
+                        "generator listed in `torque_branches`"]
