@@ -81,6 +81,8 @@ def solve(network, output_format, at):
     from .render import solve_json, solve_latex, solve_text
     from .torques import actuator_torques
 
+    if at is not None and output_format == "latex":
+        raise click.BadParameter("--at is not available with --format latex", param_hint="--at")
     model = load_network(_resolve(network))
     try:
         assignments = parse_assignments(at, model)
@@ -100,8 +102,6 @@ def solve(network, output_format, at):
     if output_format == "json":
         click.echo(json.dumps(solve_json(model, torques, numeric=numeric), indent=2))
     elif output_format == "latex":
-        if numeric is not None:
-            raise click.BadParameter("--at is not available with --format latex", param_hint="--at")
         click.echo(solve_latex(model, torques), nl=False)
     else:
         click.echo(solve_text(model, torques, compare_expectation(model, torques), numeric), nl=False)

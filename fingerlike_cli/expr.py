@@ -32,7 +32,11 @@ MAX_DECIMAL_EXPONENT = 400  # 1e400 is allowed, 1e401 is not
 FUNCTIONS = {  # name -> number of arguments
     "sin": 1, "cos": 1, "tan": 1, "asin": 1, "acos": 1, "atan": 1, "atan2": 2,
     "sinh": 1, "cosh": 1, "tanh": 1, "exp": 1, "log": 1, "sqrt": 1,
+    # beyond the design's list because SymPy itself produces them from real symbols
+    # (sqrt(R**2) is Abs(R), its derivative sign(R)), and printed results must parse back
+    "abs": 1, "sign": 1,
 }
+_SYMPY_NAMES = {"abs": "Abs"}
 CONSTANTS = ("pi", "E")
 BRANCH_REFERENCES = ("x", "f")
 RESERVED_NAMES = frozenset(FUNCTIONS) | frozenset(CONSTANTS) | frozenset(BRANCH_REFERENCES)
@@ -214,7 +218,7 @@ class _Converter:
             self.fail(node, f"`{func.id}` takes {arity} argument{'s' if arity > 1 else ''}, "
                       f"not {len(node.args)}")
         args = [self.convert(a, depth + 1) for a in node.args]
-        result = getattr(sympy, func.id)(*args)
+        result = getattr(sympy, _SYMPY_NAMES.get(func.id, func.id))(*args)
         shown = ast.get_source_segment(self.source.text, node)
         if result.has(sympy.zoo, sympy.nan, sympy.oo, -sympy.oo):
             self.fail(node, f"`{shown}` is undefined or infinite")

@@ -36,11 +36,22 @@ def unicode_name(name: str) -> str:
 
 def unicode_text(expr) -> str:
     """One line of Unicode maths for ``expr``."""
-    return _UnicodePrinter().doprint(expr)
+    return _printer("unicode").doprint(expr)
 
 
-def _str_printer_class():
+def file_syntax(expr) -> str:
+    """``expr`` in the network-file syntax, readable by our own parser (JSON output)."""
+    return _printer("file").doprint(expr)
+
+
+def _printer_classes():
     from sympy.printing.str import StrPrinter
+
+    class FileSyntaxPrinter(StrPrinter):
+        """SymPy's str printer, with the parser's name for Abs."""
+
+        def _print_Abs(self, expr):
+            return f"abs({self._print(expr.args[0])})"
 
     class UnicodePrinter(StrPrinter):
         def _print_Symbol(self, expr):
@@ -65,16 +76,17 @@ def _str_printer_class():
         def _print_Pi(self, expr):
             return "π"
 
-    return UnicodePrinter
+        def _print_Abs(self, expr):
+            return f"|{self._print(expr.args[0])}|"
+
+    return {"file": FileSyntaxPrinter, "unicode": UnicodePrinter}
 
 
-class _LazyPrinter:
-    _cls = None
-
-    def __call__(self):
-        if _LazyPrinter._cls is None:
-            _LazyPrinter._cls = _str_printer_class()
-        return _LazyPrinter._cls()
+_PRINTERS: dict = {}
 
 
-_UnicodePrinter = _LazyPrinter()
+def _printer(kind: str):
+    """A printer instance; the classes are built on first use so importing stays cheap."""
+    if not _PRINTERS:
+        _PRINTERS.update(_printer_classes())
+    return _PRINTERS[kind](settings={"order": "lex"} if kind == "file" else {})

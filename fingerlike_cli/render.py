@@ -12,9 +12,9 @@ from __future__ import annotations
 
 def expression_text(expr) -> str:
     """An expression in the file's syntax (names as written, ``**`` powers)."""
-    import sympy
+    from .printing import file_syntax
 
-    return sympy.sstr(expr, order="lex")
+    return file_syntax(expr)
 
 
 def json_number(value):

@@ -67,14 +67,14 @@ def test_law_equation_is_lhs_minus_rhs():
     ("a[0]", "f.yaml:3:10: error: subscripts (`[...]`) are not allowed in an expression"),
     ("lambda: 1", "f.yaml:3:10: error: `lambda` is not allowed in an expression"),
     ("__import__('os').system('ls')",
-     "f.yaml:3:10: error: only the whitelisted functions may be called: acos, asin, atan, atan2, "
-     "cos, cosh, exp, log, sin, sinh, sqrt, tan, tanh"),
-    ("open('x')", "f.yaml:3:10: error: `open` is not an allowed function; allowed: acos, asin, "
-     "atan, atan2, cos, cosh, exp, log, sin, sinh, sqrt, tan, tanh"),
+     "f.yaml:3:10: error: only the whitelisted functions may be called: abs, acos, asin, atan, "
+     "atan2, cos, cosh, exp, log, sign, sin, sinh, sqrt, tan, tanh"),
+    ("open('x')", "f.yaml:3:10: error: `open` is not an allowed function; allowed: abs, acos, asin, "
+     "atan, atan2, cos, cosh, exp, log, sign, sin, sinh, sqrt, tan, tanh"),
     ("'text'", "f.yaml:3:10: error: a string is not allowed in an expression"),
     ("1 + thetaa", "f.yaml:3:14: error: unknown name `thetaa` (did you mean `theta`?)"),
     ("sinn(a)", "f.yaml:3:10: error: `sinn` is not an allowed function (did you mean `sin`?); "
-     "allowed: acos, asin, atan, atan2, cos, cosh, exp, log, sin, sinh, sqrt, tan, tanh"),
+     "allowed: abs, acos, asin, atan, atan2, cos, cosh, exp, log, sign, sin, sinh, sqrt, tan, tanh"),
     ("a // b", "f.yaml:3:10: error: the operator `//` is not allowed (use + - * / ** and parentheses)"),
     ("a < b", "f.yaml:3:10: error: a comparison is not allowed here (only a `law` is written `lhs == rhs`)"),
     ("1/0", "f.yaml:3:10: error: division by zero in the expression"),
