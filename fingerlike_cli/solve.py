@@ -65,6 +65,8 @@ class RationalField:
         self.ring = self.coefficients.poly_ring(*(self.ring_gens or (sympy.Symbol("_unit"),)))
         self._back = {p: a for a, p in self._atoms.items()}
         self._cache: dict = {}
+        self._ring_index = {g: i for i, g in enumerate(self.ring_gens)}
+        self._coefficient_index = {g: i for i, g in enumerate(self.coefficient_gens)}
         every = self.coefficient_gens + self.ring_gens
         self._zero_monomial = (0,) * len(every)
         self._unit_monomials = {g: tuple(int(i == k) for i in range(len(every)))
@@ -175,14 +177,13 @@ class RationalField:
         expr = sympy.sympify(expr)
         if any(symbol in atom.free_symbols for atom in self._atoms if atom in _subexpressions(expr)):
             return self.element(sympy.diff(expr, symbol))
+        if symbol not in expr.free_symbols:
+            return self.ring.zero
         element = self.element(expr)
-        if symbol in self.ring_gens:
-            return element.diff(self.ring.ring.gens[self.ring_gens.index(symbol)])
-        if symbol in self.coefficient_gens:
-            field = self.coefficients.field
-            gen = field.gens[self.coefficient_gens.index(symbol)]
-            return self.ring.ring.from_dict({m: c.diff(gen) for m, c in element.terms()})
-        return self.ring.zero
+        if symbol in self._ring_index:
+            return element.diff(self.ring.ring.gens[self._ring_index[symbol]])
+        gen = self.coefficients.field.gens[self._coefficient_index[symbol]]
+        return self.ring.ring.from_dict({m: c.diff(gen) for m, c in element.terms()})
 
     def is_zero(self, expr) -> bool:
         """Whether ``expr`` (seen at construction) is identically zero, opaque parts aside."""
@@ -269,7 +270,7 @@ class Solution:
     tableau: Tableau
     domain: RationalField
     combinations: dict  # ("e", node) / ("f", branch) -> {source branch: field element}
-    sources: dict  # branch -> (mu element, [phi element per input])
+    sources: dict  # branch -> (mu element, {input index: phi element})
     _affine_cache: dict = field(default_factory=dict, repr=False)
 
     @property
@@ -288,26 +289,33 @@ class Solution:
         return {c: v for c, v in result.items() if v}
 
     def affine(self, kind: str, name: str):
-        """(P, [Q per input]) of one variable, as field elements: value = P + Q·u."""
+        """(P, {input index: Q}) of one variable, as ring elements: value = P + Σ Q_j u_j.
+
+        Q is sparse: an input that does not reach the variable has no entry.
+        """
         key = (kind, name)
         if key not in self._affine_cache:
-            zero = self.domain.zero
-            P, Q = zero, [zero] * len(self.layout.inputs)
+            P, Q = self.domain.zero, {}
             for col, coefficient in self.combination(kind, name).items():
                 mu, phi = self.sources[col]
                 c = self.domain.lift(coefficient)
-                P += c * mu
-                Q = [q + c * p for q, p in zip(Q, phi)]
-            self._affine_cache[key] = (P, Q)
+                if mu:
+                    P += c * mu
+                for j, p in phi.items():
+                    Q[j] = Q[j] + c * p if j in Q else c * p
+            self._affine_cache[key] = (P, {j: q for j, q in Q.items() if q})
         return self._affine_cache[key]
 
     def _matrices(self, kind: str, names):
         import sympy
 
         rows = [self.affine(kind, n) for n in names]
+        n_inputs = len(self.layout.inputs)
         P = sympy.Matrix([[self.domain.expression(p)] for p, _ in rows]) if rows else sympy.zeros(0, 1)
-        Q = sympy.Matrix([[self.domain.expression(q) for q in qs] for _, qs in rows]) if rows \
-            else sympy.zeros(0, len(self.layout.inputs))
+        Q = sympy.zeros(len(rows), n_inputs)
+        for i, (_, qs) in enumerate(rows):
+            for j, q in qs.items():
+                Q[i, j] = self.domain.expression(q)
         return P, Q
 
     def _values(self, kind: str, names) -> dict:
@@ -318,8 +326,8 @@ class Solution:
         for name in names:
             P, Q = self.affine(kind, name)
             value = self.domain.expression(P)
-            for q, ui in zip(Q, u):
-                value += self.domain.expression(q) * ui
+            for j, q in Q.items():
+                value += self.domain.expression(q) * u[j]
             result[name] = value
         return result
 
@@ -388,7 +396,7 @@ def solve_tableau(tableau: Tableau, extra_expressions=()) -> Solution:
     for b, law in tableau.laws.items():
         if law.mu != 0 or law.phi:
             sources[b] = (domain.element(law.mu),
-                          [domain.element(law.phi.get(u, 0)) for u in layout.inputs])
+                          {layout.inputs.index(u): domain.element(v) for u, v in law.phi.items()})
     combinations: dict = {}
     for nodes, branches in independent_parts(tableau):
         combinations.update(_solve_part(tableau, domain, nodes, branches))

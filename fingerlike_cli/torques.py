@@ -46,22 +46,26 @@ def actuator_torques(network, tableau: Tableau | None = None) -> Torques:
             extra += [sympy.diff(P, t) for t in theta]
     solution = solve_tableau(tableau, extra)
     domain = solution.domain
-    # D_θ P_a, one row per torque branch (the virtual-work Jacobian of Theorem 2)
-    jacobian = {a: [domain.derivative(P, t) for t in theta] for a, P in displacement.items()}
-    n_inputs = len(network.inputs)
-    G_elements = [[domain.zero] * n_inputs for _ in theta]
-    S_elements = [domain.zero for _ in theta]
-    for a in tableau.torque_branches:
+    # τ = (D_θ P_a)ᵀ f_a: only the nonzero entries of the Jacobian and of Q_f are visited,
+    # so parts of the network that share no configuration variable cost nothing together
+    G_elements: dict = {}
+    S_elements: dict = {}
+    for a, P_a in displacement.items():
         P, Q = solution.affine("f", a)
-        for i, d in enumerate(jacobian[a]):
+        for i, t in enumerate(theta):
+            d = domain.derivative(P_a, t)
             if not d:
                 continue
-            S_elements[i] += d * P
-            for j in range(n_inputs):
-                G_elements[i][j] += d * Q[j]
-    G = sympy.Matrix(len(theta), n_inputs,
-                     [domain.expression(g) for row in G_elements for g in row])
-    S = sympy.Matrix([domain.expression(s) for s in S_elements])
+            if P:
+                S_elements[i] = S_elements.get(i, domain.zero) + d * P
+            for j, q in Q.items():
+                G_elements[i, j] = G_elements.get((i, j), domain.zero) + d * q
+    G = sympy.zeros(len(theta), len(network.inputs))
+    for (i, j), g in G_elements.items():
+        G[i, j] = domain.expression(g)
+    S = sympy.zeros(len(theta), 1)
+    for i, s in S_elements.items():
+        S[i] = domain.expression(s)
     return Torques(network, solution, G, S, tableau.torque_branches)
 
 
