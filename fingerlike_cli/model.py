@@ -67,6 +67,14 @@ class Branch:
 
 
 @dataclass(frozen=True)
+class GeometryEntry:
+    """One entry of `geometry.attachments` or `geometry.loops`: a length function of θ."""
+
+    value: object  # SymPy expression
+    loc: SourceLocation
+
+
+@dataclass(frozen=True)
 class Expectation:
     """The `expect:` block: the printed result a network must reproduce."""
 
@@ -89,8 +97,8 @@ class Network:
     branches: tuple  # Branch, in file order
     reference: str
     torque_branches: tuple | None  # None: the undirected form
-    attachments: dict = field(default_factory=dict)  # node -> expression
-    loops: dict = field(default_factory=dict)  # closing branch -> expression
+    attachments: dict = field(default_factory=dict)  # node -> GeometryEntry
+    loops: dict = field(default_factory=dict)  # closing branch -> GeometryEntry
     hinge: dict = field(default_factory=dict)  # alias -> canonical node
     expect: Expectation | None = None
     symbols: dict = field(default_factory=dict)  # every user name -> SymPy symbol
@@ -411,6 +419,7 @@ class _Builder:
             if node is not None:
                 nodes[name] = node
         hinge = self.hinge(nodes)
+        self.hinge_aliases = hinge
         for alias in hinge:
             nodes.pop(alias, None)
         references = [n for n in nodes.values() if n.kind == "reference"]
@@ -708,22 +717,24 @@ class _Builder:
         if mapping is None:
             return {}, {}
         self.check_keys(mapping, ("attachments", "loops"), "`geometry`")
+        hinge = getattr(self, "hinge_aliases", {})
         names = self.names_for(inputs=False)
         parts = []
-        for key, known in (("attachments", nodes), ("loops", branches)):
+        for key, known in (("attachments", nodes), ("loops", self.declared_branches)):
             entries = {}
             sub = mapping.get(key)
             sub_map = self.mapping(sub, f"`geometry.{key}`") if sub is not None else None
             for k, v in (sub_map.entries if sub_map else ()):
-                if k.text not in known:
+                name = hinge.get(k.text, k.text) if key == "attachments" else k.text
+                if name not in known:
                     kind = "node" if key == "attachments" else "branch"
                     self.error(k.loc, f"unknown {kind} `{k.text}` in `geometry.{key}`"
                                f"{did_you_mean(k.text, known)}")
                     continue
                 expr = self.parse(v, names, f"`geometry.{key}.{k.text}`",
                                   forbidden=self.forbidden_inputs())
-                if expr is not None:
-                    entries[k.text] = expr
+                if expr is not None and (key == "attachments" or name in branches):
+                    entries[name] = GeometryEntry(expr, k.loc)
             parts.append(entries)
         return parts[0], parts[1]
 
@@ -735,9 +746,10 @@ class _Builder:
                 if end in at_node and b.name not in at_node[end]:
                     at_node[end].append(b.name)
         for node in nodes.values():
-            if node.sides is None:
-                continue
-            if node.kind != "actuator":
+            if node.kind == "actuator" and node.sides is None and not directed:
+                self.error(node.loc, f"actuator node `{node.name}` needs its nodal incidence list "
+                           f"in the undirected form: `{node.name}: {{actuator: [[...], [...]]}}`")
+            if node.sides is None or node.kind != "actuator":
                 continue
             listed = [(n, loc) for side, locs in zip(node.sides, node.side_locations)
                       for n, loc in zip(side, locs)]

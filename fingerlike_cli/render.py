@@ -25,15 +25,15 @@ def json_number(value):
     return float(value)
 
 
-def network_summary(network) -> dict:
-    """Counts for the summary line: nodes, branches, independent loops, torque branches.
+def network_summary(network, tableau=None) -> dict:
+    """Counts of the network as written and, once solved, of its G*.
 
     A well-posed network is connected (every part meets the reference), so the
     number of independent loops is branches − nodes + 1.
     """
     kinds = [n.kind for n in network.nodes]
     n_nodes, n_branches = len(network.nodes), len(network.branches)
-    return {
+    summary = {
         "nodes": n_nodes,
         "mechanical": kinds.count("mechanical"),
         "actuator": kinds.count("actuator"),
@@ -41,6 +41,20 @@ def network_summary(network) -> dict:
         "loops": n_branches - n_nodes + 1,
         "torque_branches": list(network.torque_branches or ()),
     }
+    if tableau is not None:
+        summary["torque_branches"] = list(tableau.torque_branches)
+        summary["augmented_branches"] = tableau.layout.n_branches
+        summary["augmented_nodes"] = tableau.layout.n_nodes + 1
+    report = getattr(tableau, "graph", None)
+    if report is not None:
+        summary["graph"] = {
+            "twigs": list(report.twigs), "links": list(report.links),
+            "flipped": list(report.flipped), "between_order": list(report.unforced),
+            "added": list(report.added),
+            "hooks": [{"loop": list(loop), "hook": hook, "entry": entry}
+                      for entry, hook, loop in report.hooks],
+        }
+    return summary
 
 
 def solve_json(network, torques=None, diagnostics=(), numeric=None) -> dict:
@@ -52,7 +66,8 @@ def solve_json(network, torques=None, diagnostics=(), numeric=None) -> dict:
         "inputs": list(network.inputs),
         "parameters": [p.name for p in network.parameters],
         "parameter_values": {p.name: json_number(p.value) for p in network.parameters},
-        "torque_branches": list(network.torque_branches or ()),
+        "torque_branches": list(torques.torque_branches if torques is not None
+                                else network.torque_branches or ()),
         "well_posed": torques is not None,
     }
     if numeric is not None:
@@ -64,10 +79,31 @@ def solve_json(network, torques=None, diagnostics=(), numeric=None) -> dict:
         result["S"] = [expression_text(s) for s in torques.S]
     else:
         result["G"], result["S"] = None, None
-    result["summary"] = network_summary(network)
+    result["summary"] = network_summary(network, torques.solution.tableau if torques else None)
     if diagnostics:
         result["diagnostics"] = [d.to_json() for d in diagnostics]
     return result
+
+
+def _graph_lines(tableau) -> list[str]:
+    """What direction assignment and augmentation decided (undirected files only)."""
+    report = tableau.graph
+    if report is None:
+        return []
+
+    def listed(names):
+        return ", ".join(names) if names else "none"
+
+    lines = [f"  tree (twigs): {listed(report.twigs)}", f"  links: {listed(report.links)}",
+             f"  flipped from their `between` order: {listed(report.flipped)}"]
+    if report.unforced:
+        lines.append(f"  directed by `between` order (no rule decided): {listed(report.unforced)}")
+    for entry, hook, loop in report.hooks:
+        lines.append(f"  isolated undirectable loop {', '.join(loop)} cut open at its hook node "
+                     f"`{hook}` (appendix A; entry `{entry}`)")
+    added = [f"{a} ({tableau.tail[a]} -> {tableau.head[a]})" for a in report.added]
+    lines.append(f"  augmenting branches added: {listed(added)}")
+    return lines
 
 
 def _label(name: str, *indices: int) -> str:
@@ -78,12 +114,14 @@ def _label(name: str, *indices: int) -> str:
 
 def solve_text(network, torques, expectation_problems=(), numeric=None) -> str:
     """G and S pretty-printed entry by entry, after a short summary."""
-    summary = network_summary(network)
+    tableau = torques.solution.tableau
+    summary = network_summary(network, tableau)
     lines = [f"{network.name}: {network.title}" if network.title else network.name]
     lines.append(
         f"  nodes {summary['nodes']} ({summary['mechanical']} mechanical, {summary['actuator']} "
         f"actuator, reference {network.reference}), branches {summary['branches']}, "
         f"loops {summary['loops']}")
+    lines += _graph_lines(tableau)
     lines.append(f"  torque branches {len(summary['torque_branches'])}: "
                  + ", ".join(summary["torque_branches"]))
     lines.append(f"  configuration: {', '.join(network.configuration)}; inputs: "

@@ -278,15 +278,23 @@ class Solution:
         return self.tableau.layout
 
     def combination(self, kind: str, name: str) -> dict:
-        """The source combination of e_node (kind 'e'), x_branch ('x') or f_branch ('f')."""
-        if kind != "x":
+        """The source combination of e_node (kind 'e'), x_branch ('x') or f_branch ('f').
+
+        Branches of a loop cut open per appendix A are solved in scaled variables
+        (x′ = x/s, f′ = s·f); the combinations here are of the original x and f.
+        """
+        if kind == "e":
             return self.combinations.get((kind, name), {})
+        scale = self.tableau.scales.get(name)
+        if kind == "f":
+            result = self.combinations.get((kind, name), {})
+            return {c: v / scale for c, v in result.items()} if scale else result
         head, tail = self.tableau.head[name], self.tableau.tail[name]
         result = dict(self.combination("e", head)) if head != self.layout.reference else {}
         if tail != self.layout.reference:
             for col, value in self.combination("e", tail).items():
                 result[col] = result[col] - value if col in result else -value
-        return {c: v for c, v in result.items() if v}
+        return {c: v * scale if scale else v for c, v in result.items() if v}
 
     def affine(self, kind: str, name: str):
         """(P, {input index: Q}) of one variable, as ring elements: value = P + Σ Q_j u_j.

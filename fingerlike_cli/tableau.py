@@ -23,7 +23,7 @@ from __future__ import annotations
 from collections import defaultdict, deque
 from dataclasses import dataclass
 
-from .errors import Diagnostic, NetworkError
+from .errors import Diagnostic
 
 
 @dataclass(frozen=True)
@@ -81,6 +81,13 @@ class Tableau:
     head: dict  # branch -> node it enters
     laws: dict  # branch -> BranchLaw (Γ, Λ, Φ, μ rows)
     torque_branches: tuple
+    graph: object = None  # GraphReport when the network was directed and augmented here
+    source: object = None  # the network as written (undirected form), when it differs
+
+    @property
+    def scales(self) -> dict:
+        """Branch -> s where x = s·x′ and f = f′/s (the cut loops of appendix A)."""
+        return self.graph.scales if self.graph is not None else {}
 
     def incidence(self, node: str, branch: str) -> int:
         if self.head[branch] == self.tail[branch]:
@@ -140,17 +147,17 @@ class Tableau:
         """P_a(θ) of a torque branch: the value its law gives its displacement."""
         law = self.laws[branch]
         (own, gain), = law.gamma.items()
-        return law.mu / gain
+        return law.mu / gain * self.scales.get(branch, 1)  # in the original variables
 
 
 def build_tableau(network) -> Tableau:
-    """The tableau of a directed network (the design's `torque_branches` form)."""
+    """The tableau of a network: directed G* as written, or after direction and augmentation."""
+    source, report = None, None
     if not network.is_directed:
-        raise NetworkError(Diagnostic(
-            _top(network), "this file is in the undirected form (no `torque_branches`), which this "
-            "version of fingerlike cannot solve yet: write it as a directed G* with `from`/`to` "
-            "on every branch and the augmenting branches listed in `torque_branches` "
-            "(see networks/listings/)"))
+        from .graph import augmented_network
+
+        source = network
+        network, report = augmented_network(network)
     nodes = tuple(n.name for n in network.nodes if n.name != network.reference)
     branches = tuple(b.name for b in network.branches)
     layout = Layout(nodes, network.reference, branches, tuple(network.inputs))
@@ -159,13 +166,7 @@ def build_tableau(network) -> Tableau:
         tail={b.name: b.tail for b in network.branches},
         head={b.name: b.head for b in network.branches},
         laws={b.name: b.law for b in network.branches},
-        torque_branches=tuple(network.torque_branches))
-
-
-def _top(network):
-    from .errors import SourceLocation
-
-    return SourceLocation(network.path, 1, 1)
+        torque_branches=tuple(network.torque_branches), graph=report, source=source)
 
 
 # -- structural well-posedness --------------------------------------------------

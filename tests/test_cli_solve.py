@@ -44,7 +44,7 @@ def parse_back(text, network):
 def test_json_G_and_S_are_the_papers(name):
     import sympy
 
-    result = run("solve", name, "--format", "json")
+    result = run("solve", f"listings/{name}", "--format", "json")
     assert result.exit_code == 0, result.output
     data = json.loads(result.stdout)
     network = listing_network(name)
@@ -62,7 +62,7 @@ def test_json_G_and_S_are_the_papers(name):
 
 @pytest.mark.parametrize("name", LISTING_NAMES)
 def test_json_has_the_contract_keys(name):
-    result = run("solve", name, "--format", "json")
+    result = run("solve", f"listings/{name}", "--format", "json")
     assert result.exit_code == 0, result.output
     data = json.loads(result.stdout)
     for key in JSON_KEYS:
@@ -80,7 +80,7 @@ def test_json_has_the_contract_keys(name):
 
 
 def test_json_parameter_order_is_the_files():
-    data = json.loads(run("solve", "buchner", "--format", "json").stdout)
+    data = json.loads(run("solve", "listings/buchner", "--format", "json").stdout)
     assert data["parameters"][:3] == ["R11", "R12", "R12p"]
     assert data["parameters"][-2:] == ["Ka", "Kb"]
     assert data["torque_branches"] == ["b15", "b16", "b17", "b18", "b19", "b20"]

@@ -1,0 +1,456 @@
+"""The actuator graph of section 3.2: G° (undirected) -> G (directed) -> G* (augmented).
+
+:func:`augmented_network` takes a network in the undirected form (`between:`
+branches, nodal incidence lists, `geometry`) and returns the equivalent directed
+G* (every branch `from`/`to`, augmenting branches added, `torque_branches`
+listed), which the tableau solves as written.  The steps, as the design states
+them:
+
+1. G° after hinging; a part not connected to the reference is an error.
+2. The spanning tree: G° without the closing branches of `geometry.loops` and
+   without all but one member of each group of parallel branches.
+3. Directions.  Each branch's direction and each actuator node's orientation
+   are ±1 unknowns; a branch b on side k of node n's incidence list must have
+   incidence σ_k·s_n there (σ = +1 for the first side, −1 for the second).
+   Twigs hanging from the reference or a mechanical node point outward; fixed
+   `from`/`to` branches keep their direction.  Propagating down the tree
+   decides every twig and node orientation; a link is then decided by its
+   actuator ends.  The system is a signed graph: it is consistent exactly when
+   every loop through actuator nodes has an even number of nodes where the loop
+   turns back (its two branches on the same side).  A loop with an odd number
+   is undirectable and reported with those nodes (appendix A).
+4. An isolated undirectable loop (appendix A, figures 10 and 11) is cut open at
+   its hook node h: one of its two ends moves to a new mechanical node h′
+   attached at C(θ), and the loop's variables are rescaled, x′ = x/2 and
+   f′ = 2f, so that the hook constraint e_h + (Σ x)/2 = C(θ) and the tension
+   f = f_h/2 hold (figure 11).  The pipeline then restarts on the cut graph.
+5. Augmentation: a displacement generator ``attach_<n>`` from the reference to
+   every mechanical node, ``close_<b>`` in series with every closing branch.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections import deque
+from dataclasses import dataclass, field
+
+from .errors import DiagnosticSink
+from .laws import BranchLaw
+from .model import Branch, GeometryEntry, Network, Node
+
+HOOK_SCALE = 2  # x = 2x′ and f = f′/2 on the branches of a cut isolated loop (appendix A)
+
+
+@dataclass(frozen=True)
+class GraphReport:
+    """What direction assignment and augmentation did, for `solve` and `draw` to show."""
+
+    twigs: tuple  # branches of the spanning tree
+    links: tuple  # the others: closing branches and parallel members
+    flipped: tuple  # branches directed against their `between` order
+    unforced: tuple  # links no rule decided: directed by their `between` order
+    added: tuple  # generated augmenting branches (attach_*, close_*), in order
+    hooks: tuple = ()  # (closing branch, hook node, loop branches) cut per appendix A
+    scales: dict = field(default_factory=dict)  # branch -> s: x = s·x′, f = f′/s
+
+
+def augmented_network(network: Network) -> tuple[Network, GraphReport]:
+    """The directed G* of an undirected network, with a report of what was decided."""
+    hooks, scales = [], {}
+    while True:
+        graph = _Graph(network)
+        hook = graph.direct()
+        if hook is None:
+            directed, added = graph.augment()
+            report = GraphReport(
+                twigs=tuple(graph.twigs), links=tuple(graph.links),
+                flipped=tuple(b for b in graph.order if graph.was_flipped(b)),
+                unforced=tuple(graph.unforced), added=added, hooks=tuple(hooks), scales=scales)
+            return directed, report
+        network = _cut_hook(network, *hook, scales)
+        hooks.append(hook)
+
+
+class _Graph:
+    """Direction assignment on one undirected network (raises NetworkError on failure)."""
+
+    def __init__(self, network: Network):
+        self.network = network
+        self.reference = network.reference
+        self.kind = {n.name: n.kind for n in network.nodes}
+        self.order = [b.name for b in network.branches]
+        self.branch = {b.name: b for b in network.branches}
+        self.ends = {b.name: (b.between if b.between is not None else (b.tail, b.head))
+                     for b in network.branches}
+        self.fixed = {b.name for b in network.branches if b.between is None}
+        self.side = {}  # (node, branch) -> +1 (first side) or -1 (second side)
+        for node in network.nodes:
+            for sign, names in zip((1, -1), node.sides or ()):
+                for name in names:
+                    self.side[node.name, name] = sign
+        self.adjacent = {n.name: [] for n in network.nodes}
+        for b in self.order:
+            u, v = self.ends[b]
+            self.adjacent[u].append((v, b))
+            if v != u:
+                self.adjacent[v].append((u, b))
+        self.direction: dict = {}  # branch -> (tail, head)
+        self.orientation: dict = {}  # actuator node -> ±1
+        self.twigs, self.links, self.unforced = [], [], []
+        self.parent: dict = {}  # node -> (parent node, twig)
+        self.depth: dict = {}
+
+    # -- 1. connectivity ------------------------------------------------------
+    def check_connected(self):
+        seen = self._reachable(self.reference, set(self.order))
+        floating = [n.name for n in self.network.nodes if n.name not in seen]
+        if not floating:
+            return
+        sink = DiagnosticSink()
+        while floating:
+            part = self._reachable(floating[0], set(self.order))
+            names = [n for n in floating if n in part]
+            floating = [n for n in floating if n not in part]
+            branches = [b for b in self.order if self.ends[b][0] in part]
+            what = f"node `{names[0]}` is" if len(names) == 1 else f"nodes {', '.join(names)} are"
+            via = f" (branches {', '.join(branches)})" if branches else ""
+            sink.error(self.network.node(names[0]).loc,
+                       f"{what} not connected to the reference `{self.reference}`{via}; if this "
+                       f"part hangs from the reference frame, join it there with "
+                       f"`hinge: [[{self.reference}, {names[0]}]]`", code="floating")
+        sink.raise_if_errors()
+
+    def _reachable(self, start, branches) -> set:
+        seen, queue = {start}, deque([start])
+        while queue:
+            n = queue.popleft()
+            for m, b in self.adjacent[n]:
+                if b in branches and m not in seen:
+                    seen.add(m)
+                    queue.append(m)
+        return seen
+
+    # -- 2. the spanning tree -------------------------------------------------
+    def spanning_tree(self):
+        loops = self.network.loops
+        sink = DiagnosticSink()
+        for b in self.order:
+            u, v = self.ends[b]
+            if u == v:
+                sink.error(self.branch[b].loc, f"branch `{b}` starts and ends at node `{u}` "
+                           "(a self-loop); write the loop with a second node", code="self-loop")
+        sink.raise_if_errors()
+        kept_parallel = {}
+        candidates = []
+        for b in self.order:
+            if b in loops:
+                continue
+            key = frozenset(self.ends[b])
+            if key in kept_parallel:
+                continue  # a parallel member: a link
+            kept_parallel[key] = b
+            candidates.append(b)
+        root = {n: n for n in self.adjacent}
+
+        def find(n):
+            while root[n] != n:
+                root[n] = root[root[n]]
+                n = root[n]
+            return n
+
+        tree = []
+        for b in candidates:
+            u, v = self.ends[b]
+            if find(u) == find(v):
+                cycle = self._cycle_with(b, tree)
+                sink.error(self.branch[b].loc, f"the loop {', '.join(cycle)} has no closing branch: "
+                           "name one of its branches in `geometry.loops` with the length that "
+                           "closes it", code="loop-without-entry")
+                continue
+            root[find(u)] = find(v)
+            tree.append(b)
+        sink.raise_if_errors()
+        tree_set = set(tree)
+        spanned = self._reachable(self.reference, tree_set)
+        for b in self.order:
+            if b in loops and (self.ends[b][0] in spanned) != (self.ends[b][1] in spanned):
+                cut = sorted(set(self.ends[b]) - spanned)
+                sink.error(loops[b].loc, f"`{b}` closes no loop: it is the only path to "
+                           f"{', '.join(cut)}, so it cannot be a closing branch; remove its "
+                           "`geometry.loops` entry", code="bridge")
+        sink.raise_if_errors()
+        self.twigs = [b for b in self.order if b in tree_set]
+        self.links = [b for b in self.order if b not in tree_set]
+        self.kept_parallel = kept_parallel
+        # parents and depths, breadth first from the reference
+        self.depth[self.reference] = 0
+        queue = deque([self.reference])
+        while queue:
+            n = queue.popleft()
+            for m, b in self.adjacent[n]:
+                if b in tree_set and m not in self.depth:
+                    self.depth[m] = self.depth[n] + 1
+                    self.parent[m] = (n, b)
+                    queue.append(m)
+
+    def _cycle_with(self, branch, tree) -> list:
+        u, v = self.ends[branch]
+        adjacency = {}
+        for b in tree:
+            a, c = self.ends[b]
+            adjacency.setdefault(a, []).append((c, b))
+            adjacency.setdefault(c, []).append((a, b))
+        previous = {u: None}
+        queue = deque([u])
+        while queue:
+            n = queue.popleft()
+            for m, b in adjacency.get(n, ()):
+                if m not in previous:
+                    previous[m] = (n, b)
+                    queue.append(m)
+        path, n = [branch], v
+        while previous.get(n) is not None:
+            n, b = previous[n]
+            path.append(b)
+        return path
+
+    # -- 3. directions --------------------------------------------------------
+    def orient_at(self, branch, node):
+        """The direction an actuator node's list gives ``branch`` once the node is oriented."""
+        sign = self.side[node, branch] * self.orientation[node]
+        other = self.ends[branch][1] if self.ends[branch][0] == node else self.ends[branch][0]
+        return (other, node) if sign > 0 else (node, other)
+
+    def fixed_direction(self, branch):
+        b = self.branch[branch]
+        return (b.tail, b.head)
+
+    def direct(self):
+        """Assign every direction; returns a hook to cut (appendix A), or None when done.
+
+        As in the memo's G^m, a branch that ends on a mechanical node (or the
+        reference) imposes nothing there: only actuator nodes constrain.  Each
+        connected group of actuator nodes is oriented once, from a fixed branch
+        if it has one, else so that the twig it hangs from points outward.
+        """
+        self.check_connected()
+        self.spanning_tree()
+        sink = DiagnosticSink()
+        actuators = sorted((n for n, k in self.kind.items() if k == "actuator"),
+                           key=lambda n: (self.depth[n], self.network.nodes.index(self.network.node(n))))
+        for start in actuators:
+            if start in self.orientation:
+                continue
+            component = self.orient_component(start)
+            if isinstance(component, tuple):  # an odd loop: undirectable
+                return self.undirectable(*component, sink)
+            self.anchor_component(start, component, sink)
+        sink.raise_if_errors()
+        for b in self.order:
+            self.direction[b] = self.decided_direction(b, sink)
+        sink.raise_if_errors()
+        return None
+
+    def orient_component(self, start):
+        """Tentative orientations of one actuator group (s_start = +1), or an odd loop found."""
+        self.orientation[start] = 1
+        self.constraint_parent = {start: None}
+        queue, component = deque([start]), [start]
+        while queue:
+            n = queue.popleft()
+            for m, b in self.adjacent[n]:
+                if self.kind[m] != "actuator":
+                    continue
+                # incidence σ_n·s_n at n and σ_m·s_m at m are opposite: s_m = −σ_n σ_m s_n
+                expected = -self.side[n, b] * self.side[m, b] * self.orientation[n]
+                if m not in self.orientation:
+                    self.orientation[m] = expected
+                    self.constraint_parent[m] = (n, b)
+                    component.append(m)
+                    queue.append(m)
+                elif self.orientation[m] != expected:
+                    return (b, n, m)
+        return component
+
+    def anchor_component(self, start, component, sink):
+        """Flip a group's orientations to honour its fixed branches, else the outward rule."""
+        members = set(component)
+        anchors = []  # (branch, node, orientation the branch's fixed direction asks for)
+        for n in component:
+            for _, b in self.adjacent[n]:
+                if b in self.fixed:
+                    tail, head = self.fixed_direction(b)
+                    incidence = 1 if head == n else -1
+                    anchors.append((b, n, incidence * self.side[n, b]))
+        flip = 1
+        if anchors:
+            b0, n0, wanted = anchors[0]
+            flip = wanted * self.orientation[n0]
+            for b, n, wanted_n in anchors[1:]:
+                if flip * self.orientation[n] != wanted_n:
+                    sink.error(self.branch[b].loc, f"the fixed direction of `{b}` contradicts that of "
+                               f"`{b0}` through the incidence lists of {', '.join(sorted(members))}",
+                               code="fixed-clash")
+        elif start in self.parent:
+            parent, twig = self.parent[start]  # the twig the group hangs from points outward
+            flip = self.side[start, twig] * self.orientation[start]
+        for n in component:
+            self.orientation[n] *= flip
+
+    def decided_direction(self, b, sink):
+        if b in self.fixed:
+            return self.fixed_direction(b)
+        u, v = self.ends[b]
+        for n in (u, v):
+            if self.kind[n] == "actuator":
+                return self.orient_at(b, n)
+        if b in self.twigs:
+            return (u, v) if self.depth[u] < self.depth[v] else (v, u)  # outward
+        twin = self.kept_parallel.get(frozenset((u, v)))
+        if twin is not None and twin != b:
+            return self.decided_direction(twin, sink)
+        self.unforced.append(b)
+        return (u, v)
+
+    def undirectable(self, link, n, m, sink):
+        """An odd loop among actuator nodes: cut it if isolated (appendix A), else report it."""
+        walk_n, walk_m = self._constraint_walk(n), self._constraint_walk(m)
+        common = next(x for x in walk_n if x in {y for y, _ in walk_m})
+        nodes_n = [x for x, _ in walk_n[:[x for x, _ in walk_n].index(common) + 1]]
+        nodes_m = [x for x, _ in walk_m[:[x for x, _ in walk_m].index(common) + 1]]
+        branches_n = [b for _, b in walk_n[:len(nodes_n) - 1]]
+        branches_m = [b for _, b in walk_m[:len(nodes_m) - 1]]
+        nodes = nodes_n + nodes_m[-2::-1]  # n ... common ... m
+        branches = branches_n + branches_m[::-1] + [link]  # around the loop, back to n
+        at_node = {x: (branches[i - 1], branches[i]) for i, x in enumerate(nodes)}
+        turns = [x for x, (a, c) in at_node.items() if self.side[x, a] == self.side[x, c]]
+        hook = min(nodes, key=lambda x: self.depth[x])
+        isolated = all(len(self.adjacent[x]) == 2 for x in nodes if x != hook) and \
+            turns == [hook]
+        entry = next((b for b in branches if b in self.network.loops), None)
+        if isolated and entry is not None:
+            return (entry, hook, tuple(branches))
+        loop = " -> ".join(nodes + [nodes[0]])
+        where = ", ".join(f"`{x}`" for x in turns)
+        reason = ("it is isolated, but no branch of it has a `geometry.loops` entry for the hook "
+                  "constraint C(θ) (appendix A)" if isolated else
+                  "only an isolated loop (no branches at its nodes but its own, except at the hook "
+                  "node nearest the reference) can be transformed (appendix A)")
+        sink.error(self.branch[link].loc,
+                   f"undirectable loop {loop} ({', '.join(branches)}): at {where} its two branches "
+                   f"are on the same side of the incidence list, so its directions cannot agree "
+                   f"all the way round; {reason}", code="undirectable")
+        sink.raise_if_errors()
+        return None
+
+    def _constraint_walk(self, n) -> list:
+        """(node, branch to its parent) from n up to the root of its actuator group."""
+        walk = []
+        while True:
+            step = self.constraint_parent[n]
+            walk.append((n, step[1] if step else None))
+            if step is None:
+                return walk
+            n = step[0]
+
+    def was_flipped(self, b) -> bool:
+        return b not in self.fixed and self.direction[b] != tuple(self.ends[b])
+
+    # -- 5. augmentation ------------------------------------------------------
+    def augment(self) -> tuple[Network, tuple]:
+        network, sink = self.network, DiagnosticSink()
+        attachments, loops = network.attachments, network.loops
+        taken_branches = set(self.order)
+        taken_nodes = set(self.kind)
+        new_branches = {b: dataclasses.replace(self.branch[b], tail=t, head=h, between=None)
+                        for b, (t, h) in self.direction.items()}
+        added, new_nodes = [], []
+
+        def generated(name, value, tail, head, loc):
+            if name in taken_branches:
+                sink.error(self.branch[name].loc, f"the branch name `{name}` is taken by a "
+                           "generated augmenting branch; rename it", code="name-clash")
+                return
+            law = BranchLaw(name, {name: 1}, {}, {}, value)
+            new_branches[name] = Branch(name, "displacement", tail, head, None, law, False,
+                                        "augmenting", None, loc)
+            added.append(name)
+
+        for node in network.nodes:
+            if node.kind == "mechanical":
+                entry = attachments.get(node.name)
+                if entry is None:
+                    sink.error(node.loc, f"mechanical node `{node.name}` has no entry in "
+                               "`geometry.attachments` (the length from the reference to it, "
+                               f"e_{node.name}(θ))", code="missing-attachment")
+                    continue
+                generated(f"attach_{node.name}", entry.value, self.reference, node.name, entry.loc)
+        for name, entry in attachments.items():
+            if self.kind.get(name) != "mechanical":
+                sink.error(entry.loc, f"`geometry.attachments` names `{name}`, which is a "
+                           f"{self.kind.get(name)} node; only mechanical nodes are attached",
+                           code="bad-attachment")
+        for b, entry in loops.items():
+            tail, head = self.direction[b]
+            middle = f"close_{b}"
+            if middle in taken_nodes:
+                sink.error(network.node(middle).loc, f"the node name `{middle}` is taken by a "
+                           "generated node; rename it", code="name-clash")
+                continue
+            new_nodes.append(Node(middle, "actuator", None, entry.loc))
+            new_branches[b] = dataclasses.replace(new_branches[b], tail=middle)
+            generated(f"close_{b}", entry.value, tail, middle, entry.loc)
+        sink.raise_if_errors()
+        theta = set(network.configuration_symbols)
+        own_torque = [b for b in self.order if new_branches[b].law.is_independent_displacement
+                      and new_branches[b].law.mu.free_symbols & theta]
+        branches = tuple(new_branches[b] for b in self.order) + tuple(new_branches[a] for a in added)
+        directed = dataclasses.replace(
+            network, branches=branches, nodes=tuple(network.nodes) + tuple(new_nodes),
+            torque_branches=tuple(added) + tuple(own_torque), attachments={}, loops={})
+        return directed, tuple(added)
+
+
+def _cut_hook(network: Network, entry: str, hook: str, loop: tuple, scales: dict) -> Network:
+    """Figure 11: open an isolated undirectable loop at its hook node h onto a new node h′."""
+    ends = {b.name: (b.between if b.between is not None else (b.tail, b.head))
+            for b in network.branches}
+    at_hook = [b for b in loop if hook in ends[b]]
+    moved = at_hook[-1]  # this end of the loop moves to h′
+    new_node = f"hook_{entry}"
+    for b in loop:
+        scales[b] = scales.get(b, 1) * HOOK_SCALE
+    loop_set = set(loop)
+
+    def rescaled(law: BranchLaw) -> BranchLaw:
+        # columns of the loop's branches: x_b = 2x′_b, f_b = f′_b/2 (x′ = Hx, f′ = H⁻¹f)
+        gamma = {c: g * HOOK_SCALE if c in loop_set else g for c, g in law.gamma.items()}
+        lam = {c: g / HOOK_SCALE if c in loop_set else g for c, g in law.lam.items()}
+        return dataclasses.replace(law, gamma=gamma, lam=lam)
+
+    branches = []
+    for b in network.branches:
+        law = rescaled(b.law)
+        if b.name == moved:
+            u, v = ends[b.name]
+            pair = (new_node, v) if u == hook else (u, new_node)
+            if b.between is not None:
+                b = dataclasses.replace(b, between=pair, law=law)
+            else:
+                b = dataclasses.replace(b, tail=pair[0], head=pair[1], law=law)
+        else:
+            b = dataclasses.replace(b, law=law)
+        branches.append(b)
+    nodes = []
+    for node in network.nodes:
+        if node.name == hook:
+            sides = tuple(tuple(n for n in side if n != moved) for side in node.sides)
+            node = dataclasses.replace(node, sides=sides, side_locations=None)
+        nodes.append(node)
+    constraint = network.loops[entry]
+    nodes.append(Node(new_node, "mechanical", None, constraint.loc))
+    loops = {b: e for b, e in network.loops.items() if b != entry}
+    attachments = dict(network.attachments)
+    attachments[new_node] = GeometryEntry(constraint.value, constraint.loc)
+    return dataclasses.replace(network, branches=tuple(branches), nodes=tuple(nodes),
+                               loops=loops, attachments=attachments)
