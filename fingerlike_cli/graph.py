@@ -315,11 +315,11 @@ class _Graph:
     def undirectable(self, link, n, m, sink):
         """An odd loop among actuator nodes: cut it if isolated (appendix A), else report it."""
         walk_n, walk_m = self._constraint_walk(n), self._constraint_walk(m)
-        common = next(x for x in walk_n if x in {y for y, _ in walk_m})
-        nodes_n = [x for x, _ in walk_n[:[x for x, _ in walk_n].index(common) + 1]]
-        nodes_m = [x for x, _ in walk_m[:[x for x, _ in walk_m].index(common) + 1]]
-        branches_n = [b for _, b in walk_n[:len(nodes_n) - 1]]
-        branches_m = [b for _, b in walk_m[:len(nodes_m) - 1]]
+        names_n, names_m = [x for x, _ in walk_n], [y for y, _ in walk_m]
+        common = next(x for x in names_n if x in set(names_m))  # their nearest common ancestor
+        i, j = names_n.index(common), names_m.index(common)
+        nodes_n, nodes_m = names_n[:i + 1], names_m[:j + 1]
+        branches_n, branches_m = [b for _, b in walk_n[:i]], [b for _, b in walk_m[:j]]
         nodes = nodes_n + nodes_m[-2::-1]  # n ... common ... m
         branches = branches_n + branches_m[::-1] + [link]  # around the loop, back to n
         at_node = {x: (branches[i - 1], branches[i]) for i, x in enumerate(nodes)}
