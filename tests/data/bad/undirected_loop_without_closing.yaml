@@ -1,0 +1,35 @@
+# expect: {path}:29:3: error: the loop b8, b2, b3 has no closing branch: name one of its branches in `geometry.loops` with the length that closes it
+# undirected form: a loop (b8 back to the reference) with no closing branch
+fingerlike: 1
+name: example1
+configuration: [theta]
+inputs: [F1, F2]
+parameters:
+  R1: {}
+  R2: {}
+  R2p: {}
+  K: {}
+  L1: {}
+  L2: {}
+definitions:
+  P1: R1*theta + L1
+  P2: -(R2 + R2p*theta)*theta + L2
+nodes:
+  base: reference
+  n1: mechanical
+  n2: mechanical
+  n3: {actuator: [[b2], [b3]]}
+  n4: {actuator: [[b3], [b4, b8]]}
+  n5: {actuator: [[b5], [b6]]}
+branches:
+  b2: {type: force, value: F1, between: [base, n3], cable: true}
+  b3: {type: spring, stiffness: K, between: [n3, n4]}
+  b4: {type: displacement, value: L1, between: [n4, n1]}
+  b5: {type: force, value: F2, between: [base, n5], cable: true}
+  b8: {type: spring, stiffness: K, between: [n4, base]}
+  b6: {type: displacement, value: L2, between: [n5, n2]}
+geometry:
+  attachments:
+    n1: P1
+    n2: P2
+  loops: {}

@@ -1,0 +1,35 @@
+# expect: {path}:34:5: error: unknown node `n22` in `geometry.attachments` (did you mean `n2`?)
+# undirected form: an attachment of an unknown node (a typo of `n2`)
+fingerlike: 1
+name: example1
+configuration: [theta]
+inputs: [F1, F2]
+parameters:
+  R1: {}
+  R2: {}
+  R2p: {}
+  K: {}
+  L1: {}
+  L2: {}
+definitions:
+  P1: R1*theta + L1
+  P2: -(R2 + R2p*theta)*theta + L2
+nodes:
+  base: reference
+  n1: mechanical
+  n2: mechanical
+  n3: {actuator: [[b2], [b3]]}
+  n4: {actuator: [[b3], [b4]]}
+  n5: {actuator: [[b5], [b6]]}
+branches:
+  b2: {type: force, value: F1, between: [base, n3], cable: true}
+  b3: {type: spring, stiffness: K, between: [n3, n4]}
+  b4: {type: displacement, value: L1, between: [n4, n1]}
+  b5: {type: force, value: F2, between: [base, n5], cable: true}
+  b6: {type: displacement, value: L2, between: [n5, n2]}
+geometry:
+  attachments:
+    n1: P1
+    n2: P2
+    n22: P2
+  loops: {}
