@@ -125,5 +125,36 @@ def examples():
         click.echo(f"{str(relative):<22} {text}")
 
 
+@main.command()
+@click.argument("network")
+@click.option("--stage", type=click.Choice(["original", "directed", "augmented"]),
+              default="augmented", show_default=True,
+              help="G° as written, G after direction assignment, or G* with the augmenting "
+                   "branches.")
+@click.option("-o", "--output", metavar="FILE",
+              help="Write FILE.dot, FILE.svg or FILE.png (SVG and PNG need Graphviz `dot`); "
+                   "without it, print the DOT text.")
+@_report_errors
+def draw(network, stage, output):
+    """Draw the actuator graph of NETWORK (Graphviz): tree bold, links thin, augmenting dashed."""
+    from .draw import DrawError, OutputPathError, network_dot, output_kind, render
+    from .model import load_network
+
+    if output is not None:
+        try:
+            output_kind(output)
+        except OutputPathError as exc:
+            raise click.BadParameter(str(exc), param_hint="-o/--output") from None
+    text = network_dot(load_network(_resolve(network)), stage)
+    if output is None:
+        click.echo(text, nl=False)
+        return
+    try:
+        written = render(text, output)
+    except DrawError as exc:
+        raise click.ClickException(str(exc)) from None
+    click.echo(f"fingerlike: wrote {written}", err=True)
+
+
 if __name__ == "__main__":  # pragma: no cover
     main()

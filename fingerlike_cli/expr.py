@@ -16,6 +16,7 @@ numeric powers are all limited, so ``9**9**9**9`` is an error, not a hang.
 from __future__ import annotations
 
 import ast
+import keyword
 import re
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -37,9 +38,20 @@ FUNCTIONS = {  # name -> number of arguments
     "abs": 1, "sign": 1,
 }
 _SYMPY_NAMES = {"abs": "Abs"}
+_CHAINED = {ast.Add: "sum", ast.Sub: "sum", ast.Mult: "product", ast.Div: "product"}
+_CONSTRUCTS = {  # how to name what the parser met, instead of Python's AST class names
+    "List": "a list", "Tuple": "a tuple", "Dict": "a mapping", "Set": "a set",
+    "ListComp": "a comprehension", "SetComp": "a comprehension", "DictComp": "a comprehension",
+    "GeneratorExp": "a comprehension", "IfExp": "a conditional (`if`/`else`)",
+    "BoolOp": "`and`/`or`", "JoinedStr": "an f-string", "NamedExpr": "`:=`",
+    "Await": "`await`", "Yield": "`yield`", "YieldFrom": "`yield`", "Starred": "`*`",
+    "Slice": "a slice",
+}
 CONSTANTS = ("pi", "E")
 BRANCH_REFERENCES = ("x", "f")
-RESERVED_NAMES = frozenset(FUNCTIONS) | frozenset(CONSTANTS) | frozenset(BRANCH_REFERENCES)
+# Python keywords too: an expression could never use them (`lambda`, `None`, `if`)
+RESERVED_NAMES = frozenset(FUNCTIONS) | frozenset(CONSTANTS) | frozenset(BRANCH_REFERENCES) \
+    | frozenset(keyword.kwlist)
 IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
 _DECIMAL = re.compile(r"(?P<mant>(\d[\d_]*)?(\.[\d_]*)?)(?:[eE](?P<exp>[+-]?[\d_]+))?\Z")
 
@@ -111,19 +123,19 @@ class _Converter:
         self.branches, self.own, self.what = branches, own_branch, what
         self.line_offsets = _utf8_column_map(source.text)
 
-    def fail(self, node, message: str):
+    def fail(self, node, message: str, code: str = "invalid"):
         offset = 0
         if node is not None and getattr(node, "lineno", 1) == 1:
             offset = self.line_offsets(getattr(node, "col_offset", 0))
         loc = self.source.at(offset) if node is not None and getattr(node, "lineno", 1) == 1 \
             else self.source.loc
-        raise ExpressionError(Diagnostic(loc, message))
+        raise ExpressionError(Diagnostic(loc, message, code=code))
 
     def convert(self, node, depth: int = 0):
         import sympy
 
         if depth > MAX_DEPTH:
-            self.fail(node, f"the {self.what} is nested more than {MAX_DEPTH} levels deep")
+            self.fail(node, f"{self.what} is nested more than {MAX_DEPTH} levels deep")
         if isinstance(node, ast.Constant):
             return self.constant(node)
         if isinstance(node, ast.Name):
@@ -131,6 +143,8 @@ class _Converter:
         if isinstance(node, ast.UnaryOp) and isinstance(node.op, (ast.UAdd, ast.USub)):
             value = self.convert(node.operand, depth + 1)
             return -value if isinstance(node.op, ast.USub) else value
+        if isinstance(node, ast.BinOp) and type(node.op) in _CHAINED:
+            return self.chain(node, depth)
         if isinstance(node, ast.BinOp):
             left = self.convert(node.left, depth + 1)
             right = self.convert(node.right, depth + 1)
@@ -143,7 +157,7 @@ class _Converter:
                 return left * right
             if op is ast.Div:
                 if right == 0:
-                    self.fail(node, f"division by zero in the {self.what}")
+                    self.fail(node, f"division by zero in {self.what}")
                 return left / right
             if op is ast.Pow:
                 return self.power(node, left, right)
@@ -161,10 +175,34 @@ class _Converter:
             self.fail(node, "`lambda` is not allowed in an expression")
         if isinstance(node, ast.Compare):
             self.fail(node, "a comparison is not allowed here (only a `law` is written `lhs == rhs`)")
-        self.fail(node, f"this kind of expression ({type(node).__name__}) is not allowed; "
-                  "use numbers, names, + - * / **, and the functions "
-                  + ", ".join(sorted(FUNCTIONS)))
+        construct = _CONSTRUCTS.get(type(node).__name__, "this construct")
+        self.fail(node, f"{construct} is not allowed in an expression; use numbers, names, "
+                  "+ - * / **, and the functions " + ", ".join(sorted(FUNCTIONS)))
         return sympy.S.Zero  # not reached
+
+    def chain(self, node, depth):
+        """``a + b - c + ...`` or ``a * b / c ...``: Python nests these to the left; a flat
+        chain is not deep nesting, so its left spine is walked iteratively."""
+        family = _CHAINED[type(node.op)]
+        steps = []
+        while isinstance(node, ast.BinOp) and _CHAINED.get(type(node.op)) == family:
+            steps.append((node, node.right))
+            node = node.left
+        value = self.convert(node, depth + 1)
+        for step, operand in reversed(steps):
+            right = self.convert(operand, depth + 1)
+            op = type(step.op)
+            if op is ast.Add:
+                value = value + right
+            elif op is ast.Sub:
+                value = value - right
+            elif op is ast.Mult:
+                value = value * right
+            else:
+                if right == 0:
+                    self.fail(step, f"division by zero in {self.what}")
+                value = value / right
+        return value
 
     def constant(self, node):
         import sympy
@@ -197,7 +235,7 @@ class _Converter:
             self.fail(node, self.forbidden[ident])
         if ident in FUNCTIONS or ident in BRANCH_REFERENCES:
             self.fail(node, f"`{ident}` is a function: write `{ident}(...)`")
-        self.fail(node, f"unknown name `{ident}`{did_you_mean(ident, self.names)}")
+        self.fail(node, f"unknown name `{ident}`{did_you_mean(ident, self.names)}", code="unknown-name")
 
     def call(self, node, depth):
         import sympy
@@ -214,7 +252,9 @@ class _Converter:
             self.fail(node, f"`{func.id}` is not an allowed function{hint}; allowed: "
                       + ", ".join(sorted(FUNCTIONS)))
         arity = FUNCTIONS[func.id]
-        if len(node.args) != arity or any(isinstance(a, ast.Starred) for a in node.args):
+        if any(isinstance(a, ast.Starred) for a in node.args):
+            self.fail(node, "starred arguments (`*`) are not allowed in an expression")
+        if len(node.args) != arity:
             self.fail(node, f"`{func.id}` takes {arity} argument{'s' if arity > 1 else ''}, "
                       f"not {len(node.args)}")
         args = [self.convert(a, depth + 1) for a in node.args]
@@ -232,7 +272,7 @@ class _Converter:
 
     def branch_reference(self, node, kind):
         if self.branches is None:
-            self.fail(node, f"`{kind}(...)` branch references are not allowed in a {self.what}")
+            self.fail(node, f"`{kind}(...)` branch references are not allowed in {self.what}")
         if not node.args:
             if self.own is None:
                 self.fail(node, f"`{kind}()` (this branch) needs a branch; write `{kind}(name)`")
@@ -253,7 +293,7 @@ class _Converter:
                 if size > MAX_NUMBER_BITS:
                     self.fail(node, "the power is too large to work with")
                 if base == 0 and exponent < 0:
-                    self.fail(node, f"division by zero in the {self.what}")
+                    self.fail(node, f"division by zero in {self.what}")
             elif exponent.is_Rational and max(abs(exponent.p), exponent.q) > MAX_SYMBOLIC_EXPONENT:
                 self.fail(node, f"the exponent {exponent} is too large (at most "
                           f"{MAX_SYMBOLIC_EXPONENT} in magnitude)")
@@ -281,12 +321,12 @@ def _utf8_column_map(text: str):
 def _parse_tree(source: Source, what: str):
     text = source.text
     if len(text) > MAX_EXPRESSION_CHARS:
-        raise ExpressionError(Diagnostic(source.loc, f"the {what} is longer than "
+        raise ExpressionError(Diagnostic(source.loc, f"{what} is longer than "
                                          f"{MAX_EXPRESSION_CHARS} characters"))
     stripped = text.lstrip()
     lead = len(text) - len(stripped)
     if not stripped.strip():
-        raise ExpressionError(Diagnostic(source.loc, f"the {what} is empty"))
+        raise ExpressionError(Diagnostic(source.loc, f"{what} is empty"))
     body = stripped.replace("\n", " ").replace("\r", " ").replace("\t", " ")
     try:
         tree = ast.parse(body, mode="eval")
@@ -294,20 +334,19 @@ def _parse_tree(source: Source, what: str):
         offset = (exc.offset or 0) - 1
         if offset < 0 or offset > len(body):  # reported at the end of the text
             offset = len(body.rstrip())
-        message = exc.msg
-        if "too many nested" in message or "too complex" in message:
-            message = f"the {what} is nested too deeply"
-        elif "Exceeds the limit" in message:
-            message = "a number in it is too large to work with"
-        raise ExpressionError(Diagnostic(source.at(lead + offset),
-                                         f"syntax error in the {what}: {message}")) from None
+        message = f"syntax error in {what}: {exc.msg}"
+        if "too many nested" in exc.msg or "too complex" in exc.msg:
+            message = f"{what} is nested too deeply"
+        elif "Exceeds the limit" in exc.msg:
+            message = f"a number in {what} is too large to work with"
+        raise ExpressionError(Diagnostic(source.at(lead + offset), message)) from None
     except (RecursionError, MemoryError, ValueError):
-        raise ExpressionError(Diagnostic(source.loc, f"the {what} is nested too deeply")) from None
+        raise ExpressionError(Diagnostic(source.loc, f"{what} is nested too deeply")) from None
     count = 0
     for _ in ast.walk(tree):
         count += 1
         if count > MAX_AST_NODES:
-            raise ExpressionError(Diagnostic(source.loc, f"the {what} has more than "
+            raise ExpressionError(Diagnostic(source.loc, f"{what} has more than "
                                              f"{MAX_AST_NODES} parts"))
     shifted = Source(body, source.at(lead), source.verbatim)
     return tree.body, shifted
@@ -315,9 +354,10 @@ def _parse_tree(source: Source, what: str):
 
 def parse_expression(source: Source, names: Mapping, *, forbidden: Mapping[str, str] | None = None,
                      branches: Mapping | None = None, own_branch: str | None = None,
-                     what: str = "expression"):
+                     what: str = "the expression"):
     """Parse ``source.text`` into a SymPy expression.
 
+    ``what`` names the text in messages, with its article ("the value of `K`").
     ``names`` maps the identifiers allowed here to SymPy objects; ``forbidden``
     maps names known elsewhere to the message explaining why they cannot be
     used here; ``branches`` (when not None) enables ``x(b)``/``f(b)`` for the
@@ -329,7 +369,7 @@ def parse_expression(source: Source, names: Mapping, *, forbidden: Mapping[str, 
 
 
 def parse_equation(source: Source, names: Mapping, *, forbidden=None, branches=None,
-                   own_branch=None, what: str = "law"):
+                   own_branch=None, what: str = "the law"):
     """Parse ``lhs == rhs`` and return ``lhs - rhs`` (the law is that this is zero)."""
     body, shifted = _parse_tree(source, what)
     converter = _Converter(shifted, names, forbidden or {}, branches, own_branch, what)

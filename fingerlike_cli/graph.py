@@ -274,7 +274,6 @@ class _Graph:
 
     def anchor_component(self, start, component, sink):
         """Flip a group's orientations to honour its fixed branches, else the outward rule."""
-        members = set(component)
         anchors = []  # (branch, node, orientation the branch's fixed direction asks for)
         for n in component:
             for _, b in self.adjacent[n]:
@@ -286,11 +285,14 @@ class _Graph:
         if anchors:
             b0, n0, wanted = anchors[0]
             flip = wanted * self.orientation[n0]
+            reported = {b0}
             for b, n, wanted_n in anchors[1:]:
-                if flip * self.orientation[n] != wanted_n:
+                if flip * self.orientation[n] != wanted_n and b not in reported:
+                    reported.add(b)
+                    via = (f"the incidence list of `{n}`" if n == n0 else
+                           f"the incidence lists from `{n0}` to `{n}`")
                     sink.error(self.branch[b].loc, f"the fixed direction of `{b}` contradicts that of "
-                               f"`{b0}` through the incidence lists of {', '.join(sorted(members))}",
-                               code="fixed-clash")
+                               f"`{b0}`: {via} asks for the opposite", code="fixed-clash")
         elif start in self.parent:
             parent, twig = self.parent[start]  # the twig the group hangs from points outward
             flip = self.side[start, twig] * self.orientation[start]
@@ -387,9 +389,10 @@ class _Graph:
                 generated(f"attach_{node.name}", entry.value, self.reference, node.name, entry.loc)
         for name, entry in attachments.items():
             if self.kind.get(name) != "mechanical":
-                sink.error(entry.loc, f"`geometry.attachments` names `{name}`, which is a "
-                           f"{self.kind.get(name)} node; only mechanical nodes are attached",
-                           code="bad-attachment")
+                kind = self.kind.get(name) or "unknown"
+                sink.error(entry.loc, f"`geometry.attachments` names `{name}`, which is "
+                           f"{'an' if kind[0] in 'aeiou' else 'a'} {kind} node; only mechanical "
+                           "nodes are attached", code="bad-attachment")
         for b, entry in loops.items():
             tail, head = self.direction[b]
             middle = f"close_{b}"

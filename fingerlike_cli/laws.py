@@ -41,7 +41,14 @@ class BranchLaw:
 
 
 class LawError(ValueError):
-    """A law is not affine, or θ appears where it may not; ``args[0]`` is the message."""
+    """A law is not affine, or θ appears where it may not; ``args[0]`` is the message.
+
+    ``key`` names the branch key the problem is in, when it is not the law's main one.
+    """
+
+    def __init__(self, message: str, key: str | None = None):
+        super().__init__(message)
+        self.key = key
 
 
 def residual_of(branch_type: str, own: str, exprs: dict):
@@ -104,7 +111,8 @@ def check_configuration_use(branch_type: str, own: str, law: BranchLaw, exprs: d
 
     if branch_type == "spring" and depends(exprs.get("rest_length", 0)):
         raise LawError("a spring's `rest_length` may not depend on the configuration; write the "
-                       "spring in series with a displacement generator of that length instead")
+                       "spring in series with a displacement generator of that length instead",
+                       key="rest_length")
     constant_part = [law.mu, *law.phi.values()]
     if branch_type == "displacement" and law.references != {own} and depends(exprs["value"]):
         raise LawError("a controlled displacement generator may not depend on the configuration: "

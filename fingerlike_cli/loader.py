@@ -113,8 +113,14 @@ def load_text(text: str | bytes, path: str) -> YMap:
         problem = exc.problem or exc.context or "invalid YAML"
         context = f" ({exc.context})" if exc.context and exc.problem else ""
         raise NetworkError(_diag(loc, f"YAML syntax error: {problem}{context}")) from None
-    except yaml.YAMLError as exc:  # e.g. a reader error on control characters
-        raise NetworkError(_diag(top, f"YAML error: {exc}")) from None
+    except yaml.reader.ReaderError as exc:  # a character YAML does not allow
+        line = text.count("\n", 0, exc.position) + 1
+        col = exc.position - (text.rfind("\n", 0, exc.position) + 1) + 1
+        code = exc.character if isinstance(exc.character, int) else ord(exc.character)
+        raise NetworkError(_diag(SourceLocation(path, line, col), f"the character U+{code:04X} is "
+                                 "not allowed in a YAML file")) from None
+    except yaml.YAMLError as exc:
+        raise NetworkError(_diag(top, f"YAML error: {str(exc).splitlines()[0]}")) from None
     except RecursionError:
         raise NetworkError(_diag(top, "the YAML document is nested too deeply")) from None
     if node is None:
@@ -172,7 +178,8 @@ class _Converter:
         if depth > 100:
             raise _TooLarge(self.loc(node), "the document is nested more than 100 levels deep")
         if node.tag not in _STANDARD_TAGS:
-            self.sink.error(self.loc(node), f"YAML tags are not supported (`{node.tag}`)")
+            shown = node.tag.replace("tag:yaml.org,2002:", "!!")
+            self.sink.error(self.loc(node), f"YAML tags are not supported (`{shown}`)")
         if isinstance(node, yaml.ScalarNode):
             kind = node.tag.rsplit(":", 1)[-1]
             single = node.start_mark.line == node.end_mark.line and node.style in (None, "'", '"')

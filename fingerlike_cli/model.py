@@ -18,6 +18,30 @@ from .expr import (RESERVED_NAMES, ExpressionError, is_identifier, parse_equatio
 from .laws import BranchLaw, LawError, affine_law, check_configuration_use, residual_of
 from .loader import YMap, YScalar, YSeq
 
+# Stands for a declared name whose own declaration failed: an expression using it is
+# dropped without a second (false) "unknown name" error.
+_UNUSABLE_NAME = "⊥unusable"
+
+
+def article(noun: str) -> str:
+    """'an input', 'a parameter'."""
+    return ("an " if noun[:1] in "aeiou" else "a ") + noun
+
+
+def entries(count: int, noun: str = "entry", plural: str = "entries") -> str:
+    return f"{count} {noun if count == 1 else plural}"
+
+
+def typo_targets(mapping, allowed) -> set:
+    """Allowed keys that an unknown key of ``mapping`` is a likely misspelling of."""
+    import difflib
+
+    targets = set()
+    for key, _ in mapping.entries:
+        if key.text not in allowed:
+            targets.update(difflib.get_close_matches(key.text, sorted(allowed), n=1, cutoff=0.6))
+    return targets
+
 TOP_KEYS = ("fingerlike", "name", "title", "description", "configuration", "inputs",
             "parameters", "definitions", "nodes", "branches", "geometry", "hinge",
             "torque_branches", "expect")
@@ -144,6 +168,14 @@ def load_network(path: str) -> Network:
 class _Builder:
     def __init__(self, tree: YMap, path: str):
         self.tree, self.path, self.sink = tree, path, DiagnosticSink()
+        # Follow-on errors are not reported: once a declaration is broken, a later
+        # "unknown" or "undeclared" would only repeat it under a false description.
+        self.names_incomplete = False  # configuration/inputs/parameters/definitions malformed
+        self.nodes_incomplete = False  # `nodes` missing or malformed
+        self.unusable: set = set()  # declared names whose own definition failed
+        self.declared_nodes: set = set()  # every node key written, valid or not
+        self.branch_ends: dict = {}  # branch -> (tail, head, between) as far as they are valid
+        self.torque_list_complete = False
 
     # -- small typed accessors; each reports a located error and returns None --
     def error(self, loc, message, **kwargs):
@@ -179,7 +211,8 @@ class _Builder:
             if key.text not in allowed:
                 self.error(key.loc, f"unknown key `{key.text}` in {what}"
                            f"{did_you_mean(key.text, allowed)}")
-        missing = [f"`{key}`" for key in required if mapping.get(key) is None]
+        misspelt = typo_targets(mapping, allowed)  # reported above with "did you mean"
+        missing = [f"`{key}`" for key in required if mapping.get(key) is None and key not in misspelt]
         if missing:
             keys = "key " + missing[0] if len(missing) == 1 else "keys " + ", ".join(missing)
             self.error(mapping.loc, f"{what} is missing the required {keys}")
@@ -187,9 +220,11 @@ class _Builder:
     def name_list(self, key: str, what: str) -> list[tuple[str, SourceLocation]]:
         value = self.tree.get(key)
         if value is None:
+            self.names_incomplete = True
             return []
         seq = self.sequence(value, f"`{key}`")
         if seq is None:
+            self.names_incomplete = True
             return []
         names = []
         for item in seq.items:
@@ -221,7 +256,7 @@ class _Builder:
         branches = self.branches(branch_entries, nodes, hinge, directed)
         self.declared_branches = {name for name, _, _ in branch_entries}
         torque = self.torque_branches(branches) if directed else None
-        if torque:
+        if torque and self.torque_list_complete:
             self.check_mechanical_nodes(nodes, branches, torque)
         attachments, loops = self.geometry(directed, nodes, branches)
         self.check_incidence_lists(nodes, branches, directed)
@@ -239,7 +274,10 @@ class _Builder:
         value = self.tree.get("fingerlike")
         if value is None:
             return
-        if not (isinstance(value, YScalar) and value.kind == "int" and value.text.strip() == "1"):
+        if isinstance(value, YScalar) and value.kind == "str" and value.text.strip() == "1":
+            self.error(value.loc, "the schema version is the number 1, not the text \"1\": "
+                       "write `fingerlike: 1` without quotes")
+        elif not (isinstance(value, YScalar) and value.kind == "int" and value.text.strip() == "1"):
             self.error(value.loc, f"unsupported schema version {value.describe()}: "
                        "this fingerlike reads `fingerlike: 1`")
 
@@ -258,11 +296,11 @@ class _Builder:
         kept = []
         for name, loc in names:
             if name in RESERVED_NAMES:
-                self.error(loc, f"`{name}` is reserved and cannot name a {role}")
+                self.error(loc, f"`{name}` is reserved and cannot name {article(role)}")
                 continue
             if name in self.declared:
                 other_role, other_loc = self.declared[name]
-                self.error(loc, f"`{name}` is already declared as a {other_role} "
+                self.error(loc, f"`{name}` is already declared as {article(other_role)} "
                            f"(line {other_loc.line})")
                 continue
             self.declared[name] = (role, loc)
@@ -280,6 +318,7 @@ class _Builder:
                 continue
             allowed[name] = self.symbols[name]
         allowed.update(getattr(self, "resolved", {}))
+        allowed.update({name: symbol(_UNUSABLE_NAME) for name in self.unusable})
         return allowed
 
     def forbidden_inputs(self) -> dict:
@@ -295,10 +334,16 @@ class _Builder:
             self.error(scalar.loc, f"{what} must be an expression, not the boolean `{scalar.text}`")
             return None
         try:
-            return parse_expression(source_of(scalar), names, what=what, **kwargs)
+            expr = parse_expression(source_of(scalar), names, what=what, **kwargs)
         except ExpressionError as exc:
-            self.sink.extend(exc.diagnostics)
+            self.report_expression_error(exc)
             return None
+        return None if symbol(_UNUSABLE_NAME) in expr.free_symbols else expr
+
+    def report_expression_error(self, exc: ExpressionError):
+        for d in exc.diagnostics:
+            if not (d.code == "unknown-name" and self.names_incomplete):
+                self.sink.extend([d])
 
     def parameters(self) -> list[Parameter]:
         value = self.tree.get("parameters")
@@ -306,6 +351,7 @@ class _Builder:
             return []
         mapping = self.mapping(value, "`parameters`")
         if mapping is None:
+            self.names_incomplete = True
             return []
         names = [(k.text, k.loc) for k, _ in mapping.entries if self.identifier(k, "a parameter")]
         declared = set(self.declare(names, "parameter"))
@@ -341,8 +387,9 @@ class _Builder:
                 return parse_number(scalar.text, source_of(scalar))
             except ExpressionError:
                 pass
-        everything = {n: "a parameter value must be a number (it may use `pi`, `E`, functions)"
-                      for n in self.declared}
+        everything = {n: f"the value of `{name}` must be a number (it may use `pi`, `E` and "
+                         f"functions), but `{n}` is {article(role)}"
+                      for n, (role, _) in self.declared.items()}
         value = self.parse(scalar, {}, f"the value of `{name}`", forbidden=everything)
         return value
 
@@ -353,6 +400,7 @@ class _Builder:
             return {}
         mapping = self.mapping(value, "`definitions`")
         if mapping is None:
+            self.names_incomplete = True
             return {}
         names = [(k.text, k.loc) for k, _ in mapping.entries
                  if self.identifier(k, "a definition")]
@@ -363,11 +411,14 @@ class _Builder:
         parsed, where = {}, {}
         for key, spec in mapping.entries:
             if key.text in declared:
-                expr = self.parse(spec, allowed, f"definition `{key.text}`",
+                expr = self.parse(spec, allowed, f"the definition of `{key.text}`",
                                   forbidden=self.forbidden_inputs())
                 if expr is not None:
                     parsed[key.text], where[key.text] = expr, key.loc
+                else:
+                    self.unusable.add(key.text)
         order = self.definition_order(parsed, placeholders, where)
+        self.unusable |= set(parsed) - set(order)
         for name in order:
             self.resolved[name] = parsed[name].xreplace(
                 {placeholders[d]: self.resolved[d] for d in self.uses(parsed[name], placeholders)
@@ -379,39 +430,47 @@ class _Builder:
         return sorted(n for n, s in placeholders.items() if s in expr.free_symbols)
 
     def definition_order(self, parsed, placeholders, where) -> list[str]:
-        """Topological order of the definitions; a cycle is an error naming it."""
+        """Topological order of the usable definitions; each cycle is an error naming it.
+
+        A definition on a cycle, or using one, or using a definition that failed to
+        parse, is left out of the order (and so becomes unusable, silently).
+        """
         order, state = [], {}
 
-        def visit(name, trail):
-            if state.get(name) == "done":
-                return
+        def visit(name, trail) -> bool:
+            if state.get(name) in ("done", "bad"):
+                return state[name] == "done"
             if state.get(name) == "active":
                 cycle = trail[trail.index(name):] + [name]
                 self.error(where[cycle[0]], "circular definition: " + " -> ".join(cycle))
-                raise _Cycle
+                for member in cycle:
+                    state[member] = "bad"
+                return False
             state[name] = "active"
+            good = True
             for dep in self.uses(parsed[name], placeholders):
-                if dep in parsed:
-                    visit(dep, trail + [name])
-            state[name] = "done"
-            order.append(name)
+                if dep not in parsed or not visit(dep, trail + [name]):
+                    good = False
+            if state[name] == "active":
+                state[name] = "done" if good else "bad"
+            if state[name] == "done":
+                order.append(name)
+            return state[name] == "done"
 
         for name in parsed:
-            try:
-                visit(name, [])
-            except _Cycle:
-                return [n for n in order]
+            visit(name, [])
         return order
 
     def nodes(self):
         value = self.tree.get("nodes")
         nodes: dict[str, Node] = {}
-        if value is None:
-            return nodes, "", {}
-        mapping = self.mapping(value, "`nodes`")
+        self.hinge_aliases = {}
+        mapping = self.mapping(value, "`nodes`") if value is not None else None
         if mapping is None:
+            self.nodes_incomplete = True
             return nodes, "", {}
         for key, spec in mapping.entries:
+            self.declared_nodes.add(key.text)
             name = self.identifier(key, "a node")
             if name is None:
                 continue
@@ -423,7 +482,7 @@ class _Builder:
         for alias in hinge:
             nodes.pop(alias, None)
         references = [n for n in nodes.values() if n.kind == "reference"]
-        if not references and nodes:
+        if not references and len(nodes) == len(mapping.entries):  # else a bad node may be it
             self.error(mapping.loc, "no reference node: mark exactly one node `reference`")
         for extra in references[1:]:
             self.error(extra.loc, f"a second reference node `{extra.name}` (the reference is "
@@ -492,15 +551,17 @@ class _Builder:
                     self.error(item.loc, f"node `{name}` is hinged twice")
                 else:
                     members.append((name, item.loc))
+            if len(group_seq.items) < 2:
+                self.error(group_seq.loc, "a `hinge` group joins at least two nodes")
+                continue
             if len(members) < 2:
-                if members:
-                    self.error(group_seq.loc, "a `hinge` group joins at least two nodes")
                 continue
             first = members[0][0]
             for name, loc in members[1:]:
                 if nodes[name].kind == "reference":
                     self.error(loc, f"the reference `{name}` must come first in its `hinge` group")
-                elif nodes[name].sides is not None:
+                    continue
+                if nodes[name].sides is not None:
                     self.error(loc, f"`{name}` has an incidence list and cannot be hinged onto `{first}`")
                 aliases[name] = first
         return aliases
@@ -550,10 +611,12 @@ class _Builder:
                 else:
                     self.error(k.loc, f"unknown key `{k.text}` in branch `{name}`"
                                f"{did_you_mean(k.text, allowed)}")
+            misspelt = typo_targets(spec, allowed)
             for k in required:
-                if spec.get(k) is None:
+                if spec.get(k) is None and k not in misspelt:
                     self.error(spec.loc, f"branch `{name}` ({branch_type}) is missing `{k}`")
             tail, head, between = self.endpoints(name, spec, nodes, hinge, directed)
+            self.branch_ends[name] = (tail, head, between)
             exprs = {}
             for k in required + optional:
                 if spec.get(k) is None:
@@ -597,7 +660,7 @@ class _Builder:
             return None
         try:
             return parse_equation(source_of(scalar), names, branches=branches, own_branch=own,
-                                  what=f"law of branch `{own}`")
+                                  what=f"the law of branch `{own}`")
         except ExpressionError as exc:
             self.sink.extend(exc.diagnostics)
             return None
@@ -610,6 +673,8 @@ class _Builder:
             law = affine_law(name, residual_of(branch_type, name, exprs), names, inputs)
             check_configuration_use(branch_type, name, law, exprs, configuration)
         except LawError as exc:
+            if exc.key is not None and spec.get(exc.key) is not None:
+                loc = spec.get(exc.key).loc
             self.error(loc, f"branch `{name}`: {exc.args[0]}")
             return None
         return law
@@ -631,8 +696,9 @@ class _Builder:
                 return None
             canonical = hinge.get(ident, ident)
             if canonical not in nodes:
-                self.error(value.loc, f"branch `{name}` is on undeclared node `{ident}`"
-                           f"{did_you_mean(ident, nodes)}")
+                if ident not in self.declared_nodes and not self.nodes_incomplete:
+                    self.error(value.loc, f"branch `{name}` is on undeclared node `{ident}`"
+                               f"{did_you_mean(ident, nodes)}")
                 return None
             return canonical
 
@@ -667,14 +733,16 @@ class _Builder:
         seq = self.sequence(value, "`torque_branches`")
         if seq is None:
             return ()
-        result = []
+        result, complete = [], True
         for item in seq.items:
             name = self.identifier(item, "a torque branch")
             if name is None:
+                complete = False
                 continue
             if name in result:
                 self.error(item.loc, f"torque branch `{name}` is listed twice")
                 continue
+            complete = complete and name in branches
             if name not in branches:
                 if name not in self.declared_branches:  # else its own error was reported
                     self.error(item.loc, f"unknown torque branch `{name}`"
@@ -685,8 +753,11 @@ class _Builder:
                            "generator (Theorem 2: x = P(θ))")
                 continue
             result.append(name)
+        self.torque_list_complete = complete
         if not result and not self.sink.has_errors:
             self.error(seq.loc, "`torque_branches` must name at least one branch")
+        if not complete:  # what the list lacks would only be guessed at
+            return tuple(result)
         configuration = {self.symbols[n] for n, (r, _) in self.declared.items()
                          if r == "configuration variable"}
         for branch in branches.values():
@@ -710,7 +781,7 @@ class _Builder:
         if value is None:
             return {}, {}
         if directed:
-            self.error(value.loc, "`geometry` belongs to the undirected form; a file with "
+            self.error(self.tree.key_node("geometry").loc, "`geometry` belongs to the undirected form; a file with "
                        "`torque_branches` is a directed G* with its augmenting branches written out")
             return {}, {}
         mapping = self.mapping(value, "`geometry`")
@@ -731,7 +802,7 @@ class _Builder:
                     self.error(k.loc, f"unknown {kind} `{k.text}` in `geometry.{key}`"
                                f"{did_you_mean(k.text, known)}")
                     continue
-                expr = self.parse(v, names, f"`geometry.{key}.{k.text}`",
+                expr = self.parse(v, names, f"the entry `geometry.{key}.{k.text}`",
                                   forbidden=self.forbidden_inputs())
                 if expr is not None and (key == "attachments" or name in branches):
                     entries[name] = GeometryEntry(expr, k.loc)
@@ -741,10 +812,14 @@ class _Builder:
     def check_incidence_lists(self, nodes, branches, directed):
         """Each list partitions the node's branches; in G* the sides have opposite signs."""
         at_node: dict[str, list[str]] = {n: [] for n in nodes}
-        for b in branches.values():
-            for end in ((b.tail, b.head) if b.between is None else b.between):
-                if end in at_node and b.name not in at_node[end]:
-                    at_node[end].append(b.name)
+        unknown_ends = set()  # branches whose endpoints are themselves in error
+        for name, (tail, head, between) in self.branch_ends.items():
+            ends = (tail, head) if between is None else between
+            if None in ends:
+                unknown_ends.add(name)
+            for end in ends:
+                if end in at_node and name not in at_node[end]:
+                    at_node[end].append(name)
         for node in nodes.values():
             if node.kind == "actuator" and node.sides is None and not directed:
                 self.error(node.loc, f"actuator node `{node.name}` needs its nodal incidence list "
@@ -757,9 +832,11 @@ class _Builder:
             for name, loc in listed:
                 if name in seen:
                     self.error(loc, f"branch `{name}` appears twice in the incidence list of `{node.name}`")
-                elif name not in at_node[node.name]:
-                    self.error(loc, f"branch `{name}` in the incidence list of `{node.name}` is not "
-                               f"incident on `{node.name}`")
+                elif name not in at_node[node.name] and name not in unknown_ends:
+                    if name in self.branch_ends or getattr(self, "declared_branches", None) is None \
+                            or name not in self.declared_branches:
+                        self.error(loc, f"branch `{name}` in the incidence list of `{node.name}` is "
+                                   f"not incident on `{node.name}`")
                 seen.add(name)
             for name in at_node[node.name]:
                 if name not in seen:
@@ -805,16 +882,17 @@ class _Builder:
             rows = self.sequence(mapping.get("G"), "`expect.G`")
             if rows is not None:
                 if len(rows.items) != n_config:
-                    self.error(rows.loc, f"`expect.G` has {len(rows.items)} rows; G has one per "
-                               f"configuration variable ({n_config})")
+                    self.error(rows.loc, f"`expect.G` has {entries(len(rows.items), 'row', 'rows')}; "
+                               f"G has one per configuration variable ({n_config})")
                 parsed_rows = []
                 for row in rows.items:
                     row_seq = self.sequence(row, "a row of `expect.G`")
                     if row_seq is None:
                         continue
                     if len(row_seq.items) != n_inputs:
-                        self.error(row_seq.loc, f"this row of `expect.G` has {len(row_seq.items)} "
-                                   f"entries; G has one column per input ({n_inputs})")
+                        self.error(row_seq.loc, f"this row of `expect.G` has "
+                                   f"{entries(len(row_seq.items))}; G has one column per input "
+                                   f"({n_inputs})")
                     parsed_rows.append(tuple(self.parse(e, names, "an entry of `expect.G`",
                                                         forbidden=forbidden) for e in row_seq.items))
                 G = tuple(parsed_rows)
@@ -822,12 +900,8 @@ class _Builder:
             seq = self.sequence(mapping.get("S"), "`expect.S`")
             if seq is not None:
                 if len(seq.items) != n_config:
-                    self.error(seq.loc, f"`expect.S` has {len(seq.items)} entries; S has one per "
+                    self.error(seq.loc, f"`expect.S` has {entries(len(seq.items))}; S has one per "
                                f"configuration variable ({n_config})")
                 S = tuple(self.parse(e, names, "an entry of `expect.S`", forbidden=forbidden)
                           for e in seq.items)
         return Expectation(G, S, mapping.loc)
-
-
-class _Cycle(Exception):
-    pass

@@ -39,7 +39,7 @@ def parse_assignments(text: str | None, network) -> dict:
             raise AssignmentError(f"`{name}` is given twice")
         try:
             values[name] = parse_expression(Source(value.strip(), SourceLocation("--at")), {},
-                                            what=f"value of `{name}`")
+                                            what=f"the value of `{name}`")
         except ExpressionError as exc:
             raise AssignmentError(exc.diagnostics[0].message) from None
         if values[name].free_symbols or not values[name].is_real:

@@ -195,8 +195,8 @@ def structural_problems(tableau: Tableau) -> list[Diagnostic]:
         what = _generators(network, branches, "force", "branches whose displacements no law determines")
         problems.append(_ill_posed(network, branches[0], (
             f"the branches {', '.join(branches)} form a cutset made only of {what}: they "
-            f"separate {', '.join(side)} from the reference, whose position is then undetermined "
-            "and whose forces must balance"),
+            f"separate {', '.join(side)} from the reference, so the position of that part is "
+            "undetermined and the forces on it must balance"),
             ("connect that part to the reference through a displacement generator or a spring",)))
     return problems
 
@@ -251,8 +251,11 @@ def _floating_parts(tableau) -> list[Diagnostic]:
         branches = sorted({b for n in component for _, b in adjacency[n]},
                           key=tableau.layout.branch_index)
         loc = network.node(names[0]).loc
-        what = f"node `{names[0]}` is" if len(names) == 1 else f"nodes {', '.join(names)} are"
-        via = f" (its branches: {', '.join(branches)})" if branches else " (no branch reaches it)"
+        if len(names) == 1:
+            what, whose = f"node `{names[0]}` is", "its"
+        else:
+            what, whose = "nodes " + ", ".join(f"`{n}`" for n in names) + " are", "their"
+        via = f" ({whose} branches: {', '.join(branches)})" if branches else " (no branch reaches it)"
         problems.append(Diagnostic(loc, f"ill-posed: {what} not connected to the reference "
                                    f"`{tableau.layout.reference}`{via}", code="ill-posed"))
     return problems

@@ -38,73 +38,9 @@ EXPECT_PREFIX = "# expect: "
 ERROR_LINE = re.compile(r"^\S.*?: error: ")
 OTHER_ALLOWED_LINE = re.compile(r"^(    note: |\S.*?: warning: )")
 
-_CASCADE = ("follow-on error: a name whose own definition failed is then reported as "
-            "`unknown name` (and its branch's node as lacking a torque branch), although it is "
-            "declared; only the first error should be printed")
-
 # file stem -> why the current message is wrong (the file holds the message it should print)
 XFAIL = {
-    "circular_definition": "follow-on errors after a cycle: `unknown name `P1`` although P1 is "
-                           "declared, and `unknown name `P2`` for the other definitions resolved "
-                           "after the cycle is found (definition_order stops at the first cycle)",
-    "self_definition": "follow-on errors after a cycle: `unknown name `P1`` and `unknown name "
-                       "`P2`` although P2 is a valid definition",
-    "unknown_name_in_definition": _CASCADE,
-    "input_in_definition": _CASCADE,
-    "branch_reference_in_definition": _CASCADE,
-    "deep_nesting": "'syntax error in the the stiffness ...: the the stiffness ... is nested too "
-                    "deeply': doubled 'the the', the text repeats itself, and it is not a syntax error",
-    "deep_nesting_unary": "'the the stiffness of branch `b3`': `what` already starts with 'the'",
-    "division_by_zero": "'division by zero in the the stiffness of branch `b3`'",
-    "expression_syntax_error": "'syntax error in the the stiffness of branch `b3`'",
-    "infinite_parameter": "'syntax error in the the value of `K`'",
-    "branch_reference_in_expect": "'not allowed in a an entry of `expect.S`'",
-    "branch_reference_in_parameter": "'not allowed in a the value of `K`'",
-    "expect_wrong_shape": "grammar: 'has 1 entries'",
-    "geometry_in_directed": "located at the first key inside `geometry` (line 34) instead of "
-                            "the `geometry` key the message is about (33:1)",
-    "hinge_reference_not_first": "follow-on errors: 'no reference node' and 'branch `b1` starts "
-                                 "and ends at node `n1`' after the reference was (wrongly) "
-                                 "hinged away; only the hinge error is real",
-    "hinge_unknown_node": "follow-on error: 'a `hinge` group joins at least two nodes', but the "
-                          "group does name two nodes; one of them is unknown",
-    "ill_posed_disconnected": "grammar: 'nodes n6, n7 are not connected ... (its branches: b8)'",
-    "ill_posed_force_cutset": "unclear: 'they separate n3, n4 from the reference, whose position "
-                              "is then undetermined' reads as the reference's position",
-    "ill_posed_zero_stiffness": "unclear: 'from the reference, whose position is then "
-                                "undetermined' reads as the reference's position",
-    "missing_nodes": "14 follow-on errors 'branch `bN` is on undeclared node ...' when `nodes` "
-                     "itself is missing",
-    "wrong_type_nodes_list": "14 follow-on errors 'branch `bN` is on undeclared node ...' when "
-                             "`nodes` is there but has the wrong type",
-    "wrong_type_inputs": "follow-on errors 'unknown name `F1`' / '`F2`' after `inputs: F1`: the "
-                         "names are written in `inputs`, only its form is wrong",
-    "name_declared_twice": "grammar: 'already declared as a input'",
-    "reserved_input_name": "grammar: 'cannot name a input'",
-    "rest_length_depends_on_theta": "located at `stiffness` (27:33) instead of the offending "
-                                    "`rest_length` value (27:49)",
-    "unknown_node_kind": "follow-on errors 'branch `b6` is on undeclared node `n2`': n2 is "
-                         "declared, only its kind is misspelt",
-    "code_starred_argument": "wrong message for `sin(*K)`: '`sin` takes 1 argument, not 1'",
-    "version_as_text": "confusing: 'unsupported schema version `1`: this fingerlike reads "
-                       "`fingerlike: 1`' for `fingerlike: \"1\"` (the text, not the number)",
-    "yaml_control_character": "not located (1:1 instead of 4:11), PyYAML's wording, and a second "
-                              "stderr line '  in \"<unicode string>\", position 24' that is "
-                              "neither an error nor a note",
-    "torque_branch_unknown": "follow-on errors for a misspelt torque branch (`b77`): 'mechanical "
-                             "node `n2` meets no torque branch' and 'branch `b7` depends on the "
-                             "configuration but is not in `torque_branches`'; the did-you-mean "
-                             "already says it all",
-    "multiline_expression": "an error inside a block scalar (`|`) is located at the `|` (29:16) "
-                            "instead of the name on its line (31:9)",
-    "undirected_between_three_nodes": "follow-on errors 'branch `b3` in the incidence list of "
-                                      "`n3` is not incident on `n3`' (and `n4`): b3 is written "
-                                      "between them, only its `between` is malformed",
-    "undirected_fixed_directions_contradict": "the same error is printed twice",
-    "undirected_attachment_of_actuator": "grammar: 'which is a actuator node'",
-    "undirected_undirectable_loop": "exit code 3: StopIteration in graph.py `undirectable` "
-                                    "(`next(...)` finds no common node); the expected message "
-                                    "is a proposal, adjust it when the crash is fixed",
+    'multiline_expression': 'an error inside a block scalar (`|`) is located at the `|` (29:16) instead of the name on its line (31:9)',
 }
 
 
@@ -227,8 +163,6 @@ def test_json_format_reports_ill_posed_network(path):
         assert isinstance(diagnostic["line"], int) and diagnostic["line"] > 0
 
 
-@pytest.mark.xfail(strict=True, reason="the nesting limit counts a flat sum's left-deep AST: a "
-                   "sum of 120 terms is rejected as 'nested more than 100 levels deep'")
 def test_flat_sum_of_many_terms_is_not_too_deep(tmp_path):
     """The flip side of the nesting limit: a long but flat expression is fine."""
     text = (REPO_ROOT / "networks" / "listings" / "example1.yaml").read_text(encoding="utf-8")

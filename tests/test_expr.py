@@ -82,7 +82,7 @@ def test_law_equation_is_lhs_minus_rhs():
     ("sqrt(-1)", "f.yaml:3:10: error: `sqrt(-1)` is not a real number"),
     ("sin(a, b)", "f.yaml:3:10: error: `sin` takes 1 argument, not 2"),
     ("a +", "f.yaml:3:13: error: syntax error in the expression: invalid syntax"),
-    ("x(b1)", "f.yaml:3:10: error: `x(...)` branch references are not allowed in a expression"),
+    ("x(b1)", "f.yaml:3:10: error: `x(...)` branch references are not allowed in the expression"),
     ("1e401", "f.yaml:3:10: error: the number `1e401` is too large to work with"),
     ("a**65", "f.yaml:3:10: error: the exponent 65 is too large (at most 64 in magnitude)"),
 ])

@@ -57,7 +57,7 @@ def test_alias_bomb_is_bounded():
 
 def test_tags_cannot_construct_objects():
     assert messages("a: !!python/object:os.system ls\n") == [
-        "t.yaml:1:4: error: YAML tags are not supported (`tag:yaml.org,2002:python/object:os.system`)"]
+        "t.yaml:1:4: error: YAML tags are not supported (`!!python/object:os.system`)"]
 
 
 def test_non_utf8_bytes_are_located():

@@ -110,7 +110,7 @@ def test_incidence_list_must_partition_the_branches_at_its_node():
     ("torque_branches: [b1, b7]", "torque_branches: [b1, b7, b3]",
      "torque branch `b3` must be an independent displacement generator"),
     ("configuration: [theta]", "configuration: [theta, x]", "`x` is reserved and cannot name a configuration variable"),
-    ("inputs: [F1, F2]", "inputs: [F1, F2, K]", "`K` is already declared as a input"),
+    ("inputs: [F1, F2]", "inputs: [F1, F2, K]", "`K` is already declared as an input"),
 ])
 def test_rules_of_the_design(old, new, expected):
     text = listing("example1")

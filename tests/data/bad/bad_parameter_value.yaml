@@ -1,4 +1,4 @@
-# expect: {path}:11:14: error: a parameter value must be a number (it may use `pi`, `E`, functions)
+# expect: {path}:11:14: error: the value of `K` must be a number (it may use `pi`, `E` and functions), but `theta` is a configuration variable
 # a parameter value that is not a number
 fingerlike: 1
 name: example1

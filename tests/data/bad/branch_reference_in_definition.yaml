@@ -1,4 +1,4 @@
-# expect: {path}:15:18: error: `x(...)` branch references are not allowed in a definition `P1`
+# expect: {path}:15:18: error: `x(...)` branch references are not allowed in the definition of `P1`
 # x(b) in a definition
 fingerlike: 1
 name: example1

@@ -1,4 +1,4 @@
-# expect: {path}:27:34: error: this kind of expression (ListComp) is not allowed; use numbers, names, + - * / **, and the functions abs, acos, asin, atan, atan2, cos, cosh, exp, log, sign, sin, sinh, sqrt, tan, tanh
+# expect: {path}:27:34: error: a comprehension is not allowed in an expression; use numbers, names, + - * / **, and the functions abs, acos, asin, atan, atan2, cos, cosh, exp, log, sign, sin, sinh, sqrt, tan, tanh
 # a comprehension in an expression
 fingerlike: 1
 name: example1

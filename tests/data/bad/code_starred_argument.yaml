@@ -1,4 +1,4 @@
-# expect: {path}:27:34: error: `sin` takes no starred arguments (`*...`)
+# expect: {path}:27:34: error: starred arguments (`*`) are not allowed in an expression
 # a starred argument in a call
 fingerlike: 1
 name: example1

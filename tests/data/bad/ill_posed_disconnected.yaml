@@ -1,4 +1,4 @@
-# expect: {path}:24:3: error: ill-posed: nodes n6, n7 are not connected to the reference `base` (their branches: b8)
+# expect: {path}:24:3: error: ill-posed: nodes `n6`, `n7` are not connected to the reference `base` (their branches: b8)
 # ill-posed: a part (n6, n7) not connected to the reference
 fingerlike: 1
 name: example1

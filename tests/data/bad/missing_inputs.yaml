@@ -1,6 +1,4 @@
-# expect: {path}:5:1: error: the network file is missing the required key `inputs`
-# expect: {path}:27:28: error: unknown name `F1`
-# expect: {path}:30:28: error: unknown name `F2`
+# expect: {path}:3:1: error: the network file is missing the required key `inputs`
 # the required key `inputs` is missing
 fingerlike: 1
 name: example1

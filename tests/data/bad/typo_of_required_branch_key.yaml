@@ -1,5 +1,4 @@
-# expect: {path}:29:7: error: branch `b4` (displacement) is missing `value`
-# expect: {path}:29:28: error: unknown key `valeu` in branch `b4` (did you mean `value`?)
+# expect: {path}:28:28: error: unknown key `valeu` in branch `b4` (did you mean `value`?)
 # a typo of a required branch key (`valeu`)
 fingerlike: 1
 name: example1

@@ -1,4 +1,4 @@
-# expect: {path}:26:3: error: the fixed direction of `b3` contradicts that of `b2` through the incidence lists of n3, n4
+# expect: {path}:26:3: error: the fixed direction of `b3` contradicts that of `b2`: the incidence list of `n3` asks for the opposite
 # undirected form: two fixed directions (b2 and b3 both enter n3) that contradict n3's incidence list
 fingerlike: 1
 name: example1

@@ -1,4 +1,4 @@
-# expect: {path}:22:3: error: the loop b3, b8 is undirectable: its branches are on the same side of the incidence list of `n3` but on opposite sides at `n4`
+# expect: {path}:29:3: error: undirectable loop n3 -> n4 -> n3 (b3, b8): at `n3` its two branches are on the same side of the incidence list, so its directions cannot agree all the way round; only an isolated loop (no branches at its nodes but its own, except at the hook node nearest the reference) can be transformed (appendix A)
 # undirected form: a loop b3, b8 that the incidence lists of n3 and n4 cannot direct (not isolated: n4 also carries b4)
 fingerlike: 1
 name: example1

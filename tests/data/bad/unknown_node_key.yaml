@@ -1,5 +1,4 @@
-# expect: {path}:21:7: error: node `n3` is missing the required key `actuator`
-# expect: {path}:21:8: error: unknown key `actuater` in node `n3` (did you mean `actuator`?)
+# expect: {path}:20:8: error: unknown key `actuater` in node `n3` (did you mean `actuator`?)
 # an unknown key in an actuator node (a typo of `actuator`)
 fingerlike: 1
 name: example1

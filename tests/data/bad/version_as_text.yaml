@@ -1,4 +1,4 @@
-# expect: {path}:3:13: error: unsupported schema version `"1"` (a quoted text): this fingerlike reads `fingerlike: 1`
+# expect: {path}:3:13: error: the schema version is the number 1, not the text "1": write `fingerlike: 1` without quotes
 # the schema version written as a quoted text
 fingerlike: "1"
 name: example1

@@ -1,4 +1,4 @@
-# expect: {path}:4:11: error: the file contains the control character U+0007, which YAML does not allow
+# expect: {path}:4:11: error: the character U+0007 is not allowed in a YAML file
 # a control character (BEL) in the file
 fingerlike: 1
 name: example1

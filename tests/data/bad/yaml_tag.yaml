@@ -1,4 +1,4 @@
-# expect: {path}:4:7: error: YAML tags are not supported (`tag:yaml.org,2002:python/object/apply:os.system`)
+# expect: {path}:4:7: error: YAML tags are not supported (`!!python/object/apply:os.system`)
 # an explicit YAML tag (a classic code-execution vector in other loaders)
 fingerlike: 1
 name: !!python/object/apply:os.system [ls]
