@@ -112,7 +112,8 @@ class _Graph:
             names = [n for n in floating if n in part]
             floating = [n for n in floating if n not in part]
             branches = [b for b in self.order if self.ends[b][0] in part]
-            what = f"node `{names[0]}` is" if len(names) == 1 else f"nodes {', '.join(names)} are"
+            what = f"node `{names[0]}` is" if len(names) == 1 else \
+                "nodes " + ", ".join(f"`{n}`" for n in names) + " are"
             via = f" (branches {', '.join(branches)})" if branches else ""
             sink.error(self.network.node(names[0]).loc,
                        f"{what} not connected to the reference `{self.reference}`{via}; if this "
