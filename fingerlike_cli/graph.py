@@ -274,31 +274,64 @@ class _Graph:
         return component
 
     def anchor_component(self, start, component, sink):
-        """Flip a group's orientations to honour its fixed branches, else the outward rule."""
-        anchors = []  # (branch, node, orientation the branch's fixed direction asks for)
+        """Flip a group's orientations to honour its anchors, and check that they agree.
+
+        Anchors are the fixed `from`/`to` branches and the twigs that hang the group
+        from the reference or a mechanical node, which point outward (design rule 2).
+        Anchors that disagree would silently reverse a branch (a muscle pushing
+        instead of pulling), so they are an error naming the loop between them.
+        """
+        members = set(component)
+        anchors = []  # (branch, actuator node, orientation that anchor asks for)
         for n in component:
-            for _, b in self.adjacent[n]:
+            for other, b in self.adjacent[n]:
                 if b in self.fixed:
                     tail, head = self.fixed_direction(b)
-                    incidence = 1 if head == n else -1
-                    anchors.append((b, n, incidence * self.side[n, b]))
-        flip = 1
-        if anchors:
-            b0, n0, wanted = anchors[0]
-            flip = wanted * self.orientation[n0]
-            reported = {b0}
-            for b, n, wanted_n in anchors[1:]:
-                if flip * self.orientation[n] != wanted_n and b not in reported:
-                    reported.add(b)
-                    via = (f"the incidence list of `{n}`" if n == n0 else
-                           f"the incidence lists from `{n0}` to `{n}`")
-                    sink.error(self.branch[b].loc, f"the fixed direction of `{b}` contradicts that of "
-                               f"`{b0}`: {via} asks for the opposite", code="fixed-clash")
-        elif start in self.parent:
-            parent, twig = self.parent[start]  # the twig the group hangs from points outward
-            flip = self.side[start, twig] * self.orientation[start]
+                    anchors.append((b, n, (1 if head == n else -1) * self.side[n, b]))
+                elif self.kind[other] != "actuator" and self.parent.get(n) == (other, b):
+                    anchors.append((b, n, self.side[n, b]))  # outward: the twig enters n
+        anchors.sort(key=lambda a: (a[0] not in self.fixed, self.order.index(a[0])))
+        if not anchors:
+            return
+        b0, n0, wanted = anchors[0]
+        flip = wanted * self.orientation[n0]
+        reported = set()
+        for b, n, wanted_n in anchors[1:]:
+            if flip * self.orientation[n] == wanted_n or b in reported or b == b0:
+                continue
+            reported.add(b)
+            sink.error(self.branch[b].loc, self._anchor_clash(b0, n0, b, n, members),
+                       code="undirectable")
         for n in component:
             self.orientation[n] *= flip
+
+    def _anchor_clash(self, b0, n0, b, n, members) -> str:
+        def why(branch):
+            return "is fixed" if branch in self.fixed else "runs outward from " \
+                f"`{self._outer_end(branch)}`"
+
+        if n == n0:
+            via = f"the incidence list of `{n}`"
+        else:
+            nodes, _ = self._constraint_path(n0, n)
+            via = "the incidence lists of " + ", ".join(f"`{x}`" for x in nodes)
+        return (f"undirectable: `{b0}` {why(b0)} and `{b}` {why(b)}, but {via} give them "
+                "opposite directions; check the sides of those lists (or fix a direction "
+                "with `from`/`to`)")
+
+    def _outer_end(self, branch) -> str:
+        u, v = self.ends[branch]
+        return u if self.kind[u] != "actuator" else v
+
+    def _constraint_path(self, n, m):
+        """Nodes and branches from n to m along the orientation tree of their group."""
+        walk_n, walk_m = self._constraint_walk(n), self._constraint_walk(m)
+        names_n, names_m = [x for x, _ in walk_n], [y for y, _ in walk_m]
+        common = next(x for x in names_n if x in set(names_m))  # their nearest common ancestor
+        i, j = names_n.index(common), names_m.index(common)
+        nodes = names_n[:i + 1] + names_m[:j][::-1]
+        branches = [b for _, b in walk_n[:i]] + [b for _, b in walk_m[:j]][::-1]
+        return nodes, branches
 
     def decided_direction(self, b, sink):
         if b in self.fixed:
@@ -317,14 +350,8 @@ class _Graph:
 
     def undirectable(self, link, n, m, sink):
         """An odd loop among actuator nodes: cut it if isolated (appendix A), else report it."""
-        walk_n, walk_m = self._constraint_walk(n), self._constraint_walk(m)
-        names_n, names_m = [x for x, _ in walk_n], [y for y, _ in walk_m]
-        common = next(x for x in names_n if x in set(names_m))  # their nearest common ancestor
-        i, j = names_n.index(common), names_m.index(common)
-        nodes_n, nodes_m = names_n[:i + 1], names_m[:j + 1]
-        branches_n, branches_m = [b for _, b in walk_n[:i]], [b for _, b in walk_m[:j]]
-        nodes = nodes_n + nodes_m[-2::-1]  # n ... common ... m
-        branches = branches_n + branches_m[::-1] + [link]  # around the loop, back to n
+        nodes, path = self._constraint_path(n, m)
+        branches = path + [link]  # around the loop, back to n
         at_node = {x: (branches[i - 1], branches[i]) for i, x in enumerate(nodes)}
         turns = [x for x, (a, c) in at_node.items() if self.side[x, a] == self.side[x, c]]
         hook = min(nodes, key=lambda x: self.depth[x])
