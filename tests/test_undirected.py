@@ -165,20 +165,21 @@ def rename_tree(raw: dict, mapping: dict) -> dict:
     return out
 
 
-def swap_sides(raw: dict, nodes) -> dict:
+def _reversed_pairs(raw: dict, section: str, key: str, names) -> dict:
+    """A copy of ``raw`` with the two-element list ``raw[section][name][key]`` reversed."""
     out = copy.deepcopy(raw)
-    for n in nodes:
-        first, second = out["nodes"][n]["actuator"]
-        out["nodes"][n]["actuator"] = [second, first]
+    for name in names:
+        first, second = out[section][name][key]
+        out[section][name][key] = [second, first]
     return out
+
+
+def swap_sides(raw: dict, nodes) -> dict:
+    return _reversed_pairs(raw, "nodes", "actuator", nodes)
 
 
 def reverse_between(raw: dict, branches) -> dict:
-    out = copy.deepcopy(raw)
-    for b in branches:
-        a, c = out["branches"][b]["between"]
-        out["branches"][b]["between"] = [c, a]
-    return out
+    return _reversed_pairs(raw, "branches", "between", branches)
 
 
 def move_to_other_side(raw: dict, node: str, branch: str) -> dict:
