@@ -311,13 +311,15 @@ class _Graph:
                 f"`{self._outer_end(branch)}`"
 
         if n == n0:
-            via = f"the incidence list of `{n}`"
+            via = f"the incidence list of `{n}` gives"
         else:
             nodes, _ = self._constraint_path(n0, n)
-            via = "the incidence lists of " + ", ".join(f"`{x}`" for x in nodes)
-        return (f"undirectable: `{b0}` {why(b0)} and `{b}` {why(b)}, but {via} give them "
-                "opposite directions; check the sides of those lists (or fix a direction "
-                "with `from`/`to`)")
+            via = "the incidence lists of " + ", ".join(f"`{x}`" for x in nodes) + " give"
+        advice = ("check the sides of the lists and the `from`/`to` directions"
+                  if b0 in self.fixed or b in self.fixed else
+                  "check the sides of those lists (or fix a direction with `from`/`to`)")
+        return (f"undirectable: `{b0}` {why(b0)} and `{b}` {why(b)}, but {via} them opposite "
+                f"directions; {advice}")
 
     def _outer_end(self, branch) -> str:
         u, v = self.ends[branch]

@@ -94,6 +94,18 @@ def test_example1_incidence_matrix_is_the_printed_one():
     assert tableau.incidence_matrix(reduced=True) == printed[:5, :]
 
 
+@pytest.fixture(scope="module")
+def ctx():
+    network = listing_network("example1")
+    s = network.symbols
+    theta, R1, R2, R2p, K, L1, L2, F1, F2 = (s[n] for n in (
+        "theta", "R1", "R2", "R2p", "K", "L1", "L2", "F1", "F2"))
+    P1 = R1 * theta + L1
+    P2 = -(R2 + R2p * theta) * theta + L2
+    return dict(solution=listing_torques("example1").solution, P1=P1, P2=P2, K=K,
+                L1=L1, L2=L2, F1=F1, F2=F2)
+
+
 class TestExample1Solution:
     """The solution printed in section 4.1, with its misprints corrected by derivation.
 
@@ -108,17 +120,6 @@ class TestExample1Solution:
     The paper prints f with eight entries and f_a = (F1, F2); the signs derived
     here give tau = (DθP1 f1, DθP2 f7) = (-R1 F1, (R2 + 2R2'θ) F2), equation (7).
     """
-
-    @pytest.fixture(scope="class")
-    def ctx(self):
-        network = listing_network("example1")
-        s = network.symbols
-        theta, R1, R2, R2p, K, L1, L2, F1, F2 = (s[n] for n in (
-            "theta", "R1", "R2", "R2p", "K", "L1", "L2", "F1", "F2"))
-        P1 = R1 * theta + L1
-        P2 = -(R2 + R2p * theta) * theta + L2
-        return dict(solution=listing_torques("example1").solution, P1=P1, P2=P2, K=K,
-                    L1=L1, L2=L2, F1=F1, F2=F2)
 
     def test_node_displacements(self, ctx):
         P1, P2, F1, K, L1, L2 = (ctx[k] for k in ("P1", "P2", "F1", "K", "L1", "L2"))

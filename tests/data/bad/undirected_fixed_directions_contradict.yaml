@@ -1,4 +1,4 @@
-# expect: {path}:26:3: error: the fixed direction of `b3` contradicts that of `b2`: the incidence list of `n3` asks for the opposite
+# expect: {path}:26:3: error: undirectable: `b2` is fixed and `b3` is fixed, but the incidence list of `n3` gives them opposite directions; check the sides of the lists and the `from`/`to` directions
 # undirected form: two fixed directions (b2 and b3 both enter n3) that contradict n3's incidence list
 fingerlike: 1
 name: example1
