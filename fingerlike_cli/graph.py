@@ -9,16 +9,17 @@ them:
 1. G° after hinging; a part not connected to the reference is an error.
 2. The spanning tree: G° without the closing branches of `geometry.loops` and
    without all but one member of each group of parallel branches.
-3. Directions.  Each branch's direction and each actuator node's orientation
-   are ±1 unknowns; a branch b on side k of node n's incidence list must have
-   incidence σ_k·s_n there (σ = +1 for the first side, −1 for the second).
-   Twigs hanging from the reference or a mechanical node point outward; fixed
-   `from`/`to` branches keep their direction.  Propagating down the tree
-   decides every twig and node orientation; a link is then decided by its
-   actuator ends.  The system is a signed graph: it is consistent exactly when
-   every loop through actuator nodes has an even number of nodes where the loop
-   turns back (its two branches on the same side).  A loop with an odd number
-   is undirectable and reported with those nodes (appendix A).
+3. Directions.  Each actuator node's orientation s_n is a ±1 unknown; a branch
+   b on side k of node n's incidence list has incidence σ_k·s_n there (σ = +1
+   for the first side, −1 for the second), so a branch between two actuator
+   nodes ties their orientations (a signed graph).  It is consistent exactly
+   when every loop of actuator nodes has an even number of nodes where the loop
+   turns back (its two branches on the same side); a loop with an odd number is
+   undirectable and reported with those nodes.  Each connected group is then
+   oriented by its anchors: fixed `from`/`to` branches, and the twigs hanging it
+   from the reference or a mechanical node, which point outward.  Anchors that
+   disagree are an error, never a silent reversal.  Branches with no actuator
+   end are twigs (outward), parallel twins, or take their `between` order.
 4. An isolated undirectable loop (appendix A, figures 10 and 11) is cut open at
    its hook node h: one of its two ends moves to a new mechanical node h′
    attached at C(θ), and the loop's variables are rescaled, x′ = x/2 and
@@ -230,15 +231,18 @@ class _Graph:
         """Assign every direction; returns a hook to cut (appendix A), or None when done.
 
         As in the memo's G^m, a branch that ends on a mechanical node (or the
-        reference) imposes nothing there: only actuator nodes constrain.  Each
-        connected group of actuator nodes is oriented once, from a fixed branch
-        if it has one, else so that the twig it hangs from points outward.
+        reference) imposes no side there: only actuator nodes constrain, and a
+        loop through the mechanism is no parity loop.  Each connected group of
+        actuator nodes is oriented from its anchors (fixed branches, and the
+        twigs hanging it from the reference or a mechanical node, which point
+        outward), which must agree.
         """
         self.check_connected()
         self.spanning_tree()
         sink = DiagnosticSink()
+        position = {n.name: i for i, n in enumerate(self.network.nodes)}
         actuators = sorted((n for n, k in self.kind.items() if k == "actuator"),
-                           key=lambda n: (self.depth[n], self.network.nodes.index(self.network.node(n))))
+                           key=lambda n: (self.depth[n], position[n]))
         for start in actuators:
             if start in self.orientation:
                 continue
