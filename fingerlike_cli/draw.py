@@ -30,13 +30,13 @@ generated ones, in the order they were generated), attributes in a fixed order.
 
 from __future__ import annotations
 
-import os
-import secrets
 import shutil
 import subprocess
 from collections import deque
 from dataclasses import dataclass
 from pathlib import Path
+
+from .files import WriteError, write_atomic
 
 STAGES = ("original", "directed", "augmented")
 STAGE_TITLES = {"original": "G° (as written)", "directed": "G (directed)",
@@ -424,24 +424,8 @@ def render(text: str, path, *, timeout: float = DOT_TIMEOUT) -> Path:
 
 
 def _write_atomic(path: Path, write) -> None:
-    """Call ``write(tmp)`` on a fresh file beside ``path``, then move it into place."""
-    folder = path.parent
-    for _ in range(100):
-        tmp = folder / f".{path.name}.{secrets.token_hex(4)}.tmp"
-        try:  # created with the usual permissions (umask), unlike mkstemp's 0600
-            os.close(os.open(tmp, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o666))
-            break
-        except FileExistsError:
-            continue
-        except OSError as exc:
-            raise DrawError(f"cannot write `{path}`: {exc.strerror or exc}") from None
-    else:  # pragma: no cover
-        raise DrawError(f"cannot create a temporary file beside `{path}`")
+    """:func:`files.write_atomic`, its failures reported as :class:`DrawError`."""
     try:
-        write(tmp)
-        os.replace(tmp, path)
-    except OSError as exc:
-        raise DrawError(f"cannot write `{path}`: {exc.strerror or exc}") from None
-    finally:
-        if tmp.exists():
-            tmp.unlink()
+        write_atomic(path, write)
+    except WriteError as exc:
+        raise DrawError(str(exc)) from None
