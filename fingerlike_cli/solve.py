@@ -215,6 +215,11 @@ class RationalField:
         expr = numerator / denominator
         return expr.xreplace(self._back) if self._back else expr
 
+    def coefficient_expression(self, coefficient):
+        """A coefficient-field element (a gain, a pivot) back as a SymPy expression."""
+        expr = self.coefficients.to_sympy(coefficient)
+        return expr.xreplace(self._back) if self._back else expr
+
     @property
     def zero(self):
         return self.ring.zero
@@ -271,7 +276,22 @@ class Solution:
     domain: RationalField
     combinations: dict  # ("e", node) / ("f", branch) -> {source branch: field element}
     sources: dict  # branch -> (mu element, {input index: phi element})
+    pivots: tuple = ()  # the elimination's pivots, in the gains' field
     _affine_cache: dict = field(default_factory=dict, repr=False)
+
+    @property
+    def determinant(self):
+        """det T up to sign (and up to the unit diagonal of the eliminated x block).
+
+        Elimination subtracts multiples of rows and never scales them, so the
+        determinant of the reduced system is ± the product of its pivots; the
+        x = Aᵀe substitution has determinant 1.  Its factors are the conditions
+        under which the network is ill-posed for special parameter values.
+        """
+        product = self.domain.coefficients.one
+        for pivot in self.pivots:
+            product *= pivot
+        return product
 
     @property
     def layout(self):
@@ -406,9 +426,10 @@ def solve_tableau(tableau: Tableau, extra_expressions=()) -> Solution:
             sources[b] = (domain.element(law.mu),
                           {layout.inputs.index(u): domain.element(v) for u, v in law.phi.items()})
     combinations: dict = {}
+    pivots: list = []
     for nodes, branches in independent_parts(tableau):
-        combinations.update(_solve_part(tableau, domain, nodes, branches))
-    return Solution(tableau, domain, combinations, sources)
+        combinations.update(_solve_part(tableau, domain, nodes, branches, pivots))
+    return Solution(tableau, domain, combinations, sources, tuple(pivots))
 
 
 def independent_parts(tableau: Tableau):
@@ -449,7 +470,7 @@ def independent_parts(tableau: Tableau):
     return parts
 
 
-def _solve_part(tableau, domain, nodes, branches) -> dict:
+def _solve_part(tableau, domain, nodes, branches, pivots) -> dict:
     """Eliminate one independent part: unknowns e (its nodes) and f (its branches)."""
     K = domain.coefficients
     reference = tableau.layout.reference
@@ -480,10 +501,10 @@ def _solve_part(tableau, domain, nodes, branches) -> dict:
         rows.append({k: v for k, v in row.items() if v})
         rhs.append({b: one} if (law.mu != 0 or law.phi) else {})
     unknowns = [("e", n) for n in nodes] + [("f", b) for b in branches]
-    return _sparse_solve(rows, rhs, unknowns, K, tableau)
+    return _sparse_solve(rows, rhs, unknowns, K, tableau, pivots)
 
 
-def _sparse_solve(rows, rhs, unknowns, K, tableau) -> dict:
+def _sparse_solve(rows, rhs, unknowns, K, tableau, pivot_values) -> dict:
     """Gaussian elimination with Markowitz pivoting (constant pivots preferred), then back substitution."""
     order = {u: i for i, u in enumerate(unknowns)}
     one = K.one
@@ -531,6 +552,7 @@ def _sparse_solve(rows, rhs, unknowns, K, tableau) -> dict:
         for v in pivot_row:
             column_count[v] -= 1
         pivots.append((r, u))
+        pivot_values.append(pivot_value)
     solved = {u for _, u in pivots}
     if len(solved) < len(unknowns):
         raise IllPosedError(_singular_diagnostic(tableau, [u for u in unknowns if u not in solved]))

@@ -1,0 +1,174 @@
+"""`fingerlike check`: everything a network file must pass, short of export, for CI.
+
+For each file: the schema, names and expressions (:mod:`model`), the graph
+(connected, directable, every loop closed: :mod:`graph`), well-posedness
+generically (:mod:`solve`) and at the file's own parameter values when all are
+given (a network can be singular only for special values: the factor of det T
+that vanishes there is reported), Tellegen's theorem xᵀf = 0 on the solution,
+and the `expect:` block.  Warnings (a cable whose tension no input can make
+positive) fail only with ``strict``.  Reports print compiler style, as GitHub
+workflow annotations, or as JSON.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from .errors import Diagnostic, FingerlikeError, SourceLocation
+
+
+@dataclass(frozen=True)
+class FileReport:
+    """What checking one file found."""
+
+    path: str
+    diagnostics: tuple
+
+    @property
+    def errors(self) -> list:
+        return [d for d in self.diagnostics if d.severity == "error"]
+
+    @property
+    def warnings(self) -> list:
+        return [d for d in self.diagnostics if d.severity == "warning"]
+
+    def passed(self, strict: bool = False) -> bool:
+        return not self.errors and not (strict and self.warnings)
+
+
+def check_file(path: str) -> FileReport:
+    """Run every check on one network file."""
+    from .expectations import compare_expectation
+    from .model import load_network
+    from .torques import actuator_torques
+
+    try:
+        network = load_network(path)
+        torques = actuator_torques(network)
+    except FingerlikeError as exc:
+        return FileReport(path, tuple(exc.diagnostics))
+    problems = special_singularities(network, torques.solution)
+    problems += tellegen_problems(network, torques.solution)
+    problems += compare_expectation(network, torques)
+    problems += cable_warnings(network, torques.solution)
+    return FileReport(path, tuple(problems))
+
+
+def _parameters_loc(network) -> SourceLocation:
+    first = network.parameters[0].loc if network.parameters else None
+    return first or SourceLocation(network.path, 1, 1)
+
+
+def special_singularities(network, solution) -> list:
+    """The factors of det T that the file's parameter values make zero (all values given)."""
+    import sympy
+
+    values = network.parameter_values
+    if not values or any(v is None for v in values.values()):
+        return []
+    determinant = solution.domain.coefficient_expression(solution.determinant)
+    subs = {network.symbols[name]: value for name, value in values.items()}
+    problems = []
+    _, factors = sympy.factor_list(sympy.numer(sympy.together(determinant)))
+    for factor, _ in factors:
+        if factor.could_extract_minus_sign():
+            factor = -factor
+        if factor.free_symbols and sympy.simplify(factor.xreplace(subs)) == 0:
+            shown = ", ".join(f"{s}={values[s.name]}" for s in sorted(factor.free_symbols, key=str)
+                              if s.name in values)
+            problems.append(Diagnostic(
+                _parameters_loc(network),
+                f"ill-posed at the file's parameter values: the tableau is singular when "
+                f"`{factor} = 0`, which holds for {shown}", code="ill-posed-at-values"))
+    return problems
+
+
+def tellegen_problems(network, solution) -> list:
+    """xᵀf = 0 identically (Tellegen's theorem); a failure is a bug, reported as such."""
+    layout = solution.layout
+    zero = solution.domain.zero
+    n = len(layout.inputs)
+    # x·f = (Px + Σ Qx_j u_j)(Pf + Σ Qf_k u_k): every coefficient of 1, u_k, u_j u_k must vanish
+    constant, linear, quadratic = zero, [zero] * n, {}
+    for b in layout.branches:
+        Px, Qx = solution.affine("x", b)
+        Pf, Qf = solution.affine("f", b)
+        constant += Px * Pf
+        for k in set(Qx) | set(Qf):
+            linear[k] += Px * Qf.get(k, zero) + Qx.get(k, zero) * Pf
+        for j, qx in Qx.items():
+            for k, qf in Qf.items():
+                key = (min(j, k), max(j, k))
+                quadratic[key] = quadratic.get(key, zero) + qx * qf
+    if not constant and not any(linear) and not any(quadratic.values()):
+        return []
+    return [Diagnostic(SourceLocation(network.path, 1, 1), "Tellegen's theorem xᵀf = 0 fails on "
+                       "the solution: this is a bug in fingerlike, please report it",
+                       code="tellegen")]
+
+
+def cable_warnings(network, solution) -> list:
+    """A cable (`cable: true`) whose tension no input changes, and that is not positive."""
+    values = {network.symbols[k]: v for k, v in network.parameter_values.items() if v is not None}
+    problems = []
+    for branch in network.branches:
+        if not branch.cable or branch.name not in solution.layout.branches:
+            continue
+        P, Q = solution.affine("f", branch.name)
+        if Q:
+            continue
+        tension = solution.domain.expression(P).xreplace(values)
+        if tension.is_number and tension <= 0:
+            problems.append(Diagnostic(
+                branch.loc, f"the tension of cable `{branch.name}` is {tension} whatever the "
+                "inputs: a cable cannot push", severity="warning", code="cable-not-tense"))
+    return problems
+
+
+def summary_line(reports, strict: bool = False) -> str:
+    failed = sum(not r.passed(strict) for r in reports)
+    errors = sum(len(r.errors) for r in reports)
+    warnings = sum(len(r.warnings) for r in reports)
+
+    def count(n, word):
+        return f"{n} {word}{'' if n == 1 else 's'}"
+
+    return (f"checked {count(len(reports), 'file')}: {len(reports) - failed} passed, {failed} "
+            f"failed ({count(errors, 'error')}, {count(warnings, 'warning')})")
+
+
+def format_text(reports, strict: bool = False) -> str:
+    lines = [d.format() for r in reports for d in r.diagnostics]
+    lines.append(summary_line(reports, strict))
+    return "\n".join(lines) + "\n"
+
+
+def _github_escape(text: str, property_value: bool = False) -> str:
+    text = text.replace("%", "%25").replace("\r", "%0D").replace("\n", "%0A")
+    if property_value:
+        text = text.replace(":", "%3A").replace(",", "%2C")
+    return text
+
+
+def format_github(reports, strict: bool = False) -> str:
+    """GitHub workflow commands: ``::error file=…,line=…,col=…::message``."""
+    lines = []
+    for report in reports:
+        for d in report.diagnostics:
+            loc = d.location
+            fields = [f"file={_github_escape(loc.path if loc else report.path, True)}"]
+            if loc is not None and loc.line > 0:
+                fields += [f"line={loc.line}", f"col={loc.col}"]
+            message = d.message + "".join(f"\n{note}" for note in d.notes)
+            lines.append(f"::{d.severity} {','.join(fields)}::{_github_escape(message)}")
+    lines.append(summary_line(reports, strict))
+    return "\n".join(lines) + "\n"
+
+
+def format_json(reports, strict: bool = False) -> dict:
+    return {
+        "passed": all(r.passed(strict) for r in reports),
+        "summary": summary_line(reports, strict),
+        "files": [{"path": r.path, "passed": r.passed(strict),
+                   "diagnostics": [d.to_json() for d in r.diagnostics]} for r in reports],
+    }
