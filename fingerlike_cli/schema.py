@@ -1,0 +1,90 @@
+"""A JSON Schema of the network file format, for editors (`fingerlike schema`).
+
+The schema is built from the same key tables the loader validates with
+(:mod:`model`: top-level keys, branch types and their keys, node kinds,
+parameter keys), so the two cannot drift apart; a test validates every bundled
+network against it.  It checks the shape of a file; names, expressions, laws
+and the graph are the loader's business (`fingerlike check`).
+"""
+
+from __future__ import annotations
+
+from .model import (BRANCH_COMMON_KEYS, BRANCH_TYPES, NODE_KINDS, PARAMETER_KEYS,
+                    REQUIRED_TOP_KEYS, TOP_KEYS)
+
+NAME = {"type": "string", "pattern": "^[A-Za-z_][A-Za-z0-9_]*$"}
+EXPRESSION = {"description": "an expression: numbers, names, + - * / **, whitelisted functions",
+              "type": ["string", "number"]}
+NAMES = {"type": "array", "items": NAME}
+
+
+def _branch_schema(branch_type: str) -> dict:
+    required, optional = BRANCH_TYPES[branch_type]
+    properties = {
+        "type": {"const": branch_type},
+        "between": {"type": "array", "items": NAME, "minItems": 2, "maxItems": 2},
+        "from": NAME, "to": NAME, "cable": {"type": "boolean"},
+        "label": {"type": "string"}, "description": {"type": "string"},
+    }
+    for key in required + optional:
+        properties[key] = {"type": "string", "pattern": "==",
+                           "description": "lhs == rhs, affine in x(), f(), x(b), f(b)"} \
+            if key == "law" else EXPRESSION
+    assert set(properties) == set(BRANCH_COMMON_KEYS) | set(required) | set(optional)
+    return {
+        "type": "object", "properties": properties, "additionalProperties": False,
+        "required": ["type", *required],
+        "oneOf": [{"required": ["between"], "not": {"anyOf": [{"required": ["from"]},
+                                                              {"required": ["to"]}]}},
+                  {"required": ["from", "to"], "not": {"required": ["between"]}}],
+    }
+
+
+def network_schema() -> dict:
+    """The JSON Schema (draft 2020-12) of `fingerlike: 1` network files."""
+    node = {"oneOf": [
+        {"enum": list(NODE_KINDS)},
+        {"type": "object", "additionalProperties": False, "required": ["actuator"],
+         "properties": {"actuator": {"type": "array", "minItems": 2, "maxItems": 2,
+                                     "items": NAMES}}},
+    ]}
+    parameter = {"oneOf": [
+        {"type": ["number", "string", "null"]},
+        {"type": "object", "additionalProperties": False,
+         "properties": {key: (EXPRESSION if key == "value" else {"type": "string"})
+                        for key in PARAMETER_KEYS}},
+    ]}
+    properties = {
+        "fingerlike": {"const": 1},
+        "name": NAME,
+        "title": {"type": "string"},
+        "description": {"type": "string"},
+        "configuration": {**NAMES, "minItems": 1},
+        "inputs": NAMES,
+        "parameters": {"type": "object", "propertyNames": NAME, "additionalProperties": parameter},
+        "definitions": {"type": "object", "propertyNames": NAME,
+                        "additionalProperties": EXPRESSION},
+        "nodes": {"type": "object", "propertyNames": NAME, "additionalProperties": node},
+        "branches": {"type": "object", "propertyNames": NAME, "additionalProperties": {
+            "oneOf": [_branch_schema(t) for t in BRANCH_TYPES]}},
+        "geometry": {"type": "object", "additionalProperties": False, "properties": {
+            "attachments": {"type": "object", "propertyNames": NAME,
+                            "additionalProperties": EXPRESSION},
+            "loops": {"type": "object", "propertyNames": NAME, "additionalProperties": EXPRESSION},
+        }},
+        "hinge": {"type": "array", "items": {**NAMES, "minItems": 2}},
+        "torque_branches": NAMES,
+        "expect": {"type": "object", "additionalProperties": False, "properties": {
+            "G": {"type": "array", "items": {"type": "array", "items": EXPRESSION}},
+            "S": {"type": "array", "items": EXPRESSION},
+        }},
+    }
+    assert set(properties) == set(TOP_KEYS)
+    return {
+        "$schema": "https://json-schema.org/draft/2020-12/schema",
+        "title": "fingerlike network file (fingerlike: 1)",
+        "type": "object",
+        "properties": properties,
+        "required": list(REQUIRED_TOP_KEYS),
+        "additionalProperties": False,
+    }

@@ -1,0 +1,95 @@
+"""`check` library: every bundled network passes; each failure kind is found and reported."""
+
+import json
+import textwrap
+from pathlib import Path
+
+import pytest
+import yaml
+
+from fingerlike_cli.check import check_file, format_github, format_json, format_text
+from fingerlike_cli.resources import bundled_networks
+from fingerlike_cli.schema import network_schema
+
+BUNDLED = bundled_networks()
+
+
+@pytest.mark.parametrize("path", BUNDLED, ids=lambda p: p.stem if p.parent.name == "networks"
+                         else f"listings/{p.stem}")
+def test_every_bundled_network_passes(path):
+    report = check_file(str(path))
+    assert report.diagnostics == () and report.passed(strict=True)
+
+
+@pytest.mark.parametrize("path", BUNDLED, ids=lambda p: f"{p.parent.name}/{p.stem}")
+def test_every_bundled_network_fits_the_json_schema(path):
+    jsonschema = pytest.importorskip("jsonschema")
+    jsonschema.validate(yaml.safe_load(path.read_text(encoding="utf-8")), network_schema())
+
+
+def test_the_schema_rejects_what_the_loader_rejects():
+    jsonschema = pytest.importorskip("jsonschema")
+    document = yaml.safe_load((BUNDLED[0]).read_text(encoding="utf-8"))
+    document["branches"]["b1"]["stiffnes"] = 3  # a typo: an unknown key
+    with pytest.raises(jsonschema.ValidationError):
+        jsonschema.validate(document, network_schema())
+
+
+def example3_with_values(tmp_path, **values) -> Path:
+    text = (Path(BUNDLED[0]).parent / "example3.yaml").read_text(encoding="utf-8")
+    for name, value in values.items():
+        text = text.replace(f"  {name}: {{", f"  {name}: {{value: {value}, ")
+    path = tmp_path / "ex3.yaml"
+    path.write_text(text, encoding="utf-8")
+    return path
+
+
+def test_a_network_singular_only_at_its_parameter_values(tmp_path):
+    path = example3_with_values(tmp_path, K1=2, K2=3, g12=2, g21=3)  # K1 K2 = g12 g21
+    (error,) = check_file(str(path)).errors
+    assert error.message == ("ill-posed at the file's parameter values: the tableau is singular "
+                             "when `K1*K2 - g12*g21 = 0`, which holds for K1=2, K2=3, g12=2, g21=3")
+    regular = example3_with_values(tmp_path, K1=2, K2=3, g12=1, g21=3)
+    assert check_file(str(regular)).passed(strict=True)
+
+
+def test_expect_mismatch_shows_expected_and_got(tmp_path):
+    text = (Path(BUNDLED[0]).parent / "example1.yaml").read_text(encoding="utf-8")
+    path = tmp_path / "e1.yaml"
+    path.write_text(text.replace("G: [[-R1, R2 + 2*R2p*theta]]", "G: [[R1, R2 + 2*R2p*theta]]"),
+                    encoding="utf-8")
+    (error,) = check_file(str(path)).errors
+    assert error.message == "G[1,1] differs from `expect`: expected `R1`, got `-R1`"
+
+
+def test_a_cable_that_can_only_push_is_a_warning(tmp_path):
+    path = tmp_path / "cable.yaml"
+    path.write_text(textwrap.dedent("""\
+        fingerlike: 1
+        name: slack
+        configuration: [theta]
+        inputs: []
+        parameters: {R: 1}
+        nodes: {o: reference, m: mechanical, a: {actuator: [[c], [s]]}}
+        branches:
+          c: {type: force, value: -2, between: [o, a], cable: true}
+          s: {type: displacement, value: 0, between: [a, m]}
+        geometry: {attachments: {m: R*theta}}
+        """), encoding="utf-8")
+    report = check_file(str(path))
+    assert [w.message for w in report.warnings] == [
+        "the tension of cable `c` is -2 whatever the inputs: a cable cannot push"]
+    assert report.passed() and not report.passed(strict=True)
+
+
+def test_report_formats(tmp_path):
+    bad = Path(__file__).parent / "data" / "bad" / "unknown_name.yaml"
+    reports = [check_file(str(BUNDLED[0])), check_file(str(bad))]
+    text = format_text(reports)
+    assert text.splitlines()[-1] == "checked 2 files: 1 passed, 1 failed (1 error, 0 warnings)"
+    assert f"{bad}:27:33: error: unknown name `KK` (did you mean `K`?)" in text
+    github = format_github(reports).splitlines()
+    assert github[0] == f"::error file={bad},line=27,col=33::unknown name `KK` (did you mean `K`?)"
+    data = format_json(reports)
+    assert data["passed"] is False and [f["passed"] for f in data["files"]] == [True, False]
+    assert json.loads(json.dumps(data)) == data
