@@ -156,5 +156,31 @@ def draw(network, stage, output):
     click.echo(f"fingerlike: wrote {written}", err=True)
 
 
+@main.command("export")
+@click.argument("network")
+@click.option("--c", "to_c", is_flag=True, help="NAME.h and NAME.c (C99).")
+@click.option("--python", "to_python", is_flag=True, help="NAME.py (NumPy).")
+@click.option("--latex", "to_latex", is_flag=True, help="NAME.tex (a document for pdflatex).")
+@click.option("--json", "to_json", is_flag=True, help="NAME.json (as `solve --format json`).")
+@click.option("-o", "--output", "directory", default=".", show_default=True, metavar="DIR",
+              type=click.Path(exists=True, file_okay=False), help="The folder to write into.")
+@click.option("--template-dir", metavar="DIR", type=click.Path(exists=True, file_okay=False),
+              help="Templates here replace the bundled ones of the same name.")
+@_report_errors
+def export_command(network, to_c, to_python, to_latex, to_json, directory, template_dir):
+    """Write G(θ) and S(θ) of NETWORK as code or a document, named after the network."""
+    chosen = [fmt for fmt, flag in (("c", to_c), ("python", to_python), ("latex", to_latex),
+                                    ("json", to_json)) if flag]
+    if len(chosen) != 1:
+        raise click.UsageError("give exactly one of --c, --python, --latex, --json")
+    from .export import export
+    from .model import load_network
+    from .torques import actuator_torques
+
+    torques = actuator_torques(load_network(_resolve(network)))
+    written = export(torques, chosen[0], directory, template_dir)
+    click.echo(f"fingerlike: wrote {', '.join(str(p) for p in written)}", err=True)
+
+
 if __name__ == "__main__":  # pragma: no cover
     main()
