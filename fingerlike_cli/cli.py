@@ -182,5 +182,37 @@ def export_command(network, to_c, to_python, to_latex, to_json, directory, templ
     click.echo(f"fingerlike: wrote {', '.join(str(p) for p in written)}", err=True)
 
 
+@main.command()
+@click.argument("networks", nargs=-1, required=True)
+@click.option("--format", "output_format", type=click.Choice(["text", "github", "json"]),
+              default="text", show_default=True,
+              help="Compiler-style lines, GitHub workflow annotations, or JSON.")
+@click.option("--strict", is_flag=True, help="Fail on warnings too.")
+@_report_errors
+def check(networks, output_format, strict):
+    """Check network files for CI: schema, names, expressions, graph, well-posedness
+    (also at the file's parameter values), Tellegen, and the `expect:` block.
+
+    Exit 0 when every file passes, 1 when any fails.
+    """
+    from .check import check_file, format_github, format_json, format_text
+
+    reports = [check_file(_resolve(network)) for network in networks]
+    if output_format == "json":
+        click.echo(json.dumps(format_json(reports, strict), indent=2))
+    else:
+        formatter = format_github if output_format == "github" else format_text
+        click.echo(formatter(reports, strict), nl=False)
+    sys.exit(0 if all(report.passed(strict) for report in reports) else 1)
+
+
+@main.command()
+def schema():
+    """Print the JSON Schema of the network file format (for editors)."""
+    from .schema import network_schema
+
+    click.echo(json.dumps(network_schema(), indent=2))
+
+
 if __name__ == "__main__":  # pragma: no cover
     main()

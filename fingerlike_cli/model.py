@@ -626,7 +626,7 @@ class _Builder:
                     exprs[k] = self.parse_law(spec.get(k), law_names, names, name)
                 else:
                     exprs[k] = self.parse(spec.get(k), law_names, what, branches=names, own_branch=name)
-            if any(exprs.get(k) is None for k in required):
+            if any(exprs.get(k) is None for k in required) or None in exprs.values():
                 continue
             law = self.branch_law(name, branch_type, exprs, spec, names,
                                   input_symbols, configuration_symbols)

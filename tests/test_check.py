@@ -93,3 +93,40 @@ def test_report_formats(tmp_path):
     data = format_json(reports)
     assert data["passed"] is False and [f["passed"] for f in data["files"]] == [True, False]
     assert json.loads(json.dumps(data)) == data
+
+
+def run_cli(*args):
+    from click.testing import CliRunner
+
+    from fingerlike_cli.cli import main
+
+    return CliRunner().invoke(main, list(args))
+
+
+def test_check_command_exit_codes_and_formats():
+    good = [str(p) for p in BUNDLED]
+    result = run_cli("check", *good)
+    assert result.exit_code == 0, result.output
+    assert result.stdout.splitlines()[-1] == (f"checked {len(good)} files: {len(good)} passed, "
+                                              "0 failed (0 errors, 0 warnings)")
+    bad = str(Path(__file__).parent / "data" / "bad" / "unknown_name.yaml")
+    result = run_cli("check", good[0], bad, "--format", "github")
+    assert result.exit_code == 1
+    assert result.stdout.splitlines()[0] == \
+        f"::error file={bad},line=27,col=33::unknown name `KK` (did you mean `K`?)"
+    result = run_cli("check", bad, "--format", "json")
+    assert result.exit_code == 1 and json.loads(result.stdout)["passed"] is False
+    assert run_cli("check").exit_code == 2
+    assert run_cli("check", good[0], "--format", "xml").exit_code == 2
+
+
+def test_schema_command_prints_the_schema():
+    result = run_cli("schema")
+    assert result.exit_code == 0
+    assert json.loads(result.stdout) == network_schema()
+
+
+def test_pre_commit_hook_runs_check():
+    hooks = yaml.safe_load((Path(__file__).parents[1] / ".pre-commit-hooks.yaml").read_text())
+    (hook,) = hooks
+    assert hook["id"] == "fingerlike-check" and hook["entry"] == "fingerlike check"
