@@ -1,0 +1,513 @@
+"""`fingerlike export`: the generated C and Python compute the G and S that SymPy does.
+
+For every bundled network (and a small one with functions, rationals and π),
+the C is compiled with ``gcc -std=c99 -Wall -Wextra -Werror -pedantic`` and
+called through a driver that reads θ and p from stdin and prints G and S with
+``%.17g``; the Python module is imported from a temporary folder and called
+for one configuration and for a batch.  Both are compared with SymPy's exact
+evaluation at random configurations and parameters (every symbol gets a
+random value: most bundled parameters have none in the file).  Also: the JSON,
+determinism across hash seeds, the command line, user templates and atomic
+writes.
+"""
+
+import ast
+import importlib.util
+import json
+import os
+import random
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from click.testing import CliRunner
+
+from fingerlike_cli import export as export_module
+from fingerlike_cli.model import load_network
+from fingerlike_cli.resources import bundled_directory, bundled_networks
+from fingerlike_cli.torques import actuator_torques
+
+ROOT = Path(__file__).resolve().parent.parent
+NETWORKS = bundled_networks()
+NETWORK_IDS = [str(p.relative_to(bundled_directory("networks")).with_suffix("")) for p in NETWORKS]
+GCC = shutil.which("gcc") or shutil.which("cc")
+CFLAGS = ["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic"]
+STRICTER = ["-Wshadow", "-Wmissing-prototypes", "-Wstrict-prototypes", "-Wconversion",
+            "-Wcast-qual", "-Wfloat-equal"]  # for the generated file alone
+RELATIVE = 1e-12
+CASES = 12  # random configurations and parameter sets per network
+
+# Example 1 with a geometry that brings functions, a rational and π into G and S.
+FUNCTIONS_NETWORK = """\
+fingerlike: 1
+name: functions
+title: "Example 1 with sin, sqrt, a third and pi: 100% of the printers' cases"
+configuration: [theta]
+inputs: [F1, F2]
+parameters:
+  R1: {value: 0.01, unit: m}
+  R2: 0.012
+  R2p: {latex: "R'_2"}
+  K: {value: 2000, unit: N/m}
+  L1: 0.3
+  L2: 1e3
+definitions:
+  P1: R1*sin(theta)/3 + pi*theta**2 + L1
+  P2: -(R2 + R2p*theta)*theta + sqrt(L2)*exp(theta/7) + atan(theta)
+nodes:
+  base: reference
+  n1: mechanical
+  n2: mechanical
+  n3: {actuator: [[b2], [b3]]}
+  n4: {actuator: [[b3], [b4]]}
+  n5: {actuator: [[b5], [b6]]}
+branches:
+  b2: {type: force, value: F1, between: [base, n3], cable: true}
+  b3: {type: spring, stiffness: K, between: [n3, n4]}
+  b4: {type: displacement, value: L1, between: [n4, n1]}
+  b5: {type: force, value: F2, between: [base, n5], cable: true}
+  b6: {type: displacement, value: L2, between: [n5, n2]}
+geometry:
+  attachments: {n1: P1, n2: P2}
+  loops: {}
+"""
+
+DRIVER = r"""
+#include <stdio.h>
+#include "{name}.h"
+
+/* Reads the number of cases, then per case theta[N_THETA] and p[N_P]; prints per case
+   one line: G (row-major) and S from NAME_G and NAME_S, then G and S from NAME_GS. */
+int main(void)
+{{
+    double theta[{macro}_N_THETA + 1], p[{macro}_N_P + 1];
+    double G[{macro}_N_THETA * {macro}_N_INPUTS + 1], S[{macro}_N_THETA + 1];
+    double G2[{macro}_N_THETA * {macro}_N_INPUTS + 1], S2[{macro}_N_THETA + 1];
+    int cases, c, k;
+    if (scanf("%d", &cases) != 1) return 2;
+    for (c = 0; c < cases; ++c) {{
+        for (k = 0; k < {macro}_N_THETA; ++k) if (scanf("%lf", &theta[k]) != 1) return 2;
+        for (k = 0; k < {macro}_N_P; ++k) if (scanf("%lf", &p[k]) != 1) return 2;
+        {name}_G(theta, p, G);
+        {name}_S(theta, p, S);
+        {name}_GS(theta, p, G2, S2);
+        for (k = 0; k < {macro}_N_THETA * {macro}_N_INPUTS; ++k) printf("%.17g ", G[k]);
+        for (k = 0; k < {macro}_N_THETA; ++k) printf("%.17g ", S[k]);
+        for (k = 0; k < {macro}_N_THETA * {macro}_N_INPUTS; ++k) printf("%.17g ", G2[k]);
+        for (k = 0; k < {macro}_N_THETA; ++k) printf("%.17g ", S2[k]);
+        printf("\n");
+    }}
+    return 0;
+}}
+"""
+
+
+def run(*args):
+    from fingerlike_cli.cli import main
+
+    return CliRunner().invoke(main, [str(a) for a in args], catch_exceptions=False)
+
+
+def all_networks():
+    return list(zip(NETWORK_IDS, NETWORKS))
+
+
+@pytest.fixture(scope="module")
+def functions_path(tmp_path_factory):
+    path = tmp_path_factory.mktemp("functions") / "functions.yaml"
+    path.write_text(FUNCTIONS_NETWORK)
+    return path
+
+
+@pytest.fixture(scope="module")
+def solved():
+    cache = {}
+
+    def get(path):
+        key = str(path)
+        if key not in cache:
+            cache[key] = actuator_torques(load_network(key))
+        return cache[key]
+
+    return get
+
+
+def random_cases(network, seed, count=CASES):
+    """(theta, p) pairs: θ in [-1, 1], parameters in [0.5, 2] (every one, value or not)."""
+    rng = random.Random(seed)
+    return [([rng.uniform(-1.0, 1.0) for _ in network.configuration],
+             [rng.uniform(0.5, 2.0) for _ in network.parameters]) for _ in range(count)]
+
+
+def reference(torques, theta, p):
+    """G and S by SymPy at the exact rationals of the doubles given (30 digits)."""
+    import sympy
+
+    network = torques.network
+    subs = {network.symbols[n]: sympy.Rational(v) for n, v in zip(network.configuration, theta)}
+    subs.update({network.symbols[q.name]: sympy.Rational(v) for q, v in zip(network.parameters, p)})
+    G = [[float(torques.G[i, j].xreplace(subs).evalf(30)) for j in range(torques.G.cols)]
+         for i in range(torques.G.rows)]
+    S = [float(torques.S[i].xreplace(subs).evalf(30)) for i in range(torques.S.rows)]
+    return G, S
+
+
+def assert_close(actual, expected, exact_zero, what):
+    """Relative error below 1e-12; an entry that is identically zero must be (nearly) 0."""
+    if exact_zero:
+        assert abs(actual) <= RELATIVE, f"{what}: {actual!r} instead of 0"
+    else:
+        assert expected != 0, f"{what}: a random point hit a zero of the entry"
+        assert abs(actual - expected) <= RELATIVE * abs(expected), \
+            f"{what}: {actual!r} instead of {expected!r}"
+
+
+def compare(torques, G, S, expected, label):
+    rows, cols = torques.G.shape
+    eG, eS = expected
+    for i in range(rows):
+        for j in range(cols):
+            assert_close(G[i][j], eG[i][j], torques.G[i, j] == 0, f"{label} G[{i}][{j}]")
+        assert_close(S[i], eS[i], torques.S[i] == 0, f"{label} S[{i}]")
+
+
+# -- C ---------------------------------------------------------------------------------
+
+def compile_c(torques, folder: Path) -> Path:
+    """Export the C into ``folder``, compile it with a driver; returns the executable."""
+    name = torques.network.name
+    export_module.export(torques, "c", folder)
+    (folder / "driver.c").write_text(DRIVER.format(name=name, macro=name.upper()))
+    exe = folder / "driver"
+    obj = folder / f"{name}.o"
+    strict = subprocess.run([GCC, *CFLAGS, *STRICTER, "-c", f"{name}.c", "-o", obj.name],
+                            cwd=folder, capture_output=True, text=True)
+    assert strict.returncode == 0, strict.stderr
+    build = subprocess.run([GCC, *CFLAGS, "-O1", "driver.c", f"{name}.c", "-o", exe.name, "-lm"],
+                           cwd=folder, capture_output=True, text=True)
+    assert build.returncode == 0, build.stderr
+    return exe
+
+
+def check_object_symbols(folder: Path, name: str):
+    """No globals, no allocation: the object defines the three functions only and needs
+    nothing beyond libm."""
+    nm = shutil.which("nm")
+    if nm is None:
+        return
+    defined = subprocess.run([nm, "--defined-only", f"{name}.o"], cwd=folder,
+                             capture_output=True, text=True, check=True).stdout.split("\n")
+    symbols = {line.split()[-1]: line.split()[-2] for line in defined if line.strip()}
+    assert symbols == {f"{name}_G": "T", f"{name}_S": "T", f"{name}_GS": "T"}
+    undefined = subprocess.run([nm, "--undefined-only", f"{name}.o"], cwd=folder,
+                               capture_output=True, text=True, check=True).stdout.split()
+    libm = {"sin", "cos", "tan", "asin", "acos", "atan", "atan2", "sinh", "cosh", "tanh", "exp",
+            "log", "sqrt", "pow", "fabs", "U"}
+    assert set(undefined) <= libm, undefined
+
+
+@pytest.mark.skipif(GCC is None, reason="no C compiler")
+@pytest.mark.parametrize("network_id,path", all_networks() + [("functions", None)],
+                         ids=NETWORK_IDS + ["functions"])
+def test_c_compiles_strictly_and_matches_sympy(network_id, path, tmp_path, solved,
+                                               functions_path):
+    torques = solved(path or functions_path)
+    network = torques.network
+    exe = compile_c(torques, tmp_path)
+    check_object_symbols(tmp_path, network.name)
+    cases = random_cases(network, seed=network_id)
+    stdin = f"{len(cases)}\n" + "\n".join(
+        " ".join(repr(v) for v in theta + p) for theta, p in cases) + "\n"
+    result = subprocess.run([str(exe)], input=stdin, capture_output=True, text=True, timeout=60)
+    assert result.returncode == 0, result.stderr
+    lines = result.stdout.splitlines()
+    assert len(lines) == len(cases)
+    rows, cols = torques.G.shape
+    size = rows * cols + rows
+    for (theta, p), line in zip(cases, lines):
+        values = [float(v) for v in line.split()]
+        assert len(values) == 2 * size
+        expected = reference(torques, theta, p)
+        for offset, label in ((0, "NAME_G/NAME_S"), (size, "NAME_GS")):
+            flat = values[offset:offset + size]
+            G = [flat[i * cols:(i + 1) * cols] for i in range(rows)]
+            S = flat[rows * cols:]
+            compare(torques, G, S, expected, f"{network_id} {label} at θ={theta}")
+
+
+def test_c_text_multiplies_out_powers_and_prints_exact_doubles(solved, functions_path):
+    buchner = export_module.render_c(solved(ROOT / "networks" / "buchner.yaml"))
+    source, header = buchner["buchner.c"], buchner["buchner.h"]
+    assert "pow(" not in source  # phi2**3 and R12p**2 are multiplied out
+    assert "(theta[1]*theta[1]*theta[1])" in source
+    for text in (source, header):  # the comment header: which network, version, layout
+        assert "buchner: Buchner et al. human finger model" in text
+        assert f"fingerlike {export_module.__version__}" in text
+        assert "p[2] = R12p" in text and "p[19] = Kb" in text and "theta[1] = phi2" in text
+        assert "row-major" in text
+    assert "void buchner_G(const double *theta, const double *p, double *G);" in header
+    assert "void buchner_S(const double *theta, const double *p, double *S);" in header
+    assert "#include <math.h>" in source and source.count("#include") == 2
+    assert "malloc" not in source and "static" not in source
+    functions = export_module.render_c(solved(functions_path))["functions.c"]
+    assert "1.0/3.0" in functions  # the rational R1/3, exactly
+    assert "3.141592653589793" in functions and "M_PI" not in functions
+    assert "sqrt(p[5])" in functions  # sqrt(L2); L2 is p[5]
+
+
+def test_c_header_gives_the_file_values_when_all_are_there(solved):
+    header = export_module.render_c(solved(ROOT / "networks" / "planar_arm.yaml"))["planar_arm.h"]
+    assert "#define PLANAR_ARM_P_FILE { 0.012, 0.01, 0.012, 0.006, 0.01, 5000.0, " in header
+    assert "P_FILE" not in export_module.render_c(solved(ROOT / "networks" / "buchner.yaml"))[
+        "buchner.h"]
+
+
+# -- Python --------------------------------------------------------------------------------
+
+def import_generated(path: Path, name: str):
+    spec = importlib.util.spec_from_file_location(f"generated_{name}_{abs(hash(path))}", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+@pytest.mark.parametrize("network_id,path", all_networks() + [("functions", None)],
+                         ids=NETWORK_IDS + ["functions"])
+def test_python_single_and_batched_match_sympy(network_id, path, tmp_path, solved,
+                                               functions_path):
+    import numpy
+
+    torques = solved(path or functions_path)
+    network = torques.network
+    (written,) = export_module.export(torques, "python", tmp_path)
+    module = import_generated(written, network.name)
+    rows, cols = torques.G.shape
+    assert module.CONFIGURATION == tuple(network.configuration)
+    assert module.INPUTS == tuple(network.inputs)
+    assert module.PARAMETERS == tuple(p.name for p in network.parameters)
+    cases = random_cases(network, seed="py" + network_id)
+    expected = [reference(torques, theta, p) for theta, p in cases]
+    for (theta, p), exp in zip(cases, expected):  # one configuration
+        G, S = module.G(theta, p), module.S(theta, p)
+        assert G.shape == (rows, cols) and S.shape == (rows,)
+        compare(torques, G.tolist(), S.tolist(), exp, f"{network_id} single")
+    thetas = numpy.array([theta for theta, _ in cases])
+    ps = numpy.array([p for _, p in cases])
+    G, S = module.G(thetas, ps), module.S(thetas, ps)  # a batch, one p per configuration
+    assert G.shape == (len(cases), rows, cols) and S.shape == (len(cases), rows)
+    G2, S2 = module.GS(thetas, ps)  # other temporaries: equal up to rounding
+    for k, exp in enumerate(expected):
+        compare(torques, G[k].tolist(), S[k].tolist(), exp, f"{network_id} batch row {k}")
+        compare(torques, G2[k].tolist(), S2[k].tolist(), exp, f"{network_id} GS row {k}")
+    # a batch of configurations with one parameter vector
+    G1 = module.G(thetas, ps[0])
+    assert G1.shape == (len(cases), rows, cols)
+    compare(torques, G1[-1].tolist(), module.S(thetas, ps[0])[-1].tolist(),
+            reference(torques, cases[-1][0], cases[0][1]), f"{network_id} shared p")
+
+
+def test_python_defaults_to_the_file_values_and_names_the_missing_ones(tmp_path, solved):
+    import numpy
+
+    arm = solved(ROOT / "networks" / "planar_arm.yaml")
+    module = import_generated(export_module.export(arm, "python", tmp_path)[0], "planar_arm")
+    values = [float(p.value) for p in arm.network.parameters]
+    assert list(module.PARAMETER_VALUES.values()) == values
+    theta = [0.3, -0.2]
+    assert numpy.array_equal(module.S(theta), module.S(theta, values))
+    assert module.UNITS["K1"] == "N/m"
+    buchner = solved(ROOT / "networks" / "buchner.yaml")
+    module = import_generated(export_module.export(buchner, "python", tmp_path)[0], "buchner")
+    with pytest.raises(ValueError, match=r"no value for R11, R12, R12p, .*Kb: pass p"):
+        module.G([0.1, 0.2, 0.3])
+    with pytest.raises(ValueError, match=r"theta must have shape \(3,\) or \(N, 3\)"):
+        module.G([0.1, 0.2], [1.0] * 20)
+    with pytest.raises(ValueError, match=r"p must have shape \(20,\)"):
+        module.S([0.1, 0.2, 0.3], [1.0] * 19)
+
+
+def test_python_module_imports_numpy_only(solved, functions_path):
+    for path in [*NETWORKS, functions_path]:
+        text = export_module.render_python(solved(path))
+        (source,) = text.values()
+        imported = set()
+        for node in ast.walk(ast.parse(source)):
+            if isinstance(node, ast.Import):
+                imported |= {a.name for a in node.names}
+            elif isinstance(node, ast.ImportFrom):
+                imported.add(node.module)
+        assert imported == {"numpy"}, path
+
+
+# -- JSON, determinism, command line ---------------------------------------------------------
+
+@pytest.mark.parametrize("network_id", ["buchner", "listings/example3", "planar_arm"])
+def test_json_is_solve_format_json(network_id, tmp_path):
+    result = run("export", network_id, "--json", "-o", tmp_path)
+    assert result.exit_code == 0, result.output
+    name = network_id.split("/")[-1]
+    text = (tmp_path / f"{name}.json").read_text()
+    solved_text = run("solve", network_id, "--format", "json").stdout
+    assert text == solved_text
+    assert json.loads(text)["parameters"]
+
+
+EXPORT_ALL = """
+import sys
+from fingerlike_cli import api, export
+for name in ("buchner", "hood_split"):
+    torques = api.solve(name)
+    for fmt in export.FORMATS:
+        export.export(torques, fmt, sys.argv[1])
+"""
+
+
+def test_exports_are_byte_identical_across_runs_and_hash_seeds(tmp_path):
+    outputs = []
+    for seed in (0, 4242):  # SymPy's set and dict orders follow the string hashes
+        folder = tmp_path / f"seed{seed}"
+        folder.mkdir()
+        env = dict(os.environ, PYTHONHASHSEED=str(seed),
+                   PYTHONPATH=str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", ""))
+        result = subprocess.run([sys.executable, "-c", EXPORT_ALL, str(folder)], cwd=tmp_path,
+                                env=env, capture_output=True, text=True, timeout=300)
+        assert result.returncode == 0, result.stderr
+        outputs.append({p.name: p.read_bytes() for p in sorted(folder.iterdir())})
+    assert sorted(outputs[0]) == sorted(f"{n}.{e}" for n in ("buchner", "hood_split")
+                                        for e in ("c", "h", "py", "tex", "json"))
+    assert outputs[0] == outputs[1]
+
+
+def test_export_writes_into_the_current_folder_by_default(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    result = run("export", "example1", "--c")
+    assert result.exit_code == 0, result.output
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["example1.c", "example1.h"]
+    assert "wrote example1.h, example1.c" in result.stderr
+
+
+@pytest.mark.parametrize("flags", [[], ["--c", "--python"], ["--latex", "--json", "--c"]])
+def test_exactly_one_format_flag(flags, tmp_path):
+    result = run("export", "example1", *flags, "-o", tmp_path)
+    assert result.exit_code == 2
+    assert "exactly one of --c, --python, --latex, --json" in result.stderr
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_missing_output_folder_is_a_usage_error(tmp_path):
+    result = run("export", "example1", "--c", "-o", tmp_path / "nowhere")
+    assert result.exit_code == 2
+    assert "does not exist" in result.stderr
+
+
+def test_invalid_network_exits_1(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("fingerlike: 1\nname: bad\n")
+    result = run("export", bad, "--c", "-o", tmp_path)
+    assert result.exit_code == 1
+    assert "bad.yaml:" in result.stderr
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["bad.yaml"]
+
+
+# -- user templates and atomic writes ----------------------------------------------------------
+
+@pytest.mark.skipif(GCC is None, reason="no C compiler")
+def test_user_template_replaces_the_bundled_c_source(tmp_path, solved):
+    templates = tmp_path / "templates"
+    templates.mkdir()
+    bundled = (bundled_directory("templates") / "c_source.c.j2").read_text()
+    (templates / "c_source.c.j2").write_text(
+        "/* my lab's C source for {{ name }} */\n" + bundled)
+    out = tmp_path / "out"
+    out.mkdir()
+    result = run("export", "buchner", "--c", "-o", out, "--template-dir", templates)
+    assert result.exit_code == 0, result.output
+    source = (out / "buchner.c").read_text()
+    assert source.startswith("/* my lab's C source for buchner */\n")
+    header = (out / "buchner.h").read_text()  # not overridden: the bundled one
+    assert header == export_module.render_c(solved(ROOT / "networks" / "buchner.yaml"))[
+        "buchner.h"]
+    build = subprocess.run([GCC, *CFLAGS, "-c", "buchner.c"], cwd=out, capture_output=True,
+                           text=True)
+    assert build.returncode == 0, build.stderr
+
+
+def test_user_template_can_include_the_bundled_one(tmp_path):
+    templates = tmp_path / "templates"
+    templates.mkdir()
+    (templates / "python_module.py.j2").write_text(
+        '{% include "bundled/python_module.py.j2" %}\n\nLAB = {{ name | python_literal }}\n')
+    result = run("export", "example1", "--python", "-o", tmp_path, "--template-dir", templates)
+    assert result.exit_code == 0, result.output
+    module = import_generated(tmp_path / "example1.py", "example1_lab")
+    assert module.LAB == "example1" and module.PARAMETERS == ("R1", "R2", "R2p", "K", "L1", "L2")
+
+
+def test_missing_variable_in_a_user_template_is_a_clear_error(tmp_path):
+    templates = tmp_path / "templates"
+    templates.mkdir()
+    (templates / "c_source.c.j2").write_text(
+        "/* {{ name }} */\n#include <math.h>\n{{ no_such_variable }}\n")
+    out = tmp_path / "out"
+    out.mkdir()
+    result = run("export", "buchner", "--c", "-o", out, "--template-dir", templates)
+    assert result.exit_code == 1
+    message = result.stderr
+    assert f"{templates / 'c_source.c.j2'}:3:1: error: template `c_source.c.j2`: " \
+           "the variable `no_such_variable` is not defined" in message
+    assert "note: the variables of `c_source.c.j2` are:" in message and "functions" in message
+    assert "Traceback" not in message
+    assert list(out.iterdir()) == []  # nothing written, not even the good header
+
+
+def test_syntax_error_in_a_user_template_is_located(tmp_path):
+    templates = tmp_path / "templates"
+    templates.mkdir()
+    (templates / "latex_document.tex.j2").write_text("ok\n{% for x in %}\n")
+    result = run("export", "example1", "--latex", "-o", tmp_path, "--template-dir", templates)
+    assert result.exit_code == 1
+    assert f"{templates / 'latex_document.tex.j2'}:2:1: error: template `latex_document.tex.j2`" \
+        in result.stderr
+    assert not (tmp_path / "example1.tex").exists()
+
+
+def test_a_failed_write_leaves_no_partial_file(tmp_path, monkeypatch, solved):
+    from fingerlike_cli import files
+
+    torques = solved(ROOT / "networks" / "example1.yaml")
+    (tmp_path / "example1.py").write_text("old\n")
+
+    def failing_replace(src, dst):
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(files.os, "replace", failing_replace)
+    with pytest.raises(export_module.ExportError, match="No space left on device"):
+        export_module.export(torques, "python", tmp_path)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["example1.py"]
+    assert (tmp_path / "example1.py").read_text() == "old\n"
+
+
+# -- names ----------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("name,latex", [
+    ("R12p", "R'_{12}"), ("phi1", r"\phi_{1}"), ("Ka", "K_{a}"), ("theta", r"\theta"),
+    ("Rl2p", "R'_{l2}"), ("g12", "g_{12}"), ("K", "K"), ("Ks", "K_{s}"), ("q2", "q_{2}"),
+    ("Phi", r"\Phi"), ("phia", r"\phi_{a}"), ("mass", r"\mathit{mass}"), ("R2pp", "R''_{2}"),
+    ("K_a", "K_{a}"),
+])
+def test_latex_names_are_the_memos(name, latex):
+    assert export_module.latex_name(name) == latex
+
+
+def test_latex_key_of_a_parameter_wins(solved):
+    names = export_module.latex_names(solved(ROOT / "networks" / "example1.yaml").network)
+    assert names["R2p"] == "R'_2" and names["R1"] == "R_{1}" and names["theta"] == r"\theta"
+
+
+def test_text_filters_make_titles_safe():
+    assert export_module.c_comment("a */ b\n c ??/") == "a * / b c ? ?/"
+    assert export_module.python_docstring('say """hi""" \\') == 'say \\"\\"\\"hi\\"\\"\\" \\\\'
+    assert export_module.latex_text("50% of R_1 & θ ≥ 0 ✓") == \
+        r"50\% of R\_1 \& \ensuremath{\theta} \ensuremath{\geq} 0 ?"
