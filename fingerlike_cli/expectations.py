@@ -32,6 +32,7 @@ def compare_expectation(network, torques) -> list[Diagnostic]:
         field = RationalField([], [difference])
         if field.is_zero(difference):
             continue
-        problems.append(Diagnostic(expect.loc, f"{label} differs from `expect`: expected "
+        problems.append(Diagnostic(expect.locations.get(label, expect.loc),
+                                   f"{label} differs from `expect`: expected "
                                    f"`{expected}`, got `{got}`", code="expect-mismatch"))
     return problems

@@ -105,6 +105,7 @@ class Expectation:
     G: tuple | None  # rows of SymPy expressions
     S: tuple | None
     loc: SourceLocation
+    locations: dict = field(default_factory=dict)  # "G[i,j]" / "S[i]" (1-based) -> location
 
 
 @dataclass(frozen=True)
@@ -878,6 +879,7 @@ class _Builder:
         forbidden = {n: f"the input `{n}` cannot appear in G or S"
                      for n, (role, _) in self.declared.items() if role == "input"}
         G = S = None
+        locations: dict = {}
         if mapping.get("G") is not None:
             rows = self.sequence(mapping.get("G"), "`expect.G`")
             if rows is not None:
@@ -885,7 +887,7 @@ class _Builder:
                     self.error(rows.loc, f"`expect.G` has {entries(len(rows.items), 'row', 'rows')}; "
                                f"G has one per configuration variable ({n_config})")
                 parsed_rows = []
-                for row in rows.items:
+                for i, row in enumerate(rows.items, start=1):
                     row_seq = self.sequence(row, "a row of `expect.G`")
                     if row_seq is None:
                         continue
@@ -895,6 +897,7 @@ class _Builder:
                                    f"({n_inputs})")
                     parsed_rows.append(tuple(self.parse(e, names, "an entry of `expect.G`",
                                                         forbidden=forbidden) for e in row_seq.items))
+                    locations.update({f"G[{i},{j}]": e.loc for j, e in enumerate(row_seq.items, 1)})
                 G = tuple(parsed_rows)
         if mapping.get("S") is not None:
             seq = self.sequence(mapping.get("S"), "`expect.S`")
@@ -904,4 +907,5 @@ class _Builder:
                                f"configuration variable ({n_config})")
                 S = tuple(self.parse(e, names, "an entry of `expect.S`", forbidden=forbidden)
                           for e in seq.items)
-        return Expectation(G, S, mapping.loc)
+                locations.update({f"S[{i}]": e.loc for i, e in enumerate(seq.items, 1)})
+        return Expectation(G, S, mapping.loc, locations)

@@ -130,3 +130,23 @@ def test_pre_commit_hook_runs_check():
     hooks = yaml.safe_load((Path(__file__).parents[1] / ".pre-commit-hooks.yaml").read_text())
     (hook,) = hooks
     assert hook["id"] == "fingerlike-check" and hook["entry"] == "fingerlike check"
+
+
+BAD = Path(__file__).parent / "data" / "bad"
+
+
+@pytest.mark.parametrize("path", sorted(BAD.glob("*.yaml")) + sorted((BAD / "check").glob("*.yaml")),
+                         ids=lambda p: p.relative_to(BAD).as_posix())
+def test_check_reports_every_bad_file_with_its_exact_errors(path):
+    """`check` gives the same located errors as `solve` on the corpus, and its own on bad/check/."""
+    import re
+
+    expected = [line[len("# expect: "):].replace("{path}", str(path))
+                for line in path.read_text(encoding="utf-8", errors="replace").splitlines()
+                if line.startswith("# expect: ")]
+    if path.stem == "multiline_expression":
+        pytest.xfail("an error inside a block scalar is located at its `|` (known limitation)")
+    result = run_cli("check", str(path))
+    assert result.exit_code == 1
+    got = [line for line in result.stdout.splitlines() if re.match(r"^\S.*?: error: ", line)]
+    assert got == expected
