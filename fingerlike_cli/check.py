@@ -51,7 +51,25 @@ def check_file(path: str) -> FileReport:
     problems += tellegen_problems(network, torques.solution)
     problems += compare_expectation(network, torques)
     problems += cable_warnings(network, torques.solution)
+    problems += reciprocity_warnings(network)
     return FileReport(path, tuple(problems))
+
+
+def reciprocity_warnings(network) -> list:
+    """A nonreciprocal network (section 3.4) is legitimate, but worth knowing: a warning."""
+    from .analysis import reciprocity
+
+    asymmetric = reciprocity(network)
+    if not asymmetric:
+        return []
+    first = asymmetric[0]
+    controlled = [b for b in network.branches if b.law.references - {b.name}]
+    loc = controlled[0].loc if controlled else SourceLocation(network.path, 1, 1)
+    return [Diagnostic(loc, f"the network is not reciprocal (section 3.4): a force at "
+                       f"`{first.first}` moves `{first.second}` unlike the same force at "
+                       f"`{first.second}` moves `{first.first}` (they differ by "
+                       f"`{first.difference}`); controlled sources or laws make it so",
+                       severity="warning", code="nonreciprocal")]
 
 
 def _parameters_loc(network) -> SourceLocation:

@@ -325,6 +325,8 @@ class Solution:
         if key not in self._affine_cache:
             P, Q = self.domain.zero, {}
             for col, coefficient in self.combination(kind, name).items():
+                if col not in self.sources:
+                    continue  # an applied-force column (injections), not a source
                 mu, phi = self.sources[col]
                 c = self.domain.lift(coefficient)
                 if mu:
@@ -404,11 +406,14 @@ class Solution:
         return self.force_parts[1]
 
 
-def solve_tableau(tableau: Tableau, extra_expressions=()) -> Solution:
+def solve_tableau(tableau: Tableau, extra_expressions=(), injections: bool = False) -> Solution:
     """Solve T w = (0, 0, Φu + μ) symbolically; raises :class:`IllPosedError` if T is singular.
 
     ``extra_expressions`` are brought into the same exact field (the torque
-    module passes the derivatives of the torque branches' displacements).
+    module passes the derivatives of the torque branches' displacements).  With
+    ``injections``, every node's force balance also gets a right-hand-side column
+    ("inject", node) of its own: the response to a force applied at that node,
+    from which :func:`node_compliance` reads ∂e/∂(applied force).
     """
     problems = structural_problems(tableau)
     if problems:
@@ -428,8 +433,20 @@ def solve_tableau(tableau: Tableau, extra_expressions=()) -> Solution:
     combinations: dict = {}
     pivots: list = []
     for nodes, branches in independent_parts(tableau):
-        combinations.update(_solve_part(tableau, domain, nodes, branches, pivots))
+        combinations.update(_solve_part(tableau, domain, nodes, branches, pivots, injections))
     return Solution(tableau, domain, combinations, sources, tuple(pivots))
+
+
+def node_compliance(solution: Solution) -> dict:
+    """{(n, m): ∂e_n/∂F_m}: how far node n moves per unit force applied at node m.
+
+    Needs a solution computed with ``injections=True``.  Section 3.4: the network
+    is reciprocal exactly when this map is symmetric (the branch map Aᵀ E A is
+    symmetric exactly when E is, A having full row rank).
+    """
+    nodes = solution.layout.nodes
+    return {(n, m): solution.combination("e", n).get(("inject", m), solution.domain.coefficients.zero)
+            for n in nodes for m in nodes}
 
 
 def independent_parts(tableau: Tableau):
@@ -470,7 +487,7 @@ def independent_parts(tableau: Tableau):
     return parts
 
 
-def _solve_part(tableau, domain, nodes, branches, pivots) -> dict:
+def _solve_part(tableau, domain, nodes, branches, pivots, injections=False) -> dict:
     """Eliminate one independent part: unknowns e (its nodes) and f (its branches)."""
     K = domain.coefficients
     reference = tableau.layout.reference
@@ -484,7 +501,7 @@ def _solve_part(tableau, domain, nodes, branches, pivots) -> dict:
             if sign:
                 row[("f", b)] = one if sign > 0 else -one
         rows.append(row)
-        rhs.append({})
+        rhs.append({("inject", n): one} if injections else {})
     # device laws with x = Aᵀe substituted: Σ Γ (e_head − e_tail) + Σ Λ f = Φu + μ
     for b in branches:
         law = tableau.laws[b]

@@ -18,7 +18,11 @@ BUNDLED = bundled_networks()
                          else f"listings/{p.stem}")
 def test_every_bundled_network_passes(path):
     report = check_file(str(path))
-    assert report.diagnostics == () and report.passed(strict=True)
+    assert report.errors == [] and report.passed()
+    if path.stem == "example3":  # the memo's nonreciprocal example (section 4.2)
+        assert [w.code for w in report.warnings] == ["nonreciprocal"]
+    else:
+        assert report.diagnostics == () and report.passed(strict=True)
 
 
 @pytest.mark.parametrize("path", BUNDLED, ids=lambda p: f"{p.parent.name}/{p.stem}")
@@ -50,7 +54,8 @@ def test_a_network_singular_only_at_its_parameter_values(tmp_path):
     assert error.message == ("ill-posed at the file's parameter values: the tableau is singular "
                              "when `K1*K2 - g12*g21 = 0`, which holds for K1=2, K2=3, g12=2, g21=3")
     regular = example3_with_values(tmp_path, K1=2, K2=3, g12=1, g21=3)
-    assert check_file(str(regular)).passed(strict=True)
+    report = check_file(str(regular))
+    assert report.errors == [] and [w.code for w in report.warnings] == ["nonreciprocal"]
 
 
 def test_expect_mismatch_shows_expected_and_got(tmp_path):
@@ -108,7 +113,8 @@ def test_check_command_exit_codes_and_formats():
     result = run_cli("check", *good)
     assert result.exit_code == 0, result.output
     assert result.stdout.splitlines()[-1] == (f"checked {len(good)} files: {len(good)} passed, "
-                                              "0 failed (0 errors, 0 warnings)")
+                                              "0 failed (0 errors, 1 warning)")  # example 3
+    assert run_cli("check", *good, "--strict").exit_code == 1
     bad = str(Path(__file__).parent / "data" / "bad" / "unknown_name.yaml")
     result = run_cli("check", good[0], bad, "--format", "github")
     assert result.exit_code == 1
@@ -150,3 +156,20 @@ def test_check_reports_every_bad_file_with_its_exact_errors(path):
     assert result.exit_code == 1
     got = [line for line in result.stdout.splitlines() if re.match(r"^\S.*?: error: ", line)]
     assert got == expected
+
+
+@pytest.mark.parametrize("listing", [False, True])
+def test_example3_is_reciprocal_exactly_when_g12_equals_g21(listing):
+    from fingerlike_cli.analysis import reciprocity
+    from fingerlike_cli.loader import load_text
+    from fingerlike_cli.model import build_network
+
+    folder = Path(BUNDLED[0]).parent / ("listings" if listing else "")
+    text = (folder / "example3.yaml").read_text(encoding="utf-8")
+    network = build_network(load_text(text, "ex3.yaml"), "ex3.yaml")
+    (first, *_) = reciprocity(network)
+    g12, g21 = network.symbols["g12"], network.symbols["g21"]
+    assert first.difference.subs(g21, g12) == 0 and first.difference != 0
+    symmetric = text.replace("g21*x(b1)", "g12*x(b1)").replace("expect:", "unused_expect:")
+    symmetric = symmetric[:symmetric.index("unused_expect:")]
+    assert reciprocity(build_network(load_text(symmetric, "ex3s.yaml"), "ex3s.yaml")) == []
