@@ -113,7 +113,7 @@ def test_check_command_exit_codes_and_formats():
     result = run_cli("check", *good)
     assert result.exit_code == 0, result.output
     assert result.stdout.splitlines()[-1] == (f"checked {len(good)} files: {len(good)} passed, "
-                                              "0 failed (0 errors, 1 warning)")  # example 3
+                                              "0 failed (0 errors, 2 warnings)")  # example 3, both forms
     assert run_cli("check", *good, "--strict").exit_code == 1
     bad = str(Path(__file__).parent / "data" / "bad" / "unknown_name.yaml")
     result = run_cli("check", good[0], bad, "--format", "github")
