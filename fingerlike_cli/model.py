@@ -55,6 +55,7 @@ BRANCH_TYPES = {  # type -> (required keys, optional keys) beyond the common one
 }
 BRANCH_COMMON_KEYS = ("type", "between", "from", "to", "cable", "label", "description")
 PARAMETER_KEYS = ("value", "unit", "latex", "description")
+MAX_BRANCHES = 5000  # bounded work: the sparse solve's pivot search grows with the square of a part
 
 
 @dataclass(frozen=True)
@@ -573,6 +574,10 @@ class _Builder:
             return []
         mapping = self.mapping(value, "`branches`")
         if mapping is None:
+            return []
+        if len(mapping.entries) > MAX_BRANCHES:
+            self.error(mapping.loc, f"the network has {len(mapping.entries)} branches; this "
+                       f"fingerlike solves networks of at most {MAX_BRANCHES}")
             return []
         entries = []
         for key, spec in mapping.entries:

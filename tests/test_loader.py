@@ -72,3 +72,19 @@ def test_non_utf8_bytes_are_located():
 ])
 def test_unusable_documents(text, expected):
     assert messages(text) == [expected]
+
+
+def test_a_network_with_too_many_branches_is_refused_quickly():
+    from fingerlike_cli.model import MAX_BRANCHES, build_network
+
+    branches = "".join(f"  b{i}: {{type: displacement, value: 0, between: [o, a]}}\n"
+                       for i in range(MAX_BRANCHES + 1))
+    text = ("fingerlike: 1\nname: big\nconfiguration: [q]\ninputs: []\n"
+            "nodes: {o: reference, a: mechanical}\nbranches:\n" + branches)
+    start = time.perf_counter()
+    with pytest.raises(NetworkError) as info:
+        build_network(load_text(text, "big.yaml"), "big.yaml")
+    assert [d.format() for d in info.value.diagnostics] == [
+        f"big.yaml:7:3: error: the network has {MAX_BRANCHES + 1} branches; this fingerlike "
+        f"solves networks of at most {MAX_BRANCHES}"]
+    assert time.perf_counter() - start < 10
