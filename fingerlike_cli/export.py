@@ -108,7 +108,7 @@ def _entries(torques, lay: Layout):
     stray = set().union(*(e[4].free_symbols for e in entries)) - allowed
     if stray:  # G and S depend only on θ and the parameters (Theorem 2)
         names = ", ".join(f"`{s}`" for s in sorted(stray, key=str))
-        raise ExportError(f"G or S of `{lay.configuration}` depends on {names}, which is "
+        raise ExportError(f"G or S of `{torques.network.name}` depends on {names}, which is "
                           "neither a configuration variable nor a parameter")
     return entries
 
@@ -237,7 +237,7 @@ def _print_code(printer, expr, where: str) -> str:
 
 @dataclass(frozen=True)
 class Assignment:
-    target: str  # G[3], out[..., 0, 3]
+    target: str  # C: G[3]; Python: G[..., 0, 3]
     code: str
     kind: str  # "G" or "S"
     row: str  # the configuration variable of the row
@@ -446,7 +446,7 @@ def latex_name(name: str) -> str:
     ``R'_{12}``); Greek names are their letters (``phi1`` → ``\\phi_{1}``,
     ``theta`` → ``\\theta``); in a short name the letters after the first are a
     subscript (``Ka`` → ``K_{a}``, ``Rl2p`` → ``R'_{l2}``); a longer word is
-    upright-italic as one (``mass`` → ``\\mathit{mass}``).  Names with an
+    set in italic as one word (``mass`` → ``\\mathit{mass}``).  Names with an
     underscore are left to SymPy (``K_a`` → ``K_{a}``).
     """
     from .printing import GREEK
@@ -665,6 +665,12 @@ def _template_line(exc) -> tuple:
     return where
 
 
+def _is_bundled(filename: str) -> bool:
+    from .resources import bundled_directory
+
+    return Path(filename).resolve().is_relative_to(bundled_directory("templates").resolve())
+
+
 def render_template(env, name: str, context: dict) -> str:
     """Render one template; every failure is an :class:`ExportError` naming it."""
     import jinja2
@@ -695,6 +701,8 @@ def render_template(env, name: str, context: dict) -> str:
             f"template `{name}`: {exc}", code="template"))
     except (ArithmeticError, AttributeError, LookupError, TypeError, ValueError) as exc:
         filename, line = _template_line(exc)
+        if filename is None or _is_bundled(filename):
+            raise  # a bundled template that fails is a bug (exit code 3), not a user error
         raise ExportError(Diagnostic(
             SourceLocation(filename or template.filename or name, line, 1 if line else 0),
             f"template `{name}` failed: {type(exc).__name__}: {exc}", code="template"))

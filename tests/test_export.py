@@ -473,6 +473,18 @@ def test_syntax_error_in_a_user_template_is_located(tmp_path):
     assert not (tmp_path / "example1.tex").exists()
 
 
+def test_a_failing_user_template_is_a_user_error(tmp_path):
+    templates = tmp_path / "templates"
+    templates.mkdir()
+    (templates / "c_header.h.j2").write_text("/* {{ name }} */\n{{ rows + name }}\n")
+    result = run("export", "example1", "--c", "-o", tmp_path, "--template-dir", templates)
+    assert result.exit_code == 1
+    assert f"{templates / 'c_header.h.j2'}:2:1: error: template `c_header.h.j2` failed: " \
+           "TypeError" in result.stderr
+    assert "internal error" not in result.stderr
+    assert not (tmp_path / "example1.c").exists()
+
+
 def test_a_failed_write_leaves_no_partial_file(tmp_path, monkeypatch, solved):
     from fingerlike_cli import files
 
