@@ -256,8 +256,11 @@ def _floating_parts(tableau) -> list[Diagnostic]:
         else:
             what, whose = "nodes " + ", ".join(f"`{n}`" for n in names) + " are", "their"
         via = f" ({whose} branches: {', '.join(branches)})" if branches else " (no branch reaches it)"
+        hint = (f"if this part hangs from the reference frame, join it there with "
+                f"`hinge: [[{tableau.layout.reference}, {names[0]}]]`")
         problems.append(Diagnostic(loc, f"ill-posed: {what} not connected to the reference "
-                                   f"`{tableau.layout.reference}`{via}", code="ill-posed"))
+                                   f"`{tableau.layout.reference}`{via}", code="ill-posed",
+                                   notes=(hint,)))
     return problems
 
 

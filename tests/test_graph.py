@@ -108,3 +108,17 @@ def test_fixed_branches_are_never_flipped():
     text = HOOK.replace("b1: {type: force, value: F, between: [o, h],", "b1: {type: force, value: F, from: h, to: o,")
     tableau = build_tableau(network_of(text))
     assert (tableau.tail["b1"], tableau.head["b1"]) == ("h", "o")
+
+
+def test_a_floating_part_of_a_directed_file_suggests_its_hinge():
+    from pathlib import Path
+
+    from fingerlike_cli.errors import IllPosedError
+    from fingerlike_cli.model import load_network
+
+    path = Path(__file__).parent / "data" / "bad" / "ill_posed_disconnected.yaml"
+    with pytest.raises(IllPosedError) as info:
+        actuator_torques(load_network(str(path)))
+    (diagnostic,) = info.value.diagnostics
+    assert diagnostic.notes == ("if this part hangs from the reference frame, join it there "
+                                "with `hinge: [[base, n6]]`",)
