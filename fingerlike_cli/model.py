@@ -327,8 +327,12 @@ class _Builder:
         return {n: f"the input `{n}` may only appear in branch laws"
                 for n, (role, _) in self.declared.items() if role == "input"}
 
-    def parse(self, scalar, names, what, **kwargs):
-        """Parse one expression-valued YAML scalar; a number or a text."""
+    def parse(self, scalar, names, what, *, parser=parse_expression, **kwargs):
+        """Parse one expression-valued YAML scalar (a number or a text); None if it fails.
+
+        An expression that uses a name whose own declaration failed is dropped
+        silently: that failure was reported already.
+        """
         if not isinstance(scalar, YScalar) or scalar.kind == "null":
             self.error(scalar.loc, f"{what} must be an expression, not {scalar.describe()}")
             return None
@@ -336,7 +340,7 @@ class _Builder:
             self.error(scalar.loc, f"{what} must be an expression, not the boolean `{scalar.text}`")
             return None
         try:
-            expr = parse_expression(source_of(scalar), names, what=what, **kwargs)
+            expr = parser(source_of(scalar), names, what=what, **kwargs)
         except ExpressionError as exc:
             self.report_expression_error(exc)
             return None
@@ -664,12 +668,8 @@ class _Builder:
         if not isinstance(scalar, YScalar) or scalar.kind == "null":
             self.error(scalar.loc, f"the law of branch `{own}` must be a text `lhs == rhs`")
             return None
-        try:
-            return parse_equation(source_of(scalar), names, branches=branches, own_branch=own,
-                                  what=f"the law of branch `{own}`")
-        except ExpressionError as exc:
-            self.sink.extend(exc.diagnostics)
-            return None
+        return self.parse(scalar, names, f"the law of branch `{own}`", parser=parse_equation,
+                          branches=branches, own_branch=own)
 
     def branch_law(self, name, branch_type, exprs, spec, names, inputs, configuration):
         where_key = {"force": "value", "displacement": "value", "spring": "stiffness",
