@@ -67,14 +67,24 @@ class Source:
     text: str
     loc: SourceLocation
     verbatim: bool = True  # the text stands in the file character for character
+    block: tuple | None = None  # (first line, indentation) of a literal `|` block scalar
+    origin: str | None = None  # the text as the file has it, when ``text`` is a part of it
+    skip: int = 0  # characters of ``origin`` before ``text``
 
     def at(self, offset: int) -> SourceLocation:
+        if self.block is not None:  # line by line: each line of the text is a line of the file
+            original = self.origin if self.origin is not None else self.text
+            k = self.skip + offset
+            line = original.count("\n", 0, k)
+            col = k - (original.rfind("\n", 0, k) + 1)
+            first, indent = self.block
+            return SourceLocation(self.loc.path, first + line, indent + col + 1)
         return self.loc.shifted(offset) if self.verbatim else self.loc
 
 
 def source_of(scalar) -> Source:
     """A :class:`Source` for a YAML scalar from the loader."""
-    return Source(scalar.text, scalar.column_of(0), scalar.single_line)
+    return Source(scalar.text, scalar.column_of(0), scalar.single_line, scalar.block)
 
 
 def branch_variable(kind: str, branch: str):
@@ -348,7 +358,10 @@ def _parse_tree(source: Source, what: str):
         if count > MAX_AST_NODES:
             raise ExpressionError(Diagnostic(source.loc, f"{what} has more than "
                                              f"{MAX_AST_NODES} parts"))
-    shifted = Source(body, source.at(lead), source.verbatim)
+    if source.block is not None:
+        shifted = Source(body, source.loc, False, source.block, source.text, lead)
+    else:
+        shifted = Source(body, source.at(lead), source.verbatim)
     return tree.body, shifted
 
 

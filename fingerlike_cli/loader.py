@@ -35,6 +35,7 @@ class YScalar:
     quoted: bool
     loc: SourceLocation
     single_line: bool = True
+    block: tuple | None = None  # (first content line, indentation) of a literal `|` block
 
     def column_of(self, offset: int) -> SourceLocation:
         """The location of character ``offset`` of ``text`` when it is written verbatim."""
@@ -125,7 +126,7 @@ def load_text(text: str | bytes, path: str) -> YMap:
         raise NetworkError(_diag(top, "the YAML document is nested too deeply")) from None
     if node is None:
         raise NetworkError(_diag(top, "the file is empty: expected a mapping with `fingerlike: 1`"))
-    converter = _Converter(path, sink)
+    converter = _Converter(path, sink, text.splitlines())
     try:
         tree = converter.convert(node, depth=0)
     except _TooLarge as exc:
@@ -162,11 +163,19 @@ def _too_big(loc, size):
 
 
 class _Converter:
-    def __init__(self, path: str, sink: DiagnosticSink):
-        self.path, self.sink, self.count = path, sink, 0
+    def __init__(self, path: str, sink: DiagnosticSink, lines: list):
+        self.path, self.sink, self.count, self.lines = path, sink, 0, lines
 
     def loc(self, node) -> SourceLocation:
         return SourceLocation(self.path, node.start_mark.line + 1, node.start_mark.column + 1)
+
+    def literal_block(self, node):
+        """(1-based first line, indentation) of a `|` block's content, to locate inside it."""
+        for index in range(node.start_mark.line + 1, min(node.end_mark.line + 1, len(self.lines))):
+            line = self.lines[index]
+            if line.strip():
+                return (index + 1, len(line) - len(line.lstrip(" ")))
+        return None
 
     def convert(self, node, depth: int):
         import yaml
@@ -183,7 +192,8 @@ class _Converter:
         if isinstance(node, yaml.ScalarNode):
             kind = node.tag.rsplit(":", 1)[-1]
             single = node.start_mark.line == node.end_mark.line and node.style in (None, "'", '"')
-            return YScalar(node.value, kind, node.style in ("'", '"'), self.loc(node), single)
+            block = self.literal_block(node) if node.style == "|" else None
+            return YScalar(node.value, kind, node.style in ("'", '"'), self.loc(node), single, block)
         if isinstance(node, yaml.SequenceNode):
             return YSeq(tuple(self.convert(item, depth + 1) for item in node.value), self.loc(node))
         entries, seen = [], {}

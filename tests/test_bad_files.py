@@ -40,7 +40,6 @@ OTHER_ALLOWED_LINE = re.compile(r"^(    note: |\S.*?: warning: )")
 
 # file stem -> why the current message is wrong (the file holds the message it should print)
 XFAIL = {
-    'multiline_expression': 'an error inside a block scalar (`|`) is located at the `|` (29:16) instead of the name on its line (31:9)',
 }
 
 

@@ -150,8 +150,6 @@ def test_check_reports_every_bad_file_with_its_exact_errors(path):
     expected = [line[len("# expect: "):].replace("{path}", str(path))
                 for line in path.read_text(encoding="utf-8", errors="replace").splitlines()
                 if line.startswith("# expect: ")]
-    if path.stem == "multiline_expression":
-        pytest.xfail("an error inside a block scalar is located at its `|` (known limitation)")
     result = run_cli("check", str(path))
     assert result.exit_code == 1
     got = [line for line in result.stdout.splitlines() if re.match(r"^\S.*?: error: ", line)]
