@@ -1,0 +1,128 @@
+"""Force distribution and tendon controllability, each against an independent computation."""
+
+import textwrap
+
+import numpy
+import pytest
+import sympy
+
+from fingerlike_cli import api
+from fingerlike_cli.analysis import (controllability, force_distribution, numeric_network)
+from fingerlike_cli.loader import load_text
+from fingerlike_cli.model import build_network
+from fingerlike_cli.torques import actuator_torques
+
+EXAMPLE1 = dict(R1="0.01", R2="0.012", R2p="0.001", K="2000", L1="0.3", L2="0.3")
+
+
+def example1_at(theta):
+    values = {k: sympy.Rational(v) for k, v in EXAMPLE1.items()}
+    values["theta"] = sympy.Rational(str(theta))
+    return numeric_network(api.solve("example1"), values)
+
+
+def brute_force_nonnegative(G, b):
+    """min ‖u‖ on {G u = b, u ≥ 0} for one equation in two unknowns, by a fine scan of the line."""
+    (g1, g2), = G
+    best = None
+    for u1 in numpy.linspace(0, 50, 200001):
+        u2 = (b[0] - g1 * u1) / g2
+        if u2 >= 0 and (best is None or u1 ** 2 + u2 ** 2 < sum(x ** 2 for x in best)):
+            best = (u1, u2)
+    return best
+
+
+@pytest.mark.parametrize("theta, tau", [(0.3, 0.05), (-0.4, -0.08), (1.0, 0.01), (0.0, 0.0)])
+def test_nonnegative_qp_agrees_with_a_brute_force_scan(theta, tau):
+    numeric = example1_at(theta)
+    result = force_distribution(numeric, [tau])
+    expected = brute_force_nonnegative(numeric.G, [tau])
+    assert result.nonnegative == pytest.approx(expected, abs=1e-3)
+    assert numeric.G @ numpy.array(result.nonnegative) == pytest.approx([tau], abs=1e-9)
+    assert all(t >= -1e-9 for t in result.cable_tensions.values())
+
+
+def test_min_norm_is_the_pseudoinverse_solution():
+    numeric = example1_at(0.3)
+    result = force_distribution(numeric, [0.05])
+    u = numpy.array(result.min_norm)
+    assert numeric.G @ u == pytest.approx([0.05])
+    # u is orthogonal to ker G: the smallest of all solutions
+    null = numpy.array([numeric.G[0, 1], -numeric.G[0, 0]])
+    assert abs(u @ null) < 1e-12
+    assert u[0] < 0  # the memo's point: the minimum-norm solution asks a muscle to push
+
+
+def test_controllability_certificate_checks_by_substitution():
+    numeric = example1_at(0.3)
+    verdict = controllability(numeric)
+    assert verdict.controllable and verdict.reason is None
+    c = numpy.array(verdict.certificate)
+    assert numpy.abs(numeric.G @ c).max() < 1e-9
+    assert (numeric.Q_c @ c).min() >= 1 - 1e-9
+
+
+def test_bounds_can_make_the_torque_infeasible():
+    numeric = example1_at(0.3)
+    result = force_distribution(numeric, [0.05], bounds=[(0, 1), (0, 1)])
+    assert result.nonnegative is None  # F2 would need 3.97 N
+    assert result.min_norm == pytest.approx(force_distribution(numeric, [0.05]).min_norm)
+
+
+def network(text):
+    return build_network(load_text(textwrap.dedent(text), "c.yaml"), "c.yaml")
+
+
+TWO_TENDONS = """
+    fingerlike: 1
+    name: two
+    configuration: [q1, q2]
+    inputs: [F1, F2]
+    parameters: {a: 0.01, b: 0.02}
+    nodes:
+      o: reference
+      m1: mechanical
+      m2: mechanical
+      t1: {actuator: [[u1], [c1]]}
+      t2: {actuator: [[u2], [c2]]}
+    branches:
+      u1: {type: force, value: F1, between: [o, t1], cable: true}
+      c1: {type: displacement, value: 0, between: [t1, m1]}
+      u2: {type: force, value: F2, between: [o, t2], cable: true}
+      c2: {type: displacement, value: 0, between: [t2, m2]}
+    geometry:
+      attachments: {m1: L1PATH, m2: L2PATH}
+    """
+
+
+@pytest.mark.parametrize("paths, reason", [
+    (("a*q1", "b*q1"), "no tendon crosses joint 2 (its row of G is zero)"),
+    (("a*q1 + a*q2", "b*q1 + b*q2"), "G does not have full row rank: some torques cannot be "
+                                     "produced at all"),
+])
+def test_controllability_fails_for_a_joint_no_tendon_can_drive(paths, reason):
+    text = TWO_TENDONS.replace("L1PATH", paths[0]).replace("L2PATH", paths[1])
+    numeric = numeric_network(actuator_torques(network(text)), {"q1": 0, "q2": 0})
+    verdict = controllability(numeric)
+    assert (verdict.controllable, verdict.reason) == (False, reason)
+
+
+def test_controllability_fails_with_more_joints_than_tendons():
+    text = TWO_TENDONS.replace("L1PATH", "a*q1").replace("L2PATH", "b*q2") \
+        .replace("configuration: [q1, q2]", "configuration: [q1, q2, q3]")
+    numeric = numeric_network(actuator_torques(network(text)), {"q1": 0, "q2": 0, "q3": 0})
+    assert controllability(numeric).reason == "more degrees of freedom (3) than actuators (2)"
+
+
+def test_controllability_fails_when_both_tendons_pull_the_same_way():
+    text = TWO_TENDONS.replace("configuration: [q1, q2]", "configuration: [q1]") \
+        .replace("L1PATH", "a*q1").replace("L2PATH", "b*q1")
+    numeric = numeric_network(actuator_torques(network(text)), {"q1": 0})
+    verdict = controllability(numeric)
+    assert not verdict.controllable and verdict.certificate is None
+    assert verdict.reason == ("no input in ker G pulls every cable taut: the tendons' sign "
+                              "pattern cannot be balanced")
+    # and a torque that needs one of them to push is infeasible with taut cables
+    G = numeric.G[0]
+    assert force_distribution(numeric, [-1.0 if G[0] > 0 else 1.0]).nonnegative is None
+    assert force_distribution(numeric, [1.0 if G[0] > 0 else -1.0]).nonnegative is not None
