@@ -207,6 +207,39 @@ def check(networks, output_format, strict):
 
 
 @main.command()
+@click.argument("network")
+@click.option("--at", "at", metavar="NAME=VALUE,...", required=True,
+              help="The configuration (and any parameter values missing from the file).")
+@click.option("--torque", "torque", metavar="T1,T2,...", required=True,
+              help="The joint torques wanted, one per configuration variable.")
+@click.option("--bounds", "bounds", metavar="INPUT=LOW:HIGH,...",
+              help="Bounds on inputs for the nonnegative solution (either side may be empty).")
+@click.option("--format", "output_format", type=click.Choice(["text", "json"]), default="text",
+              show_default=True)
+@_report_errors
+def forces(network, at, torque, bounds, output_format):
+    """Inputs that produce a torque: minimum-norm (equation 8) and with every cable taut."""
+    from .analysis import force_distribution, numeric_network
+    from .model import load_network
+    from .numeric import AssignmentError, parse_assignments, parse_bounds, parse_vector
+    from .render import forces_json, forces_text
+    from .torques import actuator_torques
+
+    model = load_network(_resolve(network))
+    try:
+        values = parse_assignments(at, model)
+        wanted = parse_vector(torque, len(model.configuration), "--torque")
+        box = parse_bounds(bounds, model.inputs)
+    except AssignmentError as exc:
+        raise click.BadParameter(str(exc)) from None
+    result = force_distribution(numeric_network(actuator_torques(model), values), wanted, box)
+    if output_format == "json":
+        click.echo(json.dumps(forces_json(model, result), indent=2))
+    else:
+        click.echo(forces_text(model, result), nl=False)
+
+
+@main.command()
 def schema():
     """Print the JSON Schema of the network file format (for editors)."""
     from .schema import network_schema

@@ -85,3 +85,41 @@ def evaluate(matrix, network, assignments: dict):
             row.append(number.real)
         rows.append(row)
     return rows
+
+
+def parse_vector(text: str, length: int, what: str) -> list:
+    """``"0.1,-0.2,0"`` -> floats; the count must be ``length`` (a command-line error if not)."""
+    items = [item.strip() for item in text.split(",")] if text.strip() else []
+    if len(items) != length:
+        raise AssignmentError(f"{what} needs {length} value{'s' if length != 1 else ''}, "
+                              f"one per configuration variable, not {len(items)}")
+    values = []
+    for item in items:
+        try:
+            expr = parse_expression(Source(item, SourceLocation("--torque")), {}, what=f"`{item}`")
+        except ExpressionError as exc:
+            raise AssignmentError(exc.diagnostics[0].message) from None
+        if expr.free_symbols or not expr.is_real:
+            raise AssignmentError(f"`{item}` is not a real number")
+        values.append(float(expr))
+    return values
+
+
+def parse_bounds(text: str | None, inputs) -> list | None:
+    """``"F1=0:100,F3=:50"`` -> [(low, high) per input], None meaning unbounded."""
+    if not text:
+        return None
+    bounds = {name: (None, None) for name in inputs}
+    for item in text.split(","):
+        name, sep, interval = item.partition("=")
+        name = name.strip()
+        low, colon, high = interval.partition(":")
+        if not sep or not colon:
+            raise AssignmentError(f"`{item.strip()}` is not of the form input=low:high")
+        if name not in bounds:
+            raise AssignmentError(f"`{name}` is not an input{did_you_mean(name, inputs)}")
+        try:
+            bounds[name] = tuple(float(v) if v.strip() else None for v in (low, high))
+        except ValueError:
+            raise AssignmentError(f"the bounds of `{name}` must be numbers: `{interval}`") from None
+    return [bounds[name] for name in inputs]

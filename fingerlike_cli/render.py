@@ -180,3 +180,38 @@ def solve_latex(network, torques) -> str:
             f"G &= {G} \\\\\n"
             f"S &= {S}\n"
             "\\end{align*}\n")
+
+
+def forces_json(network, result) -> dict:
+    """`forces --format json`: min_norm, nonnegative (null when infeasible), cable_tensions,
+    controllable, certificate (and the reason when not controllable)."""
+    return {
+        "inputs": list(network.inputs),
+        "min_norm": dict(zip(network.inputs, result.min_norm)),
+        "nonnegative": dict(zip(network.inputs, result.nonnegative))
+        if result.nonnegative is not None else None,
+        "cable_tensions": result.cable_tensions,
+        "controllable": result.controllable.controllable,
+        "certificate": dict(zip(network.inputs, result.controllable.certificate))
+        if result.controllable.certificate is not None else None,
+        "reason": result.controllable.reason,
+    }
+
+
+def forces_text(network, result) -> str:
+    def row(values):
+        return "  ".join(f"{name}={value:.6g}" for name, value in zip(network.inputs, values))
+
+    lines = [f"minimum norm (equation 8):  {row(result.min_norm)}"]
+    if result.nonnegative is None:
+        lines.append("with every cable taut:      infeasible at this configuration and torque")
+    else:
+        lines.append(f"with every cable taut:      {row(result.nonnegative)}")
+    if result.cable_tensions:
+        lines.append("cable tensions:             " + "  ".join(
+            f"{name}={value:.6g}" for name, value in result.cable_tensions.items()))
+    verdict = result.controllable
+    lines.append("tendon controllable:        " + (
+        f"yes (u in ker G with every cable taut: {row(verdict.certificate)})"
+        if verdict.controllable else f"no: {verdict.reason}"))
+    return "\n".join(lines) + "\n"

@@ -126,3 +126,40 @@ def test_controllability_fails_when_both_tendons_pull_the_same_way():
     G = numeric.G[0]
     assert force_distribution(numeric, [-1.0 if G[0] > 0 else 1.0]).nonnegative is None
     assert force_distribution(numeric, [1.0 if G[0] > 0 else -1.0]).nonnegative is not None
+
+
+AT = "theta=0.3,R1=0.01,R2=0.012,R2p=0.001,K=2000,L1=0.3,L2=0.3"
+
+
+def run_cli(*args):
+    from click.testing import CliRunner
+
+    from fingerlike_cli.cli import main
+
+    return CliRunner().invoke(main, list(args))
+
+
+def test_forces_command_json_contract():
+    import json
+
+    result = run_cli("forces", "example1", "--at", AT, "--torque", "0.05", "--format", "json")
+    assert result.exit_code == 0, result.output
+    data = json.loads(result.stdout)
+    assert set(data) >= {"min_norm", "nonnegative", "cable_tensions", "controllable", "certificate"}
+    assert data["nonnegative"] == pytest.approx({"F1": 0.0, "F2": 0.05 / 0.0126})
+    assert data["controllable"] is True
+    bounded = run_cli("forces", "example1", "--at", AT, "--torque", "0.05", "--bounds", "F2=0:1",
+                      "--format", "json")
+    assert json.loads(bounded.stdout)["nonnegative"] is None
+
+
+@pytest.mark.parametrize("args, code", [
+    (["--at", AT, "--torque", "0.05,1"], 2),       # one torque per configuration variable
+    (["--at", AT, "--torque", "0.05", "--bounds", "F9=0:1"], 2),
+    (["--at", AT, "--torque", "x"], 2),
+    (["--at", "theta=0.3", "--torque", "0.05"], 1),  # no value for R1...: names them
+])
+def test_forces_command_errors(args, code):
+    result = run_cli("forces", "example1", *args)
+    assert result.exit_code == code, result.output
+    assert "Traceback" not in result.output
