@@ -171,8 +171,18 @@ def force_distribution(numeric: NumericNetwork, torque, bounds=None,
         scale = 1 + numpy.abs(target).max(initial=0)
         if numpy.abs(G @ u - target).max(initial=0) <= tolerance * scale and \
                 (not len(Q) or (P + Q @ u).min() >= -tolerance * scale):
-            nonnegative = [float(v) + 0.0 for v in u]  # + 0.0: no "-0.0" in reports
+            nonnegative = [float(v) for v in _snapped(u)]
     chosen = numpy.array(nonnegative if nonnegative is not None else min_norm)
-    tensions = {name: float(t) for name, t in zip(numeric.cables, P + Q @ chosen)} if len(Q) else {}
+    tensions = {name: float(t) for name, t in zip(numeric.cables, _snapped(P + Q @ chosen))} \
+        if len(Q) else {}
     return ForceDistribution([float(v) for v in min_norm], nonnegative, tensions,
                              controllability(numeric))
+
+
+def _snapped(values, relative: float = 1e-9):
+    """Round-off (a tension of -6e-17 N) shown as the exact zero it stands for."""
+    import numpy
+
+    values = numpy.asarray(values, dtype=float)
+    scale = max(1.0, float(numpy.abs(values).max(initial=0)))
+    return numpy.where(numpy.abs(values) < relative * scale, 0.0, values) + 0.0
