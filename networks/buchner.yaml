@@ -12,28 +12,79 @@ configuration: [phi1, phi2, phi3]
 inputs: [F1, F2, F3, F4, F5]
 # Path-length coefficients of figure 6 (Buchner et al. quadratic approximations);
 # a trailing p marks the memo's prime (R12p is R'12).  Ka, Kb: the extensor-hood
-# springs of figure 5 (Ka = K/(1 - alpha), Kb = K/alpha).  Symbolic only.
+# springs of figure 5 (Ka = K/(1 - alpha), Kb = K/alpha).
+#
+# Numeric values.  Buchner et al.'s own table (J. Biomech. 21(6):459-468, 1988) is
+# not available; the moment arms are public substitutes from
+# /work/shared/data/finger-parameters.md: the MyoHand MuJoCo model (MyoHub/myo_sim,
+# hand/assets/myohand_assets.xml, myohand_body.xml), index finger, r = -dL/dq
+# fitted as r = a + b*q over 0-90 degrees of flexion of one joint, the others at 0
+# (q = flexion angle in rad, r > 0: the tendon flexes the joint; a in mm, b in mm/rad).
+#
+# Derivation (one joint at a time, the others at 0).  dL/dq = -r(q) = -(a + b*q), so
+#   L(q) = L0 - a*q - (b/2)*q**2,
+# and with the memo's hinge angle phi = -q (positive in extension)
+#   P(phi) - P(0) = a*phi - (b/2)*phi**2,  i.e.  dP/dphi = r(q = -phi) = a - b*phi.
+# A flexor (a > 0) lengthens in extension, dP/dphi > 0; an extensor shortens.
+# The torque of a cable of tension F is -F*dP/dphi (G = -dP/dphi column by column:
+# G12 = -R21 - 2*R21p*phi1 = -dP2/dphi1), so G = -r: a flexor's column is negative
+# (flexion is negative phi), an extensor's positive.  Each figure-6 term is then
+# matched to a - b*phi with its printed sign:
+#   +(R + Rp*phi)*phi  (P2, P3, and P4's R41):  R =  a, Rp = -b/2
+#   -(R - Rp*phi)*phi  (P1's ED terms; P4's -R42*phi2): R = -a, Rp = -b/2  (a < 0)
+# A fitted slope b whose term the memo does not have (EDC at MCP and DIP, FDS at PIP,
+# UI at MCP and PIP, LU at MCP) is dropped: only the linear moment arm a is used.
+# Every prime of the memo has a table slope, so none had to be chosen.
+#
+# The lumbrical (P5, F5).  In the memo its origin rides on the FDP tendon (node n10),
+# so G's column 5 is FDP's -dP2/dphi plus the lumbrical's own route to the terminal
+# tendon: -R51 at MCP (flexes), +(R52 + 2*R52p*phi2) at PIP (extends), +R13 at DIP
+# (through the ED terminal tendon).  MyoHand's LU has a fixed origin, so its r is that
+# own route, torque = -r: -R51 = -a at the MCP, so R51 = a; R52 + 2*R52p*phi2 =
+# -r_PIP(q = -phi2) = -a + b*phi2, so R52 = -a,
+# R52p = b/2 (b = -0.27, so R52p = -0.135 mm).  MyoHand's LU ends in the hood and has
+# no DIP arm; the memo's DIP term is the ED's R13.
+#
+# Signs.  The memo (section 4.3) says Buchner's R41, R42 are positive; all R here are
+# positive too.  All the primes come out negative: in the MyoHand data the FDP's, FDS's
+# and Lum's moment arms grow with flexion (G12 = -(R21 + 2*R21p*phi1) with phi1 < 0),
+# while the ED's at the PIP (R12 - 2*R12p*phi2 in P1's printed form) shrinks.  (Had
+# Buchner's own primes been positive, the curvature would be the other way.)
+#
+# Springs: Ka, Kb are not published (the data file says so); they are CHOSEN.
+# The solution splits the ED force F1 at the hood in the ratio Ka : Kb between the
+# lateral bands/terminal tendon (b8, to n1 on the distal phalanx; G31 = Ka*R13/(Ka + Kb))
+# and the central slip (b9-b10, to n4 on the middle phalanx).  Ratio: Ka/Kb = 1.7, the
+# terminal:central slip force ratio Lee, Chen, Towles & Kamper measured in cadaver
+# index fingers under EDC load (J. Biomech. Eng. 130(5):051014, 2008, abstract: about
+# 1.7:1 across postures).  Size: the series spring K = Ka*Kb/(Ka + Kb) = 1259 N/m also
+# gives the passive DIP stiffness dS3/dphi3 = -K*R13**2 = -0.017 N m/rad at phi = 0,
+# which is of the order of measured passive finger-joint stiffness (healthy index MCP
+# 0.03-0.05 N m/rad, PMC7775510 table 2).  A K equal to the tensile stiffness of isolated
+# extensor-hood components (40-275 N/mm, Garcia-Elias et al., J. Hand Surg. 16A:1136,
+# 1991) would make it 0.5-3.7 N m/rad, far too stiff: Ka, Kb are taken as the hood's
+# effective compliance (its bands shift as well as stretch), of order 1e3 N/m.
 parameters:
-  R11: {}
-  R12: {}
-  R12p: {}
-  R13: {}
-  R21: {}
-  R21p: {}
-  R22: {}
-  R22p: {}
-  R23: {}
-  R23p: {}
-  R31: {}
-  R31p: {}
-  R32: {}
-  R41: {}
-  R42: {}
-  R51: {}
-  R52: {}
-  R52p: {}
-  Ka: {}
-  Kb: {}
+  R11: {value: 0.00826, unit: m, description: ED moment arm at the MCP}            # EDC at MCP: r = -8.26 + 0.78q mm; P1 term -R11*phi1 -> R11 = -a = 8.26 mm (b = 0.78 dropped: no R11p)
+  R12: {value: 0.00518, unit: m, description: ED moment arm at the PIP}            # EDC at PIP: r = -5.18 + 1.89q mm; P1 term -(R12 - R12p*phi2)*phi2 -> R12 = -a = 5.18 mm
+  R12p: {value: -0.000945, unit: m/rad^2, description: ED quadratic coefficient at the PIP}  # EDC at PIP: R12p = -b/2 = -0.945 mm (negative: the extensor arm R12 - 2*R12p*phi2 = 5.18 - 1.89q shrinks in flexion)
+  R13: {value: 0.00365, unit: m, description: ED (terminal tendon) moment arm at the DIP}  # EDC at DIP: r = -3.65 + 1.10q mm; P1 term -R13*phi3 -> R13 = -a = 3.65 mm (b = 1.10 dropped: no R13p)
+  R21: {value: 0.00878, unit: m, description: FDP moment arm at the MCP}           # FDP at MCP: r = 8.78 + 3.95q mm; P2 term +(R21 + R21p*phi1)*phi1 -> R21 = a = 8.78 mm (Ketchum 1978: 10.1 mm)
+  R21p: {value: -0.001975, unit: m/rad^2, description: FDP quadratic coefficient at the MCP}  # FDP at MCP: R21p = -b/2 = -1.975 mm (flexor arm R21 + 2*R21p*phi1 = 8.78 + 3.95q grows in flexion)
+  R22: {value: 0.00731, unit: m, description: FDP moment arm at the PIP}           # FDP at PIP: r = 7.31 + 2.31q mm; P2 term +(R22 + R22p*phi2)*phi2 -> R22 = a = 7.31 mm (Ketchum 1978: 9.8 mm)
+  R22p: {value: -0.001155, unit: m/rad^2, description: FDP quadratic coefficient at the PIP}  # FDP at PIP: R22p = -b/2 = -1.155 mm
+  R23: {value: 0.00489, unit: m, description: FDP moment arm at the DIP}           # FDP at DIP: r = 4.89 + 0.93q mm; P2 term +(R23 + R23p*phi3)*phi3 -> R23 = a = 4.89 mm (Ketchum 1978: 6.5 mm)
+  R23p: {value: -0.000465, unit: m/rad^2, description: FDP quadratic coefficient at the DIP}  # FDP at DIP: R23p = -b/2 = -0.465 mm (from the table's b)
+  R31: {value: 0.00942, unit: m, description: FDS moment arm at the MCP}           # FDS at MCP: r = 9.42 + 3.17q mm; P3 term +(R31 + R31p*phi1)*phi1 -> R31 = a = 9.42 mm (Ketchum 1978: 12.1 mm)
+  R31p: {value: -0.001585, unit: m/rad^2, description: FDS quadratic coefficient at the MCP}  # FDS at MCP: R31p = -b/2 = -1.585 mm (from the table's b)
+  R32: {value: 0.00556, unit: m, description: FDS moment arm at the PIP}           # FDS at PIP: r = 5.56 + 0.60q mm; P3 term +R32*phi2 -> R32 = a = 5.56 mm (b = 0.60 dropped: no R32p; Ketchum 1978: 8.3 mm)
+  R41: {value: 0.00444, unit: m, description: Int moment arm at the MCP (palmar side)}   # UI at MCP: r = 4.44 - 2.24q mm; P4 term +R41*phi1 -> R41 = a = 4.44 mm (flexes the MCP; b dropped)
+  R42: {value: 0.00185, unit: m, description: Int moment arm at the PIP (dorsal side)}   # UI at PIP: r = -1.85 - 0.76q mm; P4 term -R42*phi2 -> R42 = -a = 1.85 mm (extends the PIP; b dropped)
+  R51: {value: 0.00377, unit: m, description: Lum moment arm at the MCP (palmar side)}   # LU at MCP: r = 3.77 - 0.67q mm; G15 = -dP2/dphi1 - R51 -> R51 = a = 3.77 mm (flexes the MCP; b dropped)
+  R52: {value: 0.00332, unit: m, description: Lum moment arm at the PIP (dorsal side)}   # LU at PIP: r = -3.32 - 0.27q mm; G25 = -dP2/dphi2 + R52 + 2*R52p*phi2 -> R52 = -a = 3.32 mm (extends the PIP)
+  R52p: {value: -0.000135, unit: m/rad^2, description: Lum quadratic coefficient at the PIP}  # LU at PIP: R52 + 2*R52p*phi2 = -r(q = -phi2) = 3.32 - 0.27*phi2 mm -> R52p = b/2 = -0.135 mm
+  Ka: {value: 3400, unit: N/m, description: extensor-hood spring to the terminal tendon (lateral bands)}  # CHOSEN (not published): Ka/Kb = 1.7 (terminal:central slip force, Lee et al. 2008); K = Ka*Kb/(Ka + Kb) = 1259 N/m
+  Kb: {value: 2000, unit: N/m, description: extensor-hood spring to the central slip (medial band)}      # CHOSEN (not published): see the note above; alpha = Ka/(Ka + Kb) = 0.63 (Ka = K/(1 - alpha), Kb = K/alpha)
 # The displacement functions of figure 6 / buchner.m
 definitions:
   P1: -R11*phi1 - (R12 - R12p*phi2)*phi2 - R13*phi3                           # ED

@@ -163,3 +163,25 @@ def test_forces_command_errors(args, code):
     result = run_cli("forces", "example1", *args)
     assert result.exit_code == code, result.output
     assert "Traceback" not in result.output
+
+
+def test_numeric_buchner_finger_shows_what_section_4_4_reports():
+    """Minimum-norm forces ask muscles to push; taut cables need a several-fold range."""
+    torques = api.solve("buchner")
+    largest_min_norm, largest_taut, pushing, cases = 0.0, 0.0, 0, 0
+    for s in numpy.linspace(0, 1, 11):  # from extended to flexed (φ < 0 is flexion)
+        pose = {"phi1": -0.8 * s, "phi2": -1.2 * s, "phi3": -0.6 * s}
+        numeric = numeric_network(torques, {k: sympy.Rational(str(round(v, 6)))
+                                            for k, v in pose.items()})
+        assert controllability(numeric).controllable
+        for tau in ([-0.03, -0.02, -0.01], [0.01, 0.005, 0.002], [-0.02, 0.005, -0.003]):
+            result = force_distribution(numeric, tau)
+            assert result.nonnegative is not None
+            assert numeric.G @ numpy.array(result.nonnegative) + numeric.S == pytest.approx(tau)
+            assert min(result.cable_tensions.values()) >= 0
+            cases += 1
+            pushing += min(result.min_norm) < 0
+            largest_min_norm = max(largest_min_norm, max(abs(v) for v in result.min_norm))
+            largest_taut = max(largest_taut, max(result.nonnegative))
+    assert pushing == cases  # some muscle pushes in every minimum-norm solution here
+    assert largest_taut >= 3 * largest_min_norm  # measured 4.7x (the memo: about 10x)

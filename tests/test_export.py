@@ -257,10 +257,24 @@ def test_c_text_multiplies_out_powers_and_prints_exact_doubles(solved, functions
     assert "sqrt(p[5])" in functions  # sqrt(L2); L2 is p[5]
 
 
-def test_c_header_gives_the_file_values_when_all_are_there(solved):
+def symbolic_buchner(tmp_path) -> Path:
+    """The Buchner finger with its parameter values taken out (every parameter `{}`)."""
+    import re
+
+    text = (ROOT / "networks" / "buchner.yaml").read_text(encoding="utf-8")
+    block = text[text.index("\nparameters:\n"):text.index("\ndefinitions:")]
+    stripped = "\nparameters:\n" + "".join(
+        f"  {name}: {{}}\n" for name in re.findall(r"^  (\w+):", block, flags=re.M))
+    tmp_path.mkdir(parents=True, exist_ok=True)
+    path = tmp_path / "buchner.yaml"
+    path.write_text(text.replace(block, stripped.rstrip("\n")), encoding="utf-8")
+    return path
+
+
+def test_c_header_gives_the_file_values_when_all_are_there(solved, tmp_path):
     header = export_module.render_c(solved(ROOT / "networks" / "planar_arm.yaml"))["planar_arm.h"]
     assert "#define PLANAR_ARM_P_FILE { 0.012, 0.01, 0.012, 0.006, 0.01, 5000.0, " in header
-    assert "P_FILE" not in export_module.render_c(solved(ROOT / "networks" / "buchner.yaml"))[
+    assert "P_FILE" not in export_module.render_c(solved(symbolic_buchner(tmp_path)))[
         "buchner.h"]
 
 
@@ -318,7 +332,7 @@ def test_python_defaults_to_the_file_values_and_names_the_missing_ones(tmp_path,
     theta = [0.3, -0.2]
     assert numpy.array_equal(module.S(theta), module.S(theta, values))
     assert module.UNITS["K1"] == "N/m"
-    buchner = solved(ROOT / "networks" / "buchner.yaml")
+    buchner = solved(symbolic_buchner(tmp_path / "symbolic"))
     module = import_generated(export_module.export(buchner, "python", tmp_path)[0], "buchner")
     with pytest.raises(ValueError, match=r"no value for R11, R12, R12p, .*Kb: pass p"):
         module.G([0.1, 0.2, 0.3])
