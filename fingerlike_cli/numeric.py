@@ -37,14 +37,20 @@ def parse_assignments(text: str | None, network) -> dict:
                                   f"`{network.name}`{did_you_mean(name, known)}")
         if name in values:
             raise AssignmentError(f"`{name}` is given twice")
-        try:
-            values[name] = parse_expression(Source(value.strip(), SourceLocation("--at")), {},
-                                            what=f"the value of `{name}`")
-        except ExpressionError as exc:
-            raise AssignmentError(exc.diagnostics[0].message) from None
-        if values[name].free_symbols or not values[name].is_real:
-            raise AssignmentError(f"the value of `{name}` must be a real number")
+        values[name] = _real_number(value.strip(), "--at", f"the value of `{name}`",
+                                    f"the value of `{name}` must be a real number")
     return values
+
+
+def _real_number(text: str, option: str, what: str, not_real: str):
+    """A real constant written on the command line (``pi/6`` too), exact; errors are usage errors."""
+    try:
+        value = parse_expression(Source(text, SourceLocation(option)), {}, what=what)
+    except ExpressionError as exc:
+        raise AssignmentError(exc.diagnostics[0].message) from None
+    if value.free_symbols or not value.is_real:
+        raise AssignmentError(not_real)
+    return value
 
 
 def substitution(network, assignments: dict, needed) -> dict:
@@ -93,16 +99,8 @@ def parse_vector(text: str, length: int, what: str) -> list:
     if len(items) != length:
         raise AssignmentError(f"{what} needs {length} value{'s' if length != 1 else ''}, "
                               f"one per configuration variable, not {len(items)}")
-    values = []
-    for item in items:
-        try:
-            expr = parse_expression(Source(item, SourceLocation("--torque")), {}, what=f"`{item}`")
-        except ExpressionError as exc:
-            raise AssignmentError(exc.diagnostics[0].message) from None
-        if expr.free_symbols or not expr.is_real:
-            raise AssignmentError(f"`{item}` is not a real number")
-        values.append(float(expr))
-    return values
+    return [float(_real_number(item, "--torque", f"`{item}`", f"`{item}` is not a real number"))
+            for item in items]
 
 
 def parse_bounds(text: str | None, inputs) -> list | None:

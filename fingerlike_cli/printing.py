@@ -23,6 +23,11 @@ _SUPERSCRIPT = str.maketrans("0123456789-", "⁰¹²³⁴⁵⁶⁷⁸⁹⁻")
 _NAME = re.compile(r"(?P<stem>[A-Za-z]+?)(?P<digits>\d+)(?P<primes>p*)\Z|(?P<word>[A-Za-z]+)\Z")
 
 
+def subscript(number: int) -> str:
+    """``21`` -> ``₂₁``."""
+    return str(number).translate(_SUBSCRIPT)
+
+
 def unicode_name(name: str) -> str:
     """``R12p`` → ``R′₁₂``, ``phi1`` → ``φ₁``, ``theta`` → ``θ``; other names unchanged."""
     match = _NAME.match(name)

@@ -106,10 +106,12 @@ def _graph_lines(tableau) -> list[str]:
     return lines
 
 
-def _label(name: str, *indices: int) -> str:
-    if all(i < 10 for i in indices):
-        return f"{name}_{''.join(str(i) for i in indices)}"
-    return f"{name}_{','.join(str(i) for i in indices)}"
+def _entry(name: str, indices, expr) -> str:
+    """``G₂₁ = …``: one entry of G or S as a line of Unicode maths (``G₁,₁₀`` past 9)."""
+    from .printing import subscript, unicode_text
+
+    label = ("" if all(i < 10 for i in indices) else ",").join(subscript(i) for i in indices)
+    return f"{name}{label} = {unicode_text(expr)}"
 
 
 def solve_text(network, torques, expectation_problems=(), numeric=None) -> str:
@@ -148,18 +150,11 @@ def solve_text(network, torques, expectation_problems=(), numeric=None) -> str:
     lines.append("")
     for i in range(torques.G.rows):
         for j in range(torques.G.cols):
-            lines.append(_pretty_equation(_label("G", i + 1, j + 1), torques.G[i, j]))
+            lines.append(_entry("G", (i + 1, j + 1), torques.G[i, j]))
     lines.append("")
     for i in range(torques.S.rows):
-        lines.append(_pretty_equation(_label("S", i + 1), torques.S[i]))
+        lines.append(_entry("S", (i + 1,), torques.S[i]))
     return "\n".join(lines) + "\n"
-
-
-def _pretty_equation(label, expr) -> str:
-    from .printing import unicode_text
-
-    name, _, indices = label.partition("_")
-    return f"{name}{indices.translate(str.maketrans('0123456789', '₀₁₂₃₄₅₆₇₈₉'))} = {unicode_text(expr)}"
 
 
 def latex_symbol_names(network) -> dict:

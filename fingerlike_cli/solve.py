@@ -175,7 +175,7 @@ class RationalField:
         import sympy
 
         expr = sympy.sympify(expr)
-        if any(symbol in atom.free_symbols for atom in self._atoms if atom in _subexpressions(expr)):
+        if needs_symbolic_derivative(expr, (symbol,)):
             return self.element(sympy.diff(expr, symbol))
         if symbol not in expr.free_symbols:
             return self.ring.zero
@@ -236,15 +236,11 @@ class _NotPolynomial(Exception):
     pass
 
 
-def _subexpressions(expr) -> set:
-    import sympy
-
-    return set(sympy.preorder_traversal(expr))
-
-
 def needs_symbolic_derivative(expr, symbols) -> bool:
     """Whether ``expr`` depends on one of ``symbols`` through a non-rational part."""
-    for node in _subexpressions(expr):
+    import sympy
+
+    for node in sympy.preorder_traversal(expr):
         if node.is_Symbol or node.is_Rational or node.is_Add or node.is_Mul:
             continue
         if node.is_Pow and node.exp.is_Integer:
