@@ -38,6 +38,7 @@ from dataclasses import dataclass, field
 from .errors import DiagnosticSink
 from .laws import BranchLaw
 from .model import Branch, GeometryEntry, Network, Node
+from .tableau import forest_path
 
 HOOK_SCALE = 2  # x = 2x′ and f = f′/2 on the branches of a cut isolated loop (appendix A)
 
@@ -202,19 +203,8 @@ class _Graph:
             a, c = self.ends[b]
             adjacency.setdefault(a, []).append((c, b))
             adjacency.setdefault(c, []).append((a, b))
-        previous = {u: None}
-        queue = deque([u])
-        while queue:
-            n = queue.popleft()
-            for m, b in adjacency.get(n, ()):
-                if m not in previous:
-                    previous[m] = (n, b)
-                    queue.append(m)
-        path, n = [branch], v
-        while previous.get(n) is not None:
-            n, b = previous[n]
-            path.append(b)
-        return path
+        _, branches = forest_path(adjacency, u, v)
+        return [branch] + branches[::-1]  # the closing branch, then back from v to u
 
     # -- 3. directions --------------------------------------------------------
     def orient_at(self, branch, node):

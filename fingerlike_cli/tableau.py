@@ -280,7 +280,7 @@ def _find_loop(tableau, branches):
             return [t, t], [b]
         rt, rh = root(t), root(h)
         if rt == rh:
-            walk, path = _tree_path(adjacency, h, t)
+            walk, path = forest_path(adjacency, h, t)
             return [t] + walk, [b] + path
         parent[rt] = rh
         adjacency[t].append((h, b))
@@ -288,7 +288,7 @@ def _find_loop(tableau, branches):
     return None
 
 
-def _tree_path(adjacency, start, goal):
+def forest_path(adjacency, start, goal):
     """Nodes after ``start`` ... ``goal`` and the branches between, in a forest."""
     previous = {start: None}
     queue = deque([start])
