@@ -17,6 +17,7 @@ from .expr import (RESERVED_NAMES, ExpressionError, is_identifier, parse_equatio
                    parse_expression, parse_number, source_of, symbol)
 from .laws import BranchLaw, LawError, affine_law, check_configuration_use, residual_of
 from .loader import YMap, YScalar, YSeq
+from .mechanism_section import MechanismSection
 
 # Stands for a declared name whose own declaration failed: an expression using it is
 # dropped without a second (false) "unknown name" error.
@@ -44,7 +45,7 @@ def typo_targets(mapping, allowed) -> set:
 
 TOP_KEYS = ("fingerlike", "name", "title", "description", "configuration", "inputs",
             "parameters", "definitions", "nodes", "branches", "geometry", "hinge",
-            "torque_branches", "expect")
+            "torque_branches", "expect", "mechanism")
 REQUIRED_TOP_KEYS = ("fingerlike", "name", "configuration", "inputs", "nodes", "branches")
 NODE_KINDS = ("reference", "mechanical", "actuator")
 BRANCH_TYPES = {  # type -> (required keys, optional keys) beyond the common ones
@@ -128,6 +129,7 @@ class Network:
     hinge: dict = field(default_factory=dict)  # alias -> canonical node
     expect: Expectation | None = None
     symbols: dict = field(default_factory=dict)  # every user name -> SymPy symbol
+    mechanism: object = None  # mechanics.Mechanism: the `mechanism:` section, if any
 
     @property
     def is_directed(self) -> bool:
@@ -167,7 +169,7 @@ def load_network(path: str) -> Network:
     return build_network(load_file(path), path)
 
 
-class _Builder:
+class _Builder(MechanismSection):
     def __init__(self, tree: YMap, path: str):
         self.tree, self.path, self.sink = tree, path, DiagnosticSink()
         # Follow-on errors are not reported: once a declaration is broken, a later
@@ -263,6 +265,7 @@ class _Builder:
         attachments, loops = self.geometry(directed, nodes, branches)
         self.check_incidence_lists(nodes, branches, directed)
         expect = self.expectation(len(configuration), len(inputs))
+        mechanism = self.mechanism(configuration)
         self.sink.raise_if_errors()
         return Network(
             path=self.path, name=name, title=title, description=description,
@@ -270,7 +273,8 @@ class _Builder:
             parameters=tuple(parameters), definitions=definitions,
             nodes=tuple(nodes.values()), branches=tuple(branches.values()),
             reference=reference, torque_branches=torque, attachments=attachments,
-            loops=loops, hinge=hinge, expect=expect, symbols=dict(self.symbols))
+            loops=loops, hinge=hinge, expect=expect, symbols=dict(self.symbols),
+            mechanism=mechanism)
 
     def check_version(self):
         value = self.tree.get("fingerlike")

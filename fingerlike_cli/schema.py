@@ -9,6 +9,8 @@ and the graph are the loader's business (`fingerlike check`).
 
 from __future__ import annotations
 
+from .mechanism_section import (ANGLE_CONVENTIONS, LINK_KEYS, LINK_REQUIRED_KEYS,
+                                MECHANISM_KEYS)
 from .model import (BRANCH_COMMON_KEYS, BRANCH_TYPES, NODE_KINDS, PARAMETER_KEYS,
                     REQUIRED_TOP_KEYS, TOP_KEYS)
 
@@ -38,6 +40,22 @@ def _branch_schema(branch_type: str) -> dict:
                                                               {"required": ["to"]}]}},
                   {"required": ["from", "to"], "not": {"required": ["between"]}}],
     }
+
+
+def _mechanism_schema() -> dict:
+    pair = {"type": "array", "items": EXPRESSION, "minItems": 2, "maxItems": 2}
+    link = {key: EXPRESSION for key in LINK_KEYS}
+    link.update(name={"type": "string"}, description={"type": "string"}, joint=NAME,
+                range=pair)
+    properties = {"angles": {"enum": list(ANGLE_CONVENTIONS)}, "gravity": pair,
+                  "base_angle": EXPRESSION, "description": {"type": "string"},
+                  "links": {"type": "array", "minItems": 1, "items": {
+                      "type": "object", "properties": link, "additionalProperties": False,
+                      "required": list(LINK_REQUIRED_KEYS)}}}
+    assert set(properties) == set(MECHANISM_KEYS)
+    return {"type": "object", "properties": properties, "additionalProperties": False,
+            "required": ["links"],
+            "description": "a planar serial chain driven by the network (Corollary 1)"}
 
 
 def network_schema() -> dict:
@@ -78,6 +96,7 @@ def network_schema() -> dict:
             "G": {"type": "array", "items": {"type": "array", "items": EXPRESSION}},
             "S": {"type": "array", "items": EXPRESSION},
         }},
+        "mechanism": _mechanism_schema(),
     }
     assert set(properties) == set(TOP_KEYS)
     return {

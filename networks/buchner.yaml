@@ -138,6 +138,25 @@ geometry:
   loops:                # the two actuator loops (b20 and b19 of the listing)
     b10: P6             # Int-ED loop
     b13: P5             # Lum-ED loop
+# The finger's segments (Corollary 1's left-hand side), for `fingerlike trajectory`.
+# Lengths: An et al. 1983; masses and inertias (about the centre of mass, flexion axis):
+# Wu et al., J. Biomech. 41:668 (2008), via the AnyBody model repository
+# (Application/Beta/IndexFinger_JohnWu/Model/Index_parameters.any); all from
+# /work/shared/data/finger-parameters.md.  CHOSEN, not published there: each centre
+# of mass at half its segment's length, and the joint ranges (MCP 0-90, PIP 0-100,
+# DIP 0-80 degrees of flexion, typical active ranges).  The hinge angles are the
+# memo's phi (positive in extension, counterclockwise), so with the finger pointing
+# along +x and gravity along -y the hand is palm down and gravity flexes the finger.
+mechanism:
+  angles: relative
+  gravity: [0, -9.81]
+  links:
+    - {name: proximal, joint: phi1, length: 0.0436, mass: 1.55e-2, com: 0.0218,
+       inertia: 2.83e-6, range: [-pi/2, 0]}
+    - {name: middle, joint: phi2, length: 0.0247, mass: 6.79e-3, com: 0.01235,
+       inertia: 4.51e-7, range: [-100*pi/180, 0]}
+    - {name: distal, joint: phi3, length: 0.0197, mass: 3.91e-3, com: 0.00985,
+       inertia: 1.70e-7, range: [-80*pi/180, 0]}
 # Section 4.3, as printed
 expect:
   G:

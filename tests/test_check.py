@@ -171,3 +171,19 @@ def test_example3_is_reciprocal_exactly_when_g12_equals_g21(listing):
     symmetric = text.replace("g21*x(b1)", "g12*x(b1)").replace("expect:", "unused_expect:")
     symmetric = symmetric[:symmetric.index("unused_expect:")]
     assert reciprocity(build_network(load_text(symmetric, "ex3s.yaml"), "ex3s.yaml")) == []
+
+
+def test_the_schema_covers_the_mechanism_section():
+    jsonschema = pytest.importorskip("jsonschema")
+    path = next(p for p in BUNDLED if p.stem == "buchner" and p.parent.name == "networks")
+    document = yaml.safe_load(path.read_text(encoding="utf-8"))
+    jsonschema.validate(document, network_schema())  # the bundled finger has one
+    for mutate in (lambda m: m["links"][0].update(mas=1),      # unknown link key
+                   lambda m: m["links"][1].pop("inertia"),     # a required key missing
+                   lambda m: m.update(angles="polar"),         # not a convention
+                   lambda m: m.update(gravity=[0, -9.81, 0]),  # not a plane vector
+                   lambda m: m.pop("links")):
+        broken = yaml.safe_load(path.read_text(encoding="utf-8"))
+        mutate(broken["mechanism"])
+        with pytest.raises(jsonschema.ValidationError):
+            jsonschema.validate(broken, network_schema())
