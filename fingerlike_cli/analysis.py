@@ -10,6 +10,10 @@ Force distribution and tendon controllability (section 4.4), at one configuratio
 the minimum-norm inputs u⁺ = G⁺(τ − S) (equation 8), the smallest inputs that keep
 every cable taut (a convex QP), and whether some u in ker G pulls every cable
 taut (a linear program), with its certificate or the reason there is none.
+
+Workspace metrics (the design heuristics at the end of section 4.4), on a grid of
+configurations: ‖S(θ)‖, the induced norm and condition number of G(θ), tendon
+controllability and its margin, and the count of actuators against joints.
 """
 
 from __future__ import annotations
@@ -59,32 +63,82 @@ class NumericNetwork:
     Q_c: object  # numpy array (n_cables, n_inputs)
 
 
-def numeric_network(torques, values: dict) -> NumericNetwork:
-    """Evaluate G, S and the cable tensions at ``values`` (name -> number; file values fill in)."""
-    import numpy
+def cable_matrices(torques):
+    """The cable tensions' affine parts as SymPy matrices: names, P_c (n_c×1), Q_c (n_c×n_u)."""
     import sympy
-
-    from .numeric import evaluate
 
     network, solution = torques.network, torques.solution
     cables = tuple(b.name for b in network.branches if b.cable)
     n_inputs = len(network.inputs)
-    P_rows, Q_rows = [], []
-    for name in cables:
-        P, Q = solution.affine("f", name)
-        P_rows.append(solution.domain.expression(P))
-        Q_rows.append([solution.domain.expression(Q[j]) if j in Q else sympy.S.Zero
-                       for j in range(n_inputs)])
-    P_c = evaluate(sympy.Matrix(len(cables), 1, P_rows), network, values) if cables else []
-    Q_c = evaluate(sympy.Matrix(len(cables), n_inputs, [q for row in Q_rows for q in row]),
-                   network, values) if cables else []
-    return NumericNetwork(
-        G=numpy.array(evaluate(torques.G, network, values), dtype=float).reshape(
-            torques.G.rows, torques.G.cols),
-        S=numpy.array(evaluate(torques.S, network, values), dtype=float).reshape(-1),
-        cables=cables,
-        P_c=numpy.array(P_c, dtype=float).reshape(-1),
-        Q_c=numpy.array(Q_c, dtype=float).reshape(len(cables), n_inputs))
+    P = sympy.zeros(len(cables), 1)
+    Q = sympy.zeros(len(cables), n_inputs)
+    for k, name in enumerate(cables):
+        affine, linear = solution.affine("f", name)
+        P[k, 0] = solution.domain.expression(affine)
+        for j, coefficient in linear.items():
+            Q[k, j] = solution.domain.expression(coefficient)
+    return cables, P, Q
+
+
+def numeric_network(torques, values: dict) -> NumericNetwork:
+    """Evaluate G, S and the cable tensions at ``values`` (name -> number; file values fill in)."""
+    import numpy
+
+    from .numeric import evaluate
+
+    network = torques.network
+    cables, P, Q = cable_matrices(torques)
+    n_theta, n_inputs = torques.G.shape
+
+    def at(matrix, shape):
+        return numpy.array(evaluate(matrix, network, values) if len(matrix) else [],
+                           dtype=float).reshape(shape)
+
+    return NumericNetwork(G=at(torques.G, (n_theta, n_inputs)), S=at(torques.S, (n_theta,)),
+                          cables=cables, P_c=at(P, (len(cables),)),
+                          Q_c=at(Q, (len(cables), n_inputs)))
+
+
+def compiled_network(torques, values: dict | None = None):
+    """G, S and the cable tensions as NumPy functions of the configuration, for many points.
+
+    Returns ``points -> [NumericNetwork, ...]`` for ``points`` of shape (N, n_θ) in the
+    order of ``configuration``; parameters come from ``values`` or the file.
+    """
+    import numpy
+
+    from .numeric import vectorized
+
+    network = torques.network
+    cables, P, Q = cable_matrices(torques)
+    variables = network.configuration_symbols
+    parts = [vectorized(m, network, values or {}, variables) if len(m) else None
+             for m in (torques.G, torques.S, P, Q)]
+
+    def networks(points):
+        points = numpy.atleast_2d(numpy.asarray(points, dtype=float))
+        G, S, P_c, Q_c = (f(points) if f else numpy.zeros((len(points), 0, 0)) for f in parts)
+        found = []
+        for k in range(len(points)):
+            numeric = NumericNetwork(G[k], S[k].reshape(-1), cables, P_c[k].reshape(-1),
+                                     Q_c[k].reshape(len(cables), -1) if cables else
+                                     numpy.zeros((0, G.shape[2])))
+            if not all(numpy.isfinite(a).all() for a in (numeric.G, numeric.S, numeric.P_c,
+                                                          numeric.Q_c)):
+                raise _not_finite(network, variables, points[k])
+            found.append(numeric)
+        return found
+
+    return networks
+
+
+def _not_finite(network, variables, point):
+    from .errors import Diagnostic, EvaluationError, SourceLocation
+
+    where = ", ".join(f"{v}={x:g}" for v, x in zip(variables, point))
+    return EvaluationError(Diagnostic(SourceLocation(network.path), "G, S or a cable tension "
+                                      f"is not a finite real number at {where}",
+                                      code="not-finite"))
 
 
 @dataclass(frozen=True)
@@ -177,6 +231,115 @@ def force_distribution(numeric: NumericNetwork, torque, bounds=None,
         if len(Q) else {}
     return ForceDistribution([float(v) for v in min_norm], nonnegative, tensions,
                              controllability(numeric))
+
+
+# -- workspace metrics (the design heuristics closing section 4.4) -----------------
+
+WORKSPACE_METRICS = ("S_norm", "G_norm", "condition", "margin")
+MAX_GRID_POINTS = 200_000  # bounded work: one small LP per point
+
+
+@dataclass(frozen=True)
+class WorkspaceMetrics:
+    """Design metrics of G(θ) and S(θ) on a grid over the configuration ranges.
+
+    Every array has the grid's shape (one axis per configuration variable, in the
+    file's order).  ``condition`` is inf where G loses rank; ``margin`` is NaN when
+    the network has no cables (then controllability is the rank of G alone).
+    """
+
+    configuration: tuple  # names
+    axes: tuple  # one 1-D array of grid values per configuration variable
+    S_norm: object  # ‖S(θ)‖₂: the torque the network exerts with every input at zero
+    G_norm: object  # ‖G(θ)‖₂ = σ_max: the largest torque per unit input
+    condition: object  # σ_max/σ_min of G(θ)
+    rank: object  # rank of G(θ)
+    controllable: object  # bool: tendon controllable at θ (section 4.4)
+    margin: object  # controllability margin (see controllability_margin)
+    actuators: int
+    degrees_of_freedom: int
+    cables: int
+
+
+def controllability_margin(numeric: NumericNetwork, tolerance: float = 1e-9) -> float:
+    """How far θ is from losing tendon controllability: 0 when it has lost it.
+
+    The linear program  max t  s.t.  G u = 0,  q̂_k·u ≥ t for every cable k,
+    −1 ≤ u_i ≤ 1,  with q̂_k the k-th row of Q_c scaled to unit length: the tension
+    per unit moment arm that inputs in ker G, none above 1 in magnitude, can put on
+    every cable at once without producing any torque.  It is positive exactly when
+    :func:`controllability` finds a certificate.  Without full row rank of G some
+    torques cannot be made at all, and the margin is 0.
+    """
+    import numpy
+    from scipy.optimize import linprog
+
+    G, Q = numeric.G, numeric.Q_c
+    n_theta, n_inputs = G.shape
+    if n_inputs < n_theta or numpy.linalg.matrix_rank(G, tol=tolerance) < n_theta:
+        return 0.0
+    if not len(Q):
+        return float("nan")
+    lengths = numpy.linalg.norm(Q, axis=1)
+    if (lengths <= tolerance).any():
+        return 0.0  # a cable no input reaches cannot be pulled taut
+    Q_unit = Q / lengths[:, None]
+    # variables (u, t): minimise −t
+    objective = numpy.zeros(n_inputs + 1)
+    objective[-1] = -1.0
+    A_ub = numpy.hstack([-Q_unit, numpy.ones((len(Q), 1))])  # t − q̂·u ≤ 0
+    A_eq = numpy.hstack([G, numpy.zeros((n_theta, 1))])
+    result = linprog(objective, A_ub=A_ub, b_ub=numpy.zeros(len(Q)), A_eq=A_eq,
+                     b_eq=numpy.zeros(n_theta), bounds=[(-1, 1)] * n_inputs + [(None, None)],
+                     method="highs")
+    return max(0.0, float(-result.fun)) if result.status == 0 else 0.0
+
+
+def grid_axes(ranges, points: int):
+    """One evenly spaced axis of ``points`` values per (low, high) range."""
+    import numpy
+
+    return tuple(numpy.linspace(float(low), float(high), points) for low, high in ranges)
+
+
+def workspace_metrics(torques, ranges, points: int = 9, values: dict | None = None,
+                      step=None, tolerance: float = 1e-9) -> WorkspaceMetrics:
+    """The design metrics of section 4.4 at every point of a grid.
+
+    ``ranges`` gives (low, high) per configuration variable, in the file's order;
+    ``points`` grid values per axis; ``step`` is called once per grid point
+    (a progress bar).  Parameters come from ``values`` or the file.
+    """
+    import itertools
+
+    import numpy
+
+    network = torques.network
+    axes = grid_axes(ranges, points)
+    shape = tuple(len(a) for a in axes)
+    if int(numpy.prod(shape)) > MAX_GRID_POINTS:
+        raise ValueError(f"the grid has {int(numpy.prod(shape))} points; at most "
+                         f"{MAX_GRID_POINTS} are allowed")
+    grid = numpy.array(list(itertools.product(*axes)))
+    arrays = {name: numpy.empty(shape) for name in WORKSPACE_METRICS}
+    rank = numpy.empty(shape, dtype=int)
+    controllable = numpy.empty(shape, dtype=bool)
+    for index, numeric in zip(numpy.ndindex(*shape), compiled_network(torques, values)(grid)):
+        singular = numpy.linalg.svd(numeric.G, compute_uv=False)
+        rank[index] = int((singular > tolerance * max(1.0, singular.max(initial=0))).sum())
+        arrays["S_norm"][index] = numpy.linalg.norm(numeric.S)
+        arrays["G_norm"][index] = singular.max(initial=0.0)
+        full = rank[index] == numeric.G.shape[0]
+        arrays["condition"][index] = singular[0] / singular[-1] if full else numpy.inf
+        arrays["margin"][index] = controllability_margin(numeric, tolerance)
+        controllable[index] = bool(full and (arrays["margin"][index] > tolerance
+                                             or numpy.isnan(arrays["margin"][index])))
+        if step:
+            step()
+    return WorkspaceMetrics(
+        configuration=network.configuration, axes=axes, rank=rank, controllable=controllable,
+        actuators=len(network.inputs), degrees_of_freedom=len(network.configuration),
+        cables=sum(1 for b in network.branches if b.cable), **arrays)
 
 
 def _snapped(values, relative: float = 1e-9):

@@ -240,6 +240,51 @@ def forces(network, at, torque, bounds, output_format):
 
 
 @main.command()
+@click.argument("network")
+@click.option("--grid", "points", type=click.IntRange(2, 101), default=9, show_default=True,
+              help="Grid values per configuration variable.")
+@click.option("--range", "ranges", metavar="NAME=LOW:HIGH,...",
+              help="The workspace (default: each link's `range` in `mechanism:`).")
+@click.option("--at", "at", metavar="NAME=VALUE,...",
+              help="Values for parameters the file leaves without one.")
+@click.option("-o", "--output", "directory", default=".", show_default=True, metavar="DIR",
+              type=click.Path(file_okay=False), help="Folder for design.json and the figures.")
+@_report_errors
+def design(network, points, ranges, at, directory):
+    """Workspace metrics of G and S on a grid (section 4.4): JSON and heatmaps."""
+    from .analysis import MAX_GRID_POINTS, workspace_metrics
+    from .files import output_folder, write_text_atomic
+    from .model import load_network
+    from .numeric import AssignmentError, parse_assignments, parse_ranges
+    from .plots import workspace_figures
+    from .render import design_json, design_text
+    from .torques import actuator_torques
+
+    model = load_network(_resolve(network))
+    try:
+        values = parse_assignments(at, model)
+        box = parse_ranges(ranges, model)
+    except AssignmentError as exc:
+        raise click.BadParameter(str(exc)) from None
+    if set(values) & set(model.configuration):
+        raise click.BadParameter("--at gives parameters only: the grid sets the configuration")
+    if points ** len(model.configuration) > MAX_GRID_POINTS:
+        raise click.BadParameter(f"{points}^{len(model.configuration)} grid points is more "
+                                 f"than {MAX_GRID_POINTS}", param_hint="--grid")
+    torques = actuator_torques(model)
+    with click.progressbar(length=points ** len(model.configuration), label="workspace",
+                           file=sys.stderr) as bar:
+        metrics = workspace_metrics(torques, box, points, values, step=lambda: bar.update(1))
+    summary = design_json(model, metrics, points)
+    folder = output_folder(directory)
+    written = workspace_figures(metrics, folder)
+    write_text_atomic(folder / "design.json", json.dumps(summary, indent=1) + "\n")
+    click.echo(design_text(summary), nl=False)
+    for path in [folder / "design.json", *written]:
+        click.echo(f"wrote {path}", err=True)
+
+
+@main.command()
 def schema():
     """Print the JSON Schema of the network file format (for editors)."""
     from .schema import network_schema

@@ -14,9 +14,21 @@ import os
 import secrets
 from pathlib import Path
 
+from .errors import FingerlikeError
 
-class WriteError(Exception):
-    """A file could not be written; the message names it and says why."""
+
+class WriteError(FingerlikeError):
+    """A file could not be written; the message names it and says why (exit code 1)."""
+
+
+def output_folder(directory) -> Path:
+    """The folder to write into, created when missing; a :class:`WriteError` if it cannot be."""
+    folder = Path(directory)
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise WriteError(f"cannot create the folder `{folder}`: {exc.strerror or exc}") from None
+    return folder
 
 
 def write_atomic(path: Path, write) -> None:

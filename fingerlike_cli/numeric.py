@@ -121,3 +121,74 @@ def parse_bounds(text: str | None, inputs) -> list | None:
         except ValueError:
             raise AssignmentError(f"the bounds of `{name}` must be numbers: `{interval}`") from None
     return [bounds[name] for name in inputs]
+
+
+def vectorized(matrix, network, assignments: dict, variables):
+    """A SymPy matrix as a NumPy function of ``variables``, for grids and trajectories.
+
+    Every other symbol takes its value from ``assignments`` or the file (missing ones
+    are an :class:`EvaluationError`, as for :func:`evaluate`).  The returned function
+    takes an array of shape (N, len(variables)) and returns (N, rows, cols) floats.
+    The code is printed by SymPy from expressions built by our own parser, never from
+    the file's text.
+    """
+    import numpy
+    import sympy
+
+    variables = tuple(variables)
+    needed = set().union(*(entry.free_symbols for entry in matrix)) if len(matrix) else set()
+    subs = substitution(network, assignments, needed - set(variables))
+    fixed = matrix.xreplace(subs)
+    function = sympy.lambdify([variables], [list(fixed.row(i)) for i in range(fixed.rows)],
+                              modules="numpy", cse=True, dummify=True)
+    shape = (fixed.rows, fixed.cols)
+
+    def evaluated(points):
+        points = numpy.atleast_2d(numpy.asarray(points, dtype=float))
+        columns = tuple(points[:, k] for k in range(points.shape[1]))
+        rows = function(columns)
+        out = numpy.empty((points.shape[0],) + shape)
+        for i, row in enumerate(rows):  # constant entries come back as scalars: broadcast
+            for j, value in enumerate(row):
+                out[:, i, j] = value
+        return out
+
+    return evaluated
+
+
+def parse_ranges(text: str | None, network) -> list:
+    """``"phi1=-1.5:0,phi2=-pi/2:0"`` -> [(low, high) per configuration variable].
+
+    A variable not given takes the ``range`` of its link in the file's `mechanism:`
+    section; one with neither is a command-line error.
+    """
+    ranges = {}
+    if network.mechanism is not None:
+        ranges = {link.joint: tuple(float(b) for b in link.range)
+                  for link in network.mechanism.links if link.range is not None}
+    given = set()
+    for item in (text or "").split(","):
+        if not item.strip():
+            continue
+        name, sep, interval = item.partition("=")
+        name = name.strip()
+        low, colon, high = interval.partition(":")
+        if not sep or not colon or not low.strip() or not high.strip():
+            raise AssignmentError(f"`{item.strip()}` is not of the form name=low:high")
+        if name not in network.configuration:
+            raise AssignmentError(f"`{name}` is not a configuration variable of "
+                                  f"`{network.name}`{did_you_mean(name, network.configuration)}")
+        if name in given:
+            raise AssignmentError(f"`{name}` is given twice")
+        given.add(name)
+        bounds = [float(_real_number(v.strip(), "--range", f"a bound of `{name}`",
+                                     f"the bounds of `{name}` must be real numbers"))
+                  for v in (low, high)]
+        if not bounds[0] < bounds[1]:
+            raise AssignmentError(f"the range of `{name}` must have low < high, not {interval}")
+        ranges[name] = tuple(bounds)
+    missing = [n for n in network.configuration if n not in ranges]
+    if missing:
+        raise AssignmentError(f"no range for `{missing[0]}`: give --range {missing[0]}=LOW:HIGH "
+                              "or a `range` on its link in the file's `mechanism:` section")
+    return [ranges[n] for n in network.configuration]

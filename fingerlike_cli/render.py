@@ -210,3 +210,83 @@ def forces_text(network, result) -> str:
         f"yes (u in ker G with every cable taut: {row(verdict.certificate)})"
         if verdict.controllable else f"no: {verdict.reason}"))
     return "\n".join(lines) + "\n"
+
+
+def _finite_or_none(values):
+    """Nested lists of floats with inf and NaN as null (JSON has neither)."""
+    import numpy
+
+    array = numpy.asarray(values, dtype=float)
+    return numpy.where(numpy.isfinite(array), array, None).tolist()
+
+
+def design_json(network, metrics, points: int) -> dict:
+    """`design`'s design.json: the grid, every metric on it, and where each is worst."""
+    import numpy
+
+    def where(index):
+        return {name: float(axis[k]) for name, axis, k in
+                zip(metrics.configuration, metrics.axes, index)}
+
+    def extreme(name, worst):
+        values = numpy.asarray(getattr(metrics, name), dtype=float)
+        finite = numpy.where(numpy.isfinite(values), values, numpy.nan)
+        if numpy.isnan(finite).all():
+            return None
+        pick = numpy.nanargmax if worst == "max" else numpy.nanargmin
+        index = numpy.unravel_index(pick(finite), values.shape)
+        return {"min": float(numpy.nanmin(finite)), "max": float(numpy.nanmax(finite)),
+                "worst_at": where(index)}
+
+    singular = ~numpy.isfinite(numpy.asarray(metrics.condition, dtype=float))
+    return {
+        "network": network.name,
+        "configuration": list(metrics.configuration),
+        "inputs": list(network.inputs),
+        "actuators": metrics.actuators,
+        "degrees_of_freedom": metrics.degrees_of_freedom,
+        "cables": metrics.cables,
+        "redundancy": metrics.actuators - metrics.degrees_of_freedom,
+        "grid": {"points_per_axis": points, "points": int(singular.size),
+                 "axes": {name: axis.tolist() for name, axis in
+                          zip(metrics.configuration, metrics.axes)}},
+        "metrics": {"S_norm": _finite_or_none(metrics.S_norm),
+                    "G_norm": _finite_or_none(metrics.G_norm),
+                    "condition": _finite_or_none(metrics.condition),
+                    "rank": numpy.asarray(metrics.rank).tolist(),
+                    "controllable": numpy.asarray(metrics.controllable).tolist(),
+                    "margin": _finite_or_none(metrics.margin)},
+        "summary": {"S_norm": extreme("S_norm", "max"), "G_norm": extreme("G_norm", "max"),
+                    "condition": extreme("condition", "max"),
+                    "margin": extreme("margin", "min"),
+                    "singular_points": int(singular.sum()),
+                    "controllable_fraction": float(numpy.mean(metrics.controllable))},
+    }
+
+
+def design_text(summary: dict) -> str:
+    """The few lines `design` prints: the counts and where each metric is worst."""
+    from .printing import unicode_name
+
+    def at(entry):
+        return ", ".join(f"{unicode_name(n)}={v:.3g}" for n, v in entry["worst_at"].items())
+
+    s = summary["summary"]
+    lines = [f"{summary['actuators']} actuators for {summary['degrees_of_freedom']} degrees of "
+             f"freedom (redundancy {summary['redundancy']}), {summary['cables']} cables; "
+             f"{summary['grid']['points']} configurations"]
+    for key, label in (("S_norm", "‖S‖"), ("G_norm", "‖G‖")):
+        if s[key]:
+            lines.append(f"{label:<24}{s[key]['min']:.4g} to {s[key]['max']:.4g} "
+                         f"(largest at {at(s[key])})")
+    if s["condition"]:
+        lines.append(f"{'condition of G':<24}{s['condition']['min']:.4g} to "
+                     f"{s['condition']['max']:.4g} (worst at {at(s['condition'])})"
+                     + (f"; singular at {s['singular_points']} points" if s["singular_points"]
+                        else ""))
+    lines.append(f"{'tendon controllable':<24}at {100 * s['controllable_fraction']:.1f}% of the "
+                 "configurations")
+    if s["margin"]:
+        lines.append(f"{'controllability margin':<24}{s['margin']['min']:.3g} to "
+                     f"{s['margin']['max']:.3g} (smallest at {at(s['margin'])})")
+    return "\n".join(lines) + "\n"
