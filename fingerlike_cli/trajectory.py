@@ -1,0 +1,293 @@
+"""Joint-space trajectories θ(t), θ̇(t), θ̈(t), the input of inverse dynamics.
+
+This module owns trajectories: the analytic flex-then-extend motion of the
+memo (figure 7: at rest and fully extended at t = 0, flexed at t = T/2, back
+and at rest at t = T), given on the command line as ``--trajectory
+flex-extend:duration=1,phi1=-1.2``, and measured joint angles read from a CSV
+file.  Both come with velocities and accelerations: exact for the analytic
+one, estimated from the samples by a smoothing spline for measured data.
+
+numpy and scipy are imported inside the functions, so importing this module
+(and the package) stays cheap.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass
+
+from .errors import DiagnosticSink, NetworkError, SourceLocation, did_you_mean
+
+MIN_ROWS = 5  # data rows of a CSV trajectory
+MAX_SAMPLES = 1_000_000  # of the analytic trajectory
+MAX_SEGMENTS = 200  # knot intervals of the smoothing spline (cost grows as their cube)
+TIME_COLUMNS = ("t", "time")
+
+
+class TrajectoryError(ValueError):
+    """A malformed ``--trajectory`` (a command-line usage error, exit code 2)."""
+
+
+@dataclass(frozen=True, eq=False)  # eq=False: numpy arrays have no truth value
+class Trajectory:
+    """Samples of a motion: ``angles[i, j]`` is joint ``names[j]`` at ``time[i]`` (radians, s)."""
+
+    names: tuple
+    time: object  # numpy array (N,)
+    angles: object  # numpy arrays (N, n): θ, θ̇, θ̈
+    velocities: object
+    accelerations: object
+    source: str  # "cosine flex-extend, 1 s" or the CSV file's path
+
+    def __post_init__(self):
+        for array in (self.time, self.angles, self.velocities, self.accelerations):
+            array.setflags(write=False)  # frozen all the way down
+
+
+def flex_extend(names, amplitudes, duration=1.0, samples=201, start=None) -> Trajectory:
+    """θ(t) = start + A·(1 − cos 2πt/T)/2 per joint, sampled at linspace(0, T, samples).
+
+    θ̇ = A·π/T·sin(2πt/T) and θ̈ = A·2π²/T²·cos(2πt/T) are exact: the motion
+    starts and ends at rest, reaching start + A at t = T/2.
+    """
+    import numpy
+
+    names = tuple(names)
+    if not duration > 0 or not math.isfinite(duration):
+        raise TrajectoryError(f"the duration must be a positive number of seconds, not {duration:g}")
+    if not (math.isfinite(samples) and samples == int(samples) and 3 <= samples <= MAX_SAMPLES):
+        raise TrajectoryError(f"samples must be a whole number from 3 to {MAX_SAMPLES}, not {samples:g}")
+    amplitude = numpy.asarray(amplitudes, dtype=float)
+    offset = numpy.zeros(len(names)) if start is None else numpy.asarray(start, dtype=float)
+    if amplitude.shape != (len(names),) or offset.shape != (len(names),):
+        raise ValueError(f"one amplitude and one start angle per joint ({len(names)}) are needed")
+    t = numpy.linspace(0.0, duration, int(samples))
+    phase = 2 * numpy.pi * t[:, None] / duration
+    return Trajectory(
+        names, t,
+        offset + amplitude * (1 - numpy.cos(phase)) / 2,
+        amplitude * numpy.pi / duration * numpy.sin(phase),
+        amplitude * 2 * numpy.pi ** 2 / duration ** 2 * numpy.cos(phase),
+        f"cosine flex-extend, {duration:g} s")
+
+
+def parse_spec(text: str, names, default_amplitudes) -> Trajectory:
+    """``flex-extend`` or ``flex-extend:duration=1,samples=101,phi1=-1.2`` -> its :class:`Trajectory`.
+
+    ``default_amplitudes`` (a sequence aligned with ``names``, or a mapping)
+    gives the amplitude of each joint not in the text; None means it must be given.
+    """
+    from .numeric import AssignmentError, _real_number
+
+    names = tuple(names)
+    if default_amplitudes is None:
+        default_amplitudes = [None] * len(names)
+    if not isinstance(default_amplitudes, Mapping):
+        default_amplitudes = dict(zip(names, default_amplitudes))
+    kind, _, rest = text.strip().partition(":")
+    if kind.strip() != "flex-extend":
+        raise TrajectoryError(f"unknown trajectory `{kind.strip()}`: the analytic trajectory is "
+                              f"`flex-extend[:key=value,...]`{did_you_mean(kind.strip(), ['flex-extend'])}")
+    keys = ("duration", "samples") + names
+    values = {}
+    for item in rest.split(","):
+        if not item.strip():
+            continue
+        key, sep, value = (part.strip() for part in item.partition("="))
+        if not sep or not key or not value:
+            raise TrajectoryError(f"`{item.strip()}` is not of the form key=value")
+        if key not in keys:
+            raise TrajectoryError(f"unknown key `{key}` in --trajectory: the keys are "
+                                  f"{', '.join(keys)}{did_you_mean(key, keys)}")
+        if key in values:
+            raise TrajectoryError(f"`{key}` is given twice in --trajectory")
+        try:
+            number = _real_number(value, "--trajectory", f"the value of `{key}`",
+                                  f"the value of `{key}` must be a real number")
+        except AssignmentError as exc:
+            raise TrajectoryError(str(exc)) from None
+        if key == "samples" and not number.is_integer:
+            raise TrajectoryError(f"samples must be a whole number, not `{value}`")
+        values[key] = float(number)
+        if not math.isfinite(values[key]):
+            raise TrajectoryError(f"the value of `{key}` must be a finite number, not `{value}`")
+    amplitudes = []
+    for name in names:
+        amplitude = values.get(name, default_amplitudes.get(name))
+        if amplitude is None:
+            raise TrajectoryError(f"no amplitude for `{name}`: give it as "
+                                  f"--trajectory flex-extend:{name}=...")
+        amplitudes.append(float(amplitude))
+    return flex_extend(names, amplitudes, values.get("duration", 1.0), values.get("samples", 201))
+
+
+def load_csv(path, names) -> Trajectory:
+    """Measured angles from a CSV file ``t,<name>,...`` (radians; any column order).
+
+    Every problem is a located :class:`NetworkError` (``path:line:col`` of the
+    offending cell, the column being where its text starts); all problems of
+    the header, then all of the rows, are reported together.  Blank lines and
+    lines starting with ``#`` are skipped.  Velocities and accelerations come
+    from a smoothing spline (:func:`_smoothing_spline`); the angles too, so that
+    the three are one consistent motion (they differ from the file's by its noise).
+    """
+    import numpy
+
+    path, names = str(path), tuple(names)
+    try:
+        with open(path, "rb") as handle:
+            data = handle.read()
+    except OSError as exc:
+        raise NetworkError(_diagnostic(SourceLocation(path), "cannot read the trajectory file: "
+                                       f"{exc.strerror or exc}", "unreadable")) from None
+    try:
+        text = data.decode("utf-8").removeprefix("\ufeff")
+    except UnicodeDecodeError as exc:
+        line = data.count(b"\n", 0, exc.start) + 1
+        col = exc.start - (data.rfind(b"\n", 0, exc.start) + 1) + 1
+        raise NetworkError(_diagnostic(SourceLocation(path, line, col), "the file is not valid "
+                                       f"UTF-8 (byte 0x{data[exc.start]:02x})", "not-utf8")) from None
+    lines = [(number, cells) for number, line in enumerate(text.split("\n"), start=1)
+             if line.strip() and not line.lstrip().startswith("#")
+             for cells in [_cells(line.rstrip("\r"))]]
+    if not lines:
+        raise NetworkError(_diagnostic(SourceLocation(path, 1, 1), "the trajectory file is empty: "
+                                       f"expected a header row `t,{','.join(names)}`", "empty"))
+
+    # the header: the time column and every configuration variable, once, nothing else
+    sink = DiagnosticSink()
+    header_line, header = lines[0]
+    column_of = {}  # name ("t" for the time) -> index of its column
+    for index, (col, cell) in enumerate(header):
+        name = "t" if cell in TIME_COLUMNS else cell
+        where = SourceLocation(path, header_line, col)
+        if name in column_of:
+            sink.error(where, f"the column `{cell}` is given twice", code="duplicate-column")
+        elif name not in names and name != "t":
+            sink.error(where, f"unknown column `{cell}`: the columns are t (or time) and "
+                       f"{', '.join(names)}{did_you_mean(cell, TIME_COLUMNS + names)}",
+                       code="unknown-column")
+        column_of.setdefault(name, index)
+    for name in ("t",) + names:
+        if name not in column_of:
+            what = "no time column `t` (or `time`)" if name == "t" else f"no column `{name}`"
+            sink.error(SourceLocation(path, header_line, 1), f"the header has {what}",
+                       code="missing-column")
+    sink.raise_if_errors()
+
+    # the rows: numbers, finite, as many as the header, time strictly increasing
+    rows, previous = [], None  # previous: (time, line) of the last row with a valid time
+    for line, cells in lines[1:]:
+        if len(cells) != len(header):
+            col = cells[len(header)][0] if len(cells) > len(header) else cells[-1][0] + len(cells[-1][1])
+            sink.error(SourceLocation(path, line, col), f"this row has {len(cells)} cells, the header "
+                       f"{len(header)}", code="cell-count")
+            rows.append(None)
+            continue
+        row = []
+        for col, cell in cells:
+            try:
+                value = float(cell)
+            except ValueError:
+                sink.error(SourceLocation(path, line, col), f"`{cell}` is not a number",
+                           code="not-a-number")
+                value = None
+            else:
+                if not math.isfinite(value):
+                    sink.error(SourceLocation(path, line, col), f"`{cell}` is not a finite number",
+                               code="not-finite")
+                    value = None
+            row.append(value)
+        t = row[column_of["t"]]
+        if t is not None:
+            if previous is not None and t <= previous[0]:
+                sink.error(SourceLocation(path, line, cells[column_of["t"]][0]),
+                           f"the time {cells[column_of['t']][1]} is not after "
+                           f"{previous[0]:g} (line {previous[1]}): time must increase strictly",
+                           code="time-not-increasing")
+            previous = (t, line)
+        rows.append(row)
+    if len(rows) < MIN_ROWS:
+        sink.error(SourceLocation(path, header_line, 1), f"only {len(rows)} data row"
+                   f"{'s' if len(rows) != 1 else ''}: at least {MIN_ROWS} are needed to estimate "
+                   "velocities and accelerations", code="too-few-rows")
+    sink.raise_if_errors()
+
+    table = numpy.array(rows, dtype=float)
+    time = table[:, column_of["t"]]
+    angles = table[:, [column_of[name] for name in names]]
+    smooth, velocities, accelerations = _smoothing_spline(time, angles)
+    return Trajectory(names, time, smooth, velocities, accelerations, path)
+
+
+def _cells(line: str) -> list:
+    """[(1-based column where the cell's text starts, text without blanks or quotes)] of one row."""
+    cells, start = [], 0
+    for part in line.split(","):
+        stripped = part.strip()
+        lead = len(part) - len(part.lstrip())
+        if len(stripped) >= 2 and stripped[0] == stripped[-1] == '"':  # a spreadsheet's "phi1"
+            stripped = stripped[1:-1].strip()
+        cells.append((start + lead + 1, stripped))
+        start += len(part) + 1
+    return cells
+
+
+def _diagnostic(location, message, code):
+    from .errors import Diagnostic
+
+    return Diagnostic(location, message, code=code)
+
+
+def _smoothing_spline(t, y):
+    """θ, θ̇, θ̈ at the times ``t`` from samples ``y`` (N, n): a quintic P-spline, λ by GCV.
+
+    Why this differentiator.  Inverse dynamics needs θ̈, and most of all at the
+    ends of a motion that starts from rest with its largest acceleration.  A
+    cubic smoothing spline (scipy's ``make_smoothing_spline``) is natural: it
+    forces θ̈ = 0 at both ends (100 % error there on the figure-7 motion) and
+    its θ̈ is only piecewise linear.  A quintic interpolating spline is exact on
+    exact data but turns 1e-4 rad of noise into θ̈ errors larger than θ̈.  So:
+    quintic B-splines on uniform knots (extended past the ends, so that the
+    coefficients' differences are the spline's derivatives times h³ all the way
+    to the ends) fitted by penalised least squares (Eilers & Marx's P-spline),
+
+        min ‖y − Bc‖² + λ‖D₃c‖²,   D₃ the third-difference matrix,
+
+    the discrete form of the quintic smoothing spline's ∫θ‴² penalty (its
+    limit for strong smoothing is a parabola, not a line).  λ minimises the
+    generalised cross-validation score N·RSS/(N − tr H)² (H the hat matrix),
+    chosen per joint from a grid; exact data get λ → 0, a near-interpolation.
+    """
+    import numpy
+    from scipy.interpolate import BSpline
+    from scipy.linalg import LinAlgError, cho_factor, cho_solve
+
+    k, n = 5, len(t)
+    s = t - t[0]  # times from the start: large clock offsets lose no precision
+    segments = max(1, min(MAX_SEGMENTS, (n - 1) // 2))
+    inner = numpy.linspace(0.0, s[-1], segments + 1)
+    h = inner[1]
+    knots = numpy.concatenate([-h * numpy.arange(k, 0, -1), inner, s[-1] + h * numpy.arange(1, k + 1)])
+    B = BSpline.design_matrix(s, knots, k).toarray()
+    BtB, Bty = B.T @ B, B.T @ y
+    D = numpy.diff(numpy.eye(B.shape[1]), 3, axis=0)
+    P = D.T @ D
+    scale = numpy.trace(BtB) / numpy.trace(P)  # makes the λ grid independent of units
+    best_score = numpy.full(y.shape[1], numpy.inf)
+    coefficients = numpy.zeros((B.shape[1], y.shape[1]))
+    for lam in scale * numpy.logspace(-10, 8, 73):
+        try:
+            factor = cho_factor(BtB + lam * P)
+        except LinAlgError:
+            continue
+        dof = numpy.trace(cho_solve(factor, BtB))  # tr H, the fit's effective parameters
+        if n - dof < 1:
+            continue
+        c = cho_solve(factor, Bty)
+        score = n * ((B @ c - y) ** 2).sum(axis=0) / (n - dof) ** 2
+        better = score < best_score
+        best_score[better], coefficients[:, better] = score[better], c[:, better]
+    spline = BSpline(knots, coefficients, k)
+    return spline(s), spline(s, nu=1), spline(s, nu=2)
