@@ -189,11 +189,11 @@ class ForceDistribution:
     min_norm: list  # u⁺ = G⁺(τ − S)
     nonnegative: list | None  # smallest ‖u‖ with G u = τ − S and every cable tension ≥ 0
     cable_tensions: dict  # cable -> tension at `nonnegative` (at `min_norm` when infeasible)
-    controllable: Controllability
+    controllable: Controllability | None  # None when not asked for
 
 
-def force_distribution(numeric: NumericNetwork, torque, bounds=None,
-                       tolerance: float = 1e-7) -> ForceDistribution:
+def force_distribution(numeric: NumericNetwork, torque, bounds=None, tolerance: float = 1e-7,
+                       controllability_too: bool = True) -> ForceDistribution:
     """The minimum-norm inputs and the smallest inputs keeping every cable taut.
 
     The second is the convex QP  min ½‖u‖²  s.t.  G u = τ − S,  P_c + Q_c u ≥ 0,
@@ -230,7 +230,7 @@ def force_distribution(numeric: NumericNetwork, torque, bounds=None,
     tensions = {name: float(t) for name, t in zip(numeric.cables, _snapped(P + Q @ chosen))} \
         if len(Q) else {}
     return ForceDistribution([float(v) for v in min_norm], nonnegative, tensions,
-                             controllability(numeric))
+                             controllability(numeric) if controllability_too else None)
 
 
 # -- workspace metrics (the design heuristics closing section 4.4) -----------------

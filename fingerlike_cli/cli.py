@@ -285,6 +285,63 @@ def design(network, points, ranges, at, directory):
 
 
 @main.command()
+@click.argument("network")
+@click.option("--trajectory", "spec", metavar="SPEC|FILE", default="flex-extend",
+              show_default=True, help="flex-extend[:duration=1,samples=101,NAME=AMPLITUDE,...] "
+              "or a CSV file of t and the joint angles (rad).")
+@click.option("--at", "at", metavar="NAME=VALUE,...",
+              help="Values for parameters the file leaves without one.")
+@click.option("--bounds", "bounds", metavar="INPUT=LOW:HIGH,...",
+              help="Bounds on inputs for the taut-cable solution.")
+@click.option("-o", "--output", "directory", default=".", show_default=True, metavar="DIR",
+              type=click.Path(file_okay=False), help="Folder for the CSV, JSON and figures.")
+@_report_errors
+def trajectory(network, spec, at, bounds, directory):
+    """Inverse dynamics and input forces along a motion (figures 7-9 of the memo)."""
+    from pathlib import Path
+
+    from .files import output_folder, write_text_atomic
+    from .mechanics import joint_positions
+    from .model import load_network
+    from .motion import default_amplitudes, follow, mechanism_values, require_mechanism
+    from .numeric import AssignmentError, parse_assignments, parse_bounds
+    from .plots import trajectory_figures
+    from .render import motion_csv, motion_json, motion_text
+    from .torques import actuator_torques
+    from .trajectory import TrajectoryError, load_csv, parse_spec
+
+    model = load_network(_resolve(network))
+    require_mechanism(model)
+    try:
+        values = parse_assignments(at, model)
+        box = parse_bounds(bounds, model.inputs)
+        if set(values) & set(model.configuration):
+            raise AssignmentError("--at gives parameters only: the trajectory sets the "
+                                  "configuration")
+        path = Path(spec)
+        motion_path = load_csv(str(path), model.configuration) if path.suffix == ".csv" \
+            or path.is_file() else parse_spec(spec, model.configuration, default_amplitudes(model))
+    except (AssignmentError, TrajectoryError) as exc:
+        raise click.BadParameter(str(exc)) from None
+    torques = actuator_torques(model)
+    with click.progressbar(length=3 * len(motion_path.time), label="solving",
+                           file=sys.stderr) as bar:
+        motion = follow(torques, motion_path, values, box, step=lambda: bar.update(1))
+    order = [motion_path.names.index(link.joint) for link in model.mechanism.links]
+    points = joint_positions(model.mechanism, mechanism_values(model, values))(
+        motion_path.angles[:, order])
+    summary = motion_json(model, motion)
+    folder = output_folder(directory)
+    written = [folder / "trajectory.csv", folder / "trajectory.json"]
+    write_text_atomic(written[0], motion_csv(model, motion))
+    write_text_atomic(written[1], json.dumps(summary, indent=1) + "\n")
+    written += trajectory_figures(motion, model.configuration, points, folder)
+    click.echo(motion_text(summary), nl=False)
+    for path in written:
+        click.echo(f"wrote {path}", err=True)
+
+
+@main.command()
 def schema():
     """Print the JSON Schema of the network file format (for editors)."""
     from .schema import network_schema

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from .printing import unicode_name
+from .printing import subscript, unicode_name
 
 FORMATS = ("png", "svg")
 
@@ -112,5 +112,116 @@ def workspace_figures(metrics, directory: Path) -> list[Path]:
     for metric in WORKSPACE_PANELS:
         figure = workspace_figure(metrics, metric)
         written += save_figure(figure, Path(directory) / f"workspace_{metric}")
+        _pyplot().close(figure)
+    return written
+
+
+# -- the trajectory figures (the memo's figures 7-9) ---------------------------------
+
+def configurations_figure(points, time, every: float = 0.1):
+    """Figure 7: the chain drawn every ``every`` seconds, flexing then extending.
+
+    ``points`` (N, n+1, 2) are the joint positions in metres (:func:`mechanics.joint_positions`).
+    """
+    import numpy
+
+    pyplot = _pyplot()
+    half = time[0] + (time[-1] - time[0]) / 2
+    shown = sorted({int(numpy.argmin(numpy.abs(time - t)))
+                    for t in numpy.arange(time[0], time[-1] + every / 2, every)})
+    figure, axes = pyplot.subplots(1, 2, figsize=(9, 4.2), layout="constrained",
+                                   sharex=True, sharey=True)
+    colours = pyplot.get_cmap("viridis")
+    for axis, (label, keep) in zip(axes, (("flexing", lambda t: t <= half + 1e-9),
+                                          ("extending", lambda t: t >= half - 1e-9))):
+        for k in shown:
+            if not keep(time[k]):
+                continue
+            xy = points[k] * 1000
+            shade = colours((time[k] - time[0]) / max(time[-1] - time[0], 1e-12))
+            axis.plot(xy[:, 0], xy[:, 1], "-o", color=shade, markersize=3, linewidth=1.6,
+                      label=f"{time[k]:.2f} s")
+        axis.set_title(f"{label}: every {every:g} s", fontsize=10)
+        axis.set_xlabel("x (mm)")
+        axis.set_aspect("equal")
+        axis.grid(alpha=0.3)
+        axis.legend(fontsize=7, loc="lower left")
+    axes[0].set_ylabel("y (mm)")
+    figure.suptitle("configurations along the trajectory (the memo's figure 7)", fontsize=11)
+    return figure
+
+
+def angles_torques_figure(motion, configuration):
+    """Figure 8: joint angles (degrees) and the torques inverse dynamics asks for (N·mm)."""
+    import numpy
+
+    pyplot = _pyplot()
+    trajectory = motion.trajectory
+    figure, (top, bottom) = pyplot.subplots(2, 1, figsize=(7, 6), layout="constrained",
+                                            sharex=True)
+    for k, name in enumerate(configuration):
+        column = trajectory.names.index(name)
+        top.plot(trajectory.time, numpy.degrees(trajectory.angles[:, column]),
+                 label=unicode_name(name))
+        bottom.plot(trajectory.time, 1000 * motion.torque[:, k], label=f"τ{subscript(k + 1)}")
+    top.set_ylabel("joint angle (degrees)")
+    bottom.set_ylabel("joint torque (N·mm)")
+    bottom.set_xlabel("time (s)")
+    for axis in (top, bottom):
+        axis.grid(alpha=0.3)
+        axis.legend(fontsize=8)
+    figure.suptitle("angles and inverse-dynamics torques (the memo's figure 8)", fontsize=11)
+    return figure
+
+
+def forces_figure(motion):
+    """Figure 9: the minimum-norm inputs (some push) and the smallest taut-cable inputs."""
+    pyplot = _pyplot()
+    time = motion.trajectory.time
+    figure, (top, bottom) = pyplot.subplots(2, 1, figsize=(7, 6), layout="constrained",
+                                            sharex=True)
+    for j, name in enumerate(motion.inputs):
+        top.plot(time, motion.min_norm[:, j], label=unicode_name(name))
+        bottom.plot(time, motion.nonnegative[:, j], label=unicode_name(name))
+    top.axhline(0, color="black", linewidth=0.6)
+    top.set_title("minimum norm u⁺ = G⁺(τ − S) (equation 8)", fontsize=10)
+    bottom.set_title("smallest inputs with every cable taut", fontsize=10)
+    for axis in (top, bottom):
+        axis.set_ylabel("input (N)")
+        axis.grid(alpha=0.3)
+        axis.legend(fontsize=8, ncol=min(5, len(motion.inputs)))
+    bottom.set_xlabel("time (s)")
+    figure.suptitle("input forces along the trajectory (the memo's figure 9)", fontsize=11)
+    return figure
+
+
+def sensitivity_figure(motion):
+    """How much the taut-cable forces grow when every angle is off by ±δ."""
+    import numpy
+
+    pyplot = _pyplot()
+    figure, axis = pyplot.subplots(figsize=(7, 3.4), layout="constrained")
+    ratio = numpy.where(numpy.isfinite(motion.sensitivity), motion.sensitivity, numpy.nan)
+    axis.semilogy(motion.trajectory.time, ratio)
+    axis.axhline(1, color="black", linewidth=0.6)
+    axis.set_xlabel("time (s)")
+    axis.set_ylabel("force ratio")
+    axis.set_title(f"‖u(θ·(1 ± {motion.perturbation:g}))‖ / ‖u(θ)‖, the larger of the two",
+                   fontsize=10)
+    axis.grid(alpha=0.3, which="both")
+    return figure
+
+
+def trajectory_figures(motion, configuration, points, directory: Path) -> list[Path]:
+    """Figures 7, 8 and 9 and the sensitivity, as PNG and SVG in ``directory``."""
+    figures = {
+        "figure7_configurations": configurations_figure(points, motion.trajectory.time),
+        "figure8_angles_torques": angles_torques_figure(motion, configuration),
+        "figure9_forces": forces_figure(motion),
+        "sensitivity": sensitivity_figure(motion),
+    }
+    written = []
+    for stem, figure in figures.items():
+        written += save_figure(figure, Path(directory) / stem)
         _pyplot().close(figure)
     return written

@@ -290,3 +290,102 @@ def design_text(summary: dict) -> str:
         lines.append(f"{'controllability margin':<24}{s['margin']['min']:.3g} to "
                      f"{s['margin']['max']:.3g} (smallest at {at(s['margin'])})")
     return "\n".join(lines) + "\n"
+
+
+def motion_columns(network, motion) -> dict:
+    """Column name -> values (one per sample): the CSV's columns, the JSON's series."""
+    trajectory = motion.trajectory
+    columns = {"t": trajectory.time}
+    for kind, array in (("", trajectory.angles), ("_dot", trajectory.velocities),
+                        ("_ddot", trajectory.accelerations)):
+        for name in network.configuration:
+            columns[name + kind] = array[:, trajectory.names.index(name)]
+    for k, name in enumerate(network.configuration):
+        columns[f"tau_{name}"] = motion.torque[:, k]
+    for prefix, array in (("min_norm_", motion.min_norm), ("nonnegative_", motion.nonnegative)):
+        for j, name in enumerate(motion.inputs):
+            columns[prefix + name] = array[:, j]
+    for k, name in enumerate(motion.cables):
+        columns[f"tension_{name}"] = motion.tensions[:, k]
+    columns["sensitivity"] = motion.sensitivity
+    return columns
+
+
+def motion_csv(network, motion) -> str:
+    """`trajectory`'s CSV: one row per sample; empty cells where the taut solution is infeasible."""
+    import math
+
+    columns = motion_columns(network, motion)
+    lines = [",".join(columns)]
+    for row in zip(*columns.values()):
+        lines.append(",".join(repr(float(v) + 0.0) if math.isfinite(v) else
+                              ("inf" if v == math.inf else "") for v in row))
+    return "\n".join(lines) + "\n"
+
+
+def motion_json(network, motion) -> dict:
+    """`trajectory`'s JSON: the series, the force ranges, and where forces are most sensitive."""
+    import numpy
+
+    trajectory = motion.trajectory
+    feasible = motion.feasible
+    finite = numpy.where(numpy.isfinite(motion.sensitivity), motion.sensitivity, numpy.inf)
+    worst = int(numpy.argmax(finite)) if len(finite) else 0
+
+    def span(array):
+        array = array[numpy.isfinite(array)]
+        return [float(array.min()), float(array.max())] if array.size else None
+
+    return {
+        "network": network.name,
+        "trajectory": {"source": trajectory.source, "samples": len(trajectory.time),
+                       "duration": float(trajectory.time[-1] - trajectory.time[0])},
+        "configuration": list(network.configuration),
+        "inputs": list(motion.inputs),
+        "cables": list(motion.cables),
+        "series": {name: _finite_or_none(values)
+                   for name, values in motion_columns(network, motion).items()},
+        "summary": {
+            "torque_range": span(motion.torque),
+            "min_norm_range": span(motion.min_norm),
+            "nonnegative_range": span(motion.nonnegative),
+            "min_norm_pushes_at": int((motion.min_norm_tensions < -1e-9).any(axis=1).sum()),
+            "infeasible_samples": int((~feasible).sum()),
+            "least_cable_tension": span(motion.tensions)[0] if feasible.any() else None,
+            "most_sensitive": {
+                "time": float(trajectory.time[worst]),
+                "angles": {name: float(trajectory.angles[worst, trajectory.names.index(name)])
+                           for name in network.configuration},
+                "force_ratio": float(motion.sensitivity[worst]) if
+                numpy.isfinite(motion.sensitivity[worst]) else None,
+                "perturbation": motion.perturbation,
+            },
+        },
+    }
+
+
+def motion_text(summary: dict) -> str:
+    """The lines `trajectory` prints."""
+    from .printing import unicode_name
+
+    s = summary["summary"]
+
+    def span(pair, unit):
+        return "none" if pair is None else f"{pair[0]:.4g} to {pair[1]:.4g} {unit}"
+
+    worst = s["most_sensitive"]
+    angles = ", ".join(f"{unicode_name(n)}={v:.3f}" for n, v in worst["angles"].items())
+    ratio = "infeasible" if worst["force_ratio"] is None else f"x{worst['force_ratio']:.3g}"
+    lines = [
+        f"trajectory: {summary['trajectory']['source']} ({summary['trajectory']['samples']} "
+        "samples)",
+        f"{'joint torques':<28}{span(s['torque_range'], 'N·m')}",
+        f"{'minimum-norm inputs':<28}{span(s['min_norm_range'], 'N')}"
+        f" (some cable pushes at {s['min_norm_pushes_at']} samples)",
+        f"{'inputs with taut cables':<28}{span(s['nonnegative_range'], 'N')}"
+        + (f" (infeasible at {s['infeasible_samples']} samples)" if s["infeasible_samples"]
+           else ""),
+        f"{'most sensitive':<28}t={worst['time']:.3g} s ({angles}): angles ±"
+        f"{100 * worst['perturbation']:g}% change the taut-cable forces {ratio}",
+    ]
+    return "\n".join(lines) + "\n"

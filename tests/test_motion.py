@@ -1,0 +1,173 @@
+"""Forces along a motion (`fingerlike trajectory`): inverse dynamics, G and S, the memo's 4.4."""
+
+import csv
+import io
+import json
+
+import numpy
+import pytest
+from click.testing import CliRunner
+
+from fingerlike_cli import api
+from fingerlike_cli.analysis import compiled_network, force_distribution
+from fingerlike_cli.cli import main
+from fingerlike_cli.mechanics import derive_dynamics, numeric_model
+from fingerlike_cli.motion import (default_amplitudes, follow, inverse_dynamics_torques,
+                                   mechanism_values, scaled)
+from fingerlike_cli.plots import angles_torques_figure, configurations_figure, forces_figure
+from fingerlike_cli.resources import find_network
+from fingerlike_cli.trajectory import flex_extend
+from fingerlike_cli.model import load_network
+
+
+@pytest.fixture(scope="module")
+def buchner():
+    return api.solve("buchner")
+
+
+@pytest.fixture(scope="module")
+def memo_motion(buchner):
+    """The memo's figure 7 motion: rest, nearly fully flexed at 0.5 s, back at 1 s."""
+    network = buchner.network
+    trajectory = flex_extend(network.configuration, default_amplitudes(network), 1.0, 51)
+    return follow(buchner, trajectory)
+
+
+def residual(buchner, motion, inputs):
+    numerics = compiled_network(buchner)(motion.trajectory.angles)
+    return max(numpy.abs(n.G @ u + n.S - tau).max()
+               for n, u, tau in zip(numerics, inputs, motion.torque))
+
+
+def test_both_force_solutions_reproduce_the_torques_through_G_and_S(buchner, memo_motion):
+    scale = numpy.abs(memo_motion.torque).max()
+    assert memo_motion.feasible.all()
+    assert residual(buchner, memo_motion, memo_motion.min_norm) < 1e-9 * scale
+    assert residual(buchner, memo_motion, memo_motion.nonnegative) < 1e-7 * scale
+
+
+def test_the_taut_solution_keeps_every_cable_taut_at_every_sample(memo_motion):
+    assert memo_motion.tensions.min() >= -1e-7 * numpy.abs(memo_motion.tensions).max()
+    assert memo_motion.min_norm_tensions.min() < -1.0  # while the minimum norm pushes hard
+
+
+def test_the_memo_section_4_4_on_the_numeric_finger(memo_motion):
+    # the minimum-norm forces ask some muscle to push at every sample; keeping the
+    # cables taut raises the force range several-fold, most of all near full flexion
+    assert (memo_motion.min_norm_tensions < 0).any(axis=1).all()
+    span = numpy.ptp(memo_motion.min_norm)
+    assert numpy.ptp(memo_motion.nonnegative) > 5 * span
+    peak = memo_motion.trajectory.time[numpy.argmax(memo_motion.nonnegative.max(axis=1))]
+    assert abs(peak - 0.5) < 0.05
+    assert numpy.argmax(memo_motion.sensitivity) == len(memo_motion.sensitivity) // 2
+
+
+def test_inverse_dynamics_does_the_work_that_changes_the_energy(buchner):
+    # work-energy: ∫ τ·θ̇ dt from rest at 0 to rest at T/2 is V(θ(T/2)) − V(0)
+    from scipy.integrate import simpson
+
+    network = buchner.network
+    trajectory = flex_extend(network.configuration, default_amplitudes(network), 1.0, 2001)
+    torque = inverse_dynamics_torques(network, trajectory)
+    half = slice(0, 1001)
+    power = (torque * trajectory.velocities)[half].sum(axis=1)
+    work = simpson(power, x=trajectory.time[half])
+    model = numeric_model(derive_dynamics(network.mechanism, network.symbols),
+                          mechanism_values(network))
+    gained = model.energy(trajectory.angles[1000], trajectory.velocities[1000]) - \
+        model.energy(trajectory.angles[0], trajectory.velocities[0])
+    assert work == pytest.approx(gained, rel=1e-6)
+    assert gained < 0  # palm down, flexing lowers the finger
+
+
+def test_the_torques_follow_the_configuration_order_not_the_link_order(tmp_path, buchner):
+    text = find_network("buchner")[0]
+    text = open(text, encoding="utf-8").read().replace("configuration: [phi1, phi2, phi3]",
+                                                        "configuration: [phi3, phi1, phi2]")
+    path = tmp_path / "reordered.yaml"
+    path.write_text(text, encoding="utf-8")
+    reordered = load_network(str(path))
+    base = buchner.network
+    motion = flex_extend(base.configuration, [-1.0, -1.2, -0.8], 1.0, 11)
+    torque = inverse_dynamics_torques(base, motion)
+    assert numpy.allclose(inverse_dynamics_torques(reordered, motion), torque[:, [2, 0, 1]])
+
+
+def test_the_sensitivity_is_the_force_ratio_with_the_angles_scaled(buchner, memo_motion):
+    k = 20
+    ratios = []
+    for factor in (1.05, 0.95):
+        perturbed = scaled(memo_motion.trajectory, factor)
+        tau = inverse_dynamics_torques(buchner.network, perturbed)[k]
+        numeric = compiled_network(buchner)(perturbed.angles[k:k + 1])[0]
+        u = force_distribution(numeric, tau).nonnegative
+        ratios.append(numpy.linalg.norm(u) / numpy.linalg.norm(memo_motion.nonnegative[k]))
+    assert memo_motion.sensitivity[k] == pytest.approx(max(ratios), rel=1e-6)
+
+
+def test_the_figures_show_the_solution(memo_motion, buchner):
+    network = buchner.network
+    top, bottom = [a for a in forces_figure(memo_motion).axes]
+    for axis, solution in ((top, memo_motion.min_norm), (bottom, memo_motion.nonnegative)):
+        lines = [line for line in axis.get_lines() if line.get_label() in "F₁F₂F₃F₄F₅"]
+        assert [line.get_label() for line in lines] == ["F₁", "F₂", "F₃", "F₄", "F₅"]
+        assert numpy.allclose(numpy.array([l.get_ydata() for l in lines]).T, solution)
+        assert axis.get_ylabel() == "input (N)"
+    angles, torques = angles_torques_figure(memo_motion, network.configuration).axes
+    assert numpy.allclose(angles.get_lines()[1].get_ydata(),
+                          numpy.degrees(memo_motion.trajectory.angles[:, 1]))
+    assert numpy.allclose(torques.get_lines()[0].get_ydata(), 1000 * memo_motion.torque[:, 0])
+    points = numpy.zeros((51, 4, 2))
+    points[:, 3, 0] = numpy.linspace(0, 1, 51)
+    flexing, extending = configurations_figure(points, memo_motion.trajectory.time).axes[:2]
+    assert [l.get_label() for l in flexing.get_lines()] == [f"{t:.2f} s" for t in
+                                                            numpy.arange(0, 0.51, 0.1)]
+    assert len(extending.get_lines()) == 6
+
+
+def run(*args):
+    result = CliRunner().invoke(main, list(args))
+    return result.exit_code, result.stdout, result.stderr
+
+
+def test_trajectory_from_the_command_line(tmp_path):
+    code, out, err = run("trajectory", "buchner", "--trajectory", "flex-extend:samples=21",
+                         "-o", str(tmp_path))
+    assert code == 0, err
+    assert "trajectory: cosine flex-extend, 1 s (21 samples)" in out
+    assert "most sensitive              t=0.5 s" in out
+    rows = list(csv.DictReader(io.StringIO((tmp_path / "trajectory.csv").read_text())))
+    assert len(rows) == 21 and float(rows[10]["t"]) == 0.5
+    assert float(rows[0]["phi2"]) == 0 and float(rows[10]["phi2"]) == pytest.approx(
+        -0.9 * 100 * numpy.pi / 180)
+    assert min(float(r[f"tension_b{k}"]) for r in rows for k in range(1, 6)) >= -1e-9
+    summary = json.loads((tmp_path / "trajectory.json").read_text())
+    assert summary["summary"]["infeasible_samples"] == 0
+    assert summary["series"]["nonnegative_F1"][10] == pytest.approx(float(rows[10]["nonnegative_F1"]))
+    for stem in ("figure7_configurations", "figure8_angles_torques", "figure9_forces",
+                 "sensitivity"):
+        assert (tmp_path / f"{stem}.png").read_bytes().startswith(b"\x89PNG")
+        assert (tmp_path / f"{stem}.svg").stat().st_size > 10_000
+    # measured data: the same motion as a CSV gives nearly the same forces
+    data = tmp_path / "measured.csv"
+    data.write_text("t,phi1,phi2,phi3\n" + "".join(
+        f"{r['t']},{r['phi1']},{r['phi2']},{r['phi3']}\n" for r in rows))
+    code, out, err = run("trajectory", "buchner", "--trajectory", str(data), "-o",
+                         str(tmp_path / "measured"))
+    assert code == 0, err
+    again = json.loads((tmp_path / "measured" / "trajectory.json").read_text())
+    assert again["summary"]["nonnegative_range"][1] == pytest.approx(
+        summary["summary"]["nonnegative_range"][1], rel=0.05)
+
+
+def test_trajectory_errors(tmp_path):
+    code, out, err = run("trajectory", "example1", "-o", str(tmp_path))
+    assert code == 1 and "error: `example1` has no `mechanism:` section" in err
+    code, _, err = run("trajectory", "buchner", "--trajectory", "flex-extend:phi4=1",
+                       "-o", str(tmp_path))
+    assert code == 2 and "unknown key `phi4`" in err
+    bad = tmp_path / "bad.csv"
+    bad.write_text("t,phi1,phi2,phi3\n0,0,0,0\n0.1,0,x,0\n")
+    code, _, err = run("trajectory", "buchner", "--trajectory", str(bad), "-o", str(tmp_path))
+    assert code == 1 and f"{bad}:3:7: error:" in err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["bad.csv"]  # nothing written
