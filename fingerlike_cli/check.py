@@ -52,7 +52,50 @@ def check_file(path: str) -> FileReport:
     problems += compare_expectation(network, torques)
     problems += cable_warnings(network, torques.solution)
     problems += reciprocity_warnings(network)
+    problems += mechanism_warnings(network)
     return FileReport(path, tuple(problems))
+
+
+def mechanism_warnings(network) -> list:
+    """A `mechanism:` that `trajectory` could not use, or whose mass sits off its link."""
+    import sympy
+
+    mechanism = network.mechanism
+    if mechanism is None:
+        return []
+    values = {network.symbols[p.name]: p.value for p in network.parameters
+              if p.value is not None}
+    found = []
+    for link in mechanism.links:
+        numbers = {key: getattr(link, key).xreplace(values)
+                   for key in ("length", "mass", "com", "inertia")}
+        unknown = sorted({s.name for v in numbers.values() for s in v.free_symbols})
+        if unknown:
+            found.append(Diagnostic(link.loc, f"the link of `{link.joint}` uses "
+                                    + ", ".join(f"`{u}`" for u in unknown) + " without a value: "
+                                    "`trajectory` needs one (a `value`, or --at)",
+                                    severity="warning", code="mechanism-no-value"))
+            continue
+        if not 0 <= numbers["com"] <= numbers["length"]:
+            found.append(Diagnostic(link.loc, f"the centre of mass of the link of `{link.joint}` "
+                                    f"lies off the link (com = {float(numbers['com']):g}, "
+                                    f"length = {float(numbers['length']):g})",
+                                    severity="warning", code="mechanism-com"))
+    if found:
+        return found
+    import numpy
+
+    from .mechanics import derive_dynamics, numeric_model
+
+    model = numeric_model(derive_dynamics(mechanism, network.symbols), values)
+    eigenvalues = numpy.linalg.eigvalsh(model.mass_matrix(numpy.zeros(len(mechanism.links))))
+    if eigenvalues.min() <= 1e-12 * max(eigenvalues.max(), 1e-300):
+        found.append(Diagnostic(mechanism.loc, "the mechanism's inertia matrix M(θ) is singular "
+                                "at θ = 0: some joint moves no mass (a link with no inertia "
+                                "and its centre of mass on the joint, and nothing beyond it), "
+                                "so its motion is not determined by the torques",
+                                severity="warning", code="mechanism-singular"))
+    return found
 
 
 def reciprocity_warnings(network) -> list:

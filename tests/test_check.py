@@ -187,3 +187,27 @@ def test_the_schema_covers_the_mechanism_section():
         mutate(broken["mechanism"])
         with pytest.raises(jsonschema.ValidationError):
             jsonschema.validate(broken, network_schema())
+
+
+@pytest.mark.parametrize("link, code, message", [
+    ("{joint: theta, length: 0.1, mass: 0.1, com: 0.05, inertia: 1e-4}", None, None),
+    ("{joint: theta, length: 0.1, mass: 0.1, com: 0.2, inertia: 1e-4}", "mechanism-com",
+     "the centre of mass of the link of `theta` lies off the link (com = 0.2, length = 0.1)"),
+    ("{joint: theta, length: 0.1, mass: K, com: 0.05, inertia: 1e-4}", "mechanism-no-value",
+     "the link of `theta` uses `K` without a value: `trajectory` needs one (a `value`, or --at)"),
+    ("{joint: theta, length: 0.1, mass: 0.1, com: 0, inertia: 0}", "mechanism-singular",
+     "the mechanism's inertia matrix M(θ) is singular at θ = 0: some joint moves no mass"),
+])
+def test_check_warns_about_a_mechanism_trajectory_could_not_use(tmp_path, link, code, message):
+    text = (Path(BUNDLED[0]).parent / "example1.yaml").read_text(encoding="utf-8")
+    path = tmp_path / "arm.yaml"
+    path.write_text(text.replace("expect:", f"mechanism:\n  links:\n    - {link}\nexpect:"),
+                    encoding="utf-8")
+    report = check_file(str(path))
+    assert report.errors == []
+    if code is None:
+        assert report.warnings == []
+    else:
+        (warning,) = report.warnings
+        assert warning.code == code and warning.message.startswith(message)
+        assert warning.location.line >= text[:text.index("expect:")].count("\n") + 1
