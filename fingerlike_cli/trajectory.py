@@ -41,8 +41,19 @@ class Trajectory:
     source: str  # "cosine flex-extend, 1 s" or the CSV file's path
 
     def __post_init__(self):
-        for array in (self.time, self.angles, self.velocities, self.accelerations):
-            array.setflags(write=False)  # frozen all the way down
+        import numpy
+
+        object.__setattr__(self, "names", tuple(self.names))
+        shapes = {"time": (-1,), "angles": (-1, len(self.names)),
+                  "velocities": (-1, len(self.names)), "accelerations": (-1, len(self.names))}
+        for field, shape in shapes.items():
+            array = numpy.array(getattr(self, field), dtype=float)  # a copy: frozen all the way down
+            if array.ndim != len(shape) or array.shape[1:] != shape[1:] or len(array) != len(self.time):
+                raise ValueError(f"{field} must have shape (N{', n' if len(shape) == 2 else ''}) with "
+                                 f"N = {len(self.time)} samples and n = {len(self.names)} joints, "
+                                 f"not {array.shape}")
+            array.setflags(write=False)
+            object.__setattr__(self, field, array)
 
 
 def flex_extend(names, amplitudes, duration=1.0, samples=201, start=None) -> Trajectory:
@@ -148,9 +159,10 @@ def load_csv(path, names) -> Trajectory:
         col = exc.start - (data.rfind(b"\n", 0, exc.start) + 1) + 1
         raise NetworkError(_diagnostic(SourceLocation(path, line, col), "the file is not valid "
                                        f"UTF-8 (byte 0x{data[exc.start]:02x})", "not-utf8")) from None
-    lines = [(number, cells) for number, line in enumerate(text.split("\n"), start=1)
-             if line.strip() and not line.lstrip().startswith("#")
-             for cells in [_cells(line.rstrip("\r"))]]
+    lines = []  # (line number, cells) of the lines that are not blank or comments
+    for number, line in enumerate(text.split("\n"), start=1):
+        if line.strip() and not line.lstrip().startswith("#"):
+            lines.append((number, _cells(line.rstrip("\r"))))
     if not lines:
         raise NetworkError(_diagnostic(SourceLocation(path, 1, 1), "the trajectory file is empty: "
                                        f"expected a header row `t,{','.join(names)}`", "empty"))
@@ -190,8 +202,8 @@ def load_csv(path, names) -> Trajectory:
             try:
                 value = float(cell)
             except ValueError:
-                sink.error(SourceLocation(path, line, col), f"`{cell}` is not a number",
-                           code="not-a-number")
+                sink.error(SourceLocation(path, line, col), f"`{cell}` is not a number" if cell
+                           else "the cell is empty: expected a number", code="not-a-number")
                 value = None
             else:
                 if not math.isfinite(value):

@@ -64,13 +64,19 @@ def test_flex_extend_defaults_and_samples():
     assert len(flex_extend(("q",), (1.0,), samples=3).time) == 3
 
 
-def test_a_trajectory_is_read_only():
+def test_a_trajectory_is_read_only_and_checks_its_shapes():
     traj = flex_extend(("q",), (1.0,))
     with pytest.raises(ValueError):
         traj.angles[0, 0] = 1.0
     with pytest.raises(AttributeError):
         traj.source = "x"
-    assert isinstance(traj, Trajectory)
+    mine = numpy.zeros((4, 2))
+    made = Trajectory(["a", "b"], numpy.arange(4.0), mine, mine, mine, "test")
+    mine[0, 0] = 1.0  # the caller's arrays stay writable; the trajectory has its own copies
+    assert made.names == ("a", "b") and made.angles[0, 0] == 0.0
+    with pytest.raises(ValueError, match=r"velocities must have shape \(N, n\) with N = 4 "
+                       r"samples and n = 2 joints, not \(4, 3\)"):
+        Trajectory(("a", "b"), numpy.arange(4.0), mine, numpy.zeros((4, 3)), mine, "test")
 
 
 @pytest.mark.parametrize("kwargs, message", [
@@ -264,7 +270,7 @@ def located(tmp_path, content, names=("phi1", "phi2")):
     ("t, phi1,phi1,phi2\n", [(1, 9, "duplicate-column", "the column `phi1` is given twice")]),
     ("t,phi1,time,phi2\n", [(1, 8, "duplicate-column", "the column `time` is given twice")]),
     ("t,phi1,phi2\n" + GOOD_ROWS + "0.7, abc,0\n", [(8, 6, "not-a-number", "`abc` is not a number")]),
-    ("t,phi1,phi2\n" + GOOD_ROWS + "0.7,0,\n", [(8, 7, "not-a-number", "`` is not a number")]),
+    ("t,phi1,phi2\n" + GOOD_ROWS + "0.7,0,\n", [(8, 7, "not-a-number", "the cell is empty: expected a number")]),
     ("t,phi1,phi2\n" + GOOD_ROWS + "0.7,nan,0\n", [(8, 5, "not-finite", "`nan` is not a finite number")]),
     ("t,phi1,phi2\n" + GOOD_ROWS + "0.7,0,-inf\n", [(8, 7, "not-finite", "`-inf` is not a finite")]),
     ("t,phi1,phi2\n" + GOOD_ROWS + "0.7,0,0,9\n", [(8, 9, "cell-count", "this row has 4 cells, the header 3")]),
