@@ -7,6 +7,9 @@ Everything the CLI does is available here for Python users::
     result = api.solve(network)            # G, S (Theorem 2), the solution (Lemma 1)
     result.G, result.S, result.solution.f
     api.evaluate(result, phi1=0.1, phi2=0.2, phi3=0.3)
+    metrics = api.workspace(result)        # section 4.4's design metrics on a grid
+    motion = api.follow(result)            # forces along the memo's 1 s motion
+    motion.torque, motion.min_norm, motion.nonnegative, motion.sensitivity
 """
 
 from __future__ import annotations
@@ -40,6 +43,35 @@ def evaluate(torques, **values) -> dict:
     exact = {name: _exact(value) for name, value in values.items()}
     return {"G": evaluate_matrix(torques.G, network, exact),
             "S": [row[0] for row in evaluate_matrix(torques.S, network, exact)]}
+
+
+def workspace(torques, ranges=None, points: int = 9, **values):
+    """Workspace metrics (:class:`~fingerlike_cli.analysis.WorkspaceMetrics`) on a grid.
+
+    ``ranges``: (low, high) per configuration variable; default the links' `range`.
+    """
+    from .analysis import workspace_metrics
+    from .numeric import parse_ranges
+
+    if ranges is None:
+        ranges = parse_ranges(None, torques.network)
+    return workspace_metrics(torques, ranges, points, {k: _exact(v) for k, v in values.items()})
+
+
+def follow(torques, trajectory=None, bounds=None, **values):
+    """Torques and inputs along a motion (:class:`~fingerlike_cli.motion.MotionForces`).
+
+    ``trajectory``: a :class:`~fingerlike_cli.trajectory.Trajectory`, a ``--trajectory``
+    text (``"flex-extend:duration=2"``), or None for the memo's 1 s flex-then-extend.
+    """
+    from .motion import default_amplitudes, follow as follow_motion
+    from .trajectory import parse_spec
+
+    network = torques.network
+    if trajectory is None or isinstance(trajectory, str):
+        trajectory = parse_spec(trajectory or "flex-extend", network.configuration,
+                                default_amplitudes(network))
+    return follow_motion(torques, trajectory, {k: _exact(v) for k, v in values.items()}, bounds)
 
 
 def _exact(value):

@@ -137,3 +137,9 @@ def test_design_without_ranges_says_where_to_give_them(tmp_path):
                          ",".join(f"{k}={v}" for k, v in EXAMPLE1.items()))
     assert code == 0, err
     assert "tendon controllable     at 100.0% of the configurations" in out
+
+
+def test_the_library_takes_the_ranges_from_the_mechanism(buchner):
+    metrics = api.workspace(buchner, points=2)
+    assert [(a[0], a[-1]) for a in metrics.axes] == pytest.approx(
+        [(-numpy.pi / 2, 0), (-100 * numpy.pi / 180, 0), (-80 * numpy.pi / 180, 0)])

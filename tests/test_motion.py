@@ -171,3 +171,9 @@ def test_trajectory_errors(tmp_path):
     code, _, err = run("trajectory", "buchner", "--trajectory", str(bad), "-o", str(tmp_path))
     assert code == 1 and f"{bad}:3:7: error:" in err
     assert sorted(p.name for p in tmp_path.iterdir()) == ["bad.csv"]  # nothing written
+
+
+def test_the_library_follows_the_same_motion_as_the_command(buchner, memo_motion):
+    motion = api.follow(buchner, "flex-extend:samples=51")
+    assert numpy.allclose(motion.nonnegative, memo_motion.nonnegative)
+    assert numpy.allclose(motion.torque, memo_motion.torque)
