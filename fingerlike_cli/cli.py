@@ -239,35 +239,52 @@ def forces(network, at, torque, bounds, output_format):
         click.echo(forces_text(model, result), nl=False)
 
 
+def _parameters_option(command):
+    return click.option("--at", "at", metavar="NAME=VALUE,...",
+                        help="Values for parameters the file leaves without one.")(command)
+
+
+def _folder_option(what: str):
+    return click.option("-o", "--output", "directory", default=".", show_default=True,
+                        metavar="DIR", type=click.Path(file_okay=False),
+                        help=f"Folder for {what} (created if missing).")
+
+
+def _parameters_only(at, model, setter: str) -> dict:
+    """``--at`` values for a command whose ``setter`` sets the configuration itself."""
+    from .numeric import AssignmentError, parse_assignments
+
+    values = parse_assignments(at, model)
+    if set(values) & set(model.configuration):
+        raise AssignmentError(f"--at gives parameters only: {setter} sets the configuration")
+    return values
+
+
 @main.command()
 @click.argument("network")
 @click.option("--grid", "points", type=click.IntRange(2, 101), default=9, show_default=True,
               help="Grid values per configuration variable.")
 @click.option("--range", "ranges", metavar="NAME=LOW:HIGH,...",
               help="The workspace (default: each link's `range` in `mechanism:`).")
-@click.option("--at", "at", metavar="NAME=VALUE,...",
-              help="Values for parameters the file leaves without one.")
-@click.option("-o", "--output", "directory", default=".", show_default=True, metavar="DIR",
-              type=click.Path(file_okay=False), help="Folder for design.json and the figures.")
+@_parameters_option
+@_folder_option("design.json and the figures")
 @_report_errors
 def design(network, points, ranges, at, directory):
     """Workspace metrics of G and S on a grid (section 4.4): JSON and heatmaps."""
     from .analysis import MAX_GRID_POINTS, workspace_metrics
     from .files import output_folder, write_text_atomic
     from .model import load_network
-    from .numeric import AssignmentError, parse_assignments, parse_ranges
+    from .numeric import AssignmentError, parse_ranges
     from .plots import workspace_figures
     from .render import design_json, design_text
     from .torques import actuator_torques
 
     model = load_network(_resolve(network))
     try:
-        values = parse_assignments(at, model)
+        values = _parameters_only(at, model, "the grid")
         box = parse_ranges(ranges, model)
     except AssignmentError as exc:
         raise click.BadParameter(str(exc)) from None
-    if set(values) & set(model.configuration):
-        raise click.BadParameter("--at gives parameters only: the grid sets the configuration")
     if points ** len(model.configuration) > MAX_GRID_POINTS:
         raise click.BadParameter(f"{points}^{len(model.configuration)} grid points is more "
                                  f"than {MAX_GRID_POINTS}", param_hint="--grid")
@@ -289,47 +306,35 @@ def design(network, points, ranges, at, directory):
 @click.option("--trajectory", "spec", metavar="SPEC|FILE", default="flex-extend",
               show_default=True, help="flex-extend[:duration=1,samples=101,NAME=AMPLITUDE,...] "
               "or a CSV file of t and the joint angles (rad).")
-@click.option("--at", "at", metavar="NAME=VALUE,...",
-              help="Values for parameters the file leaves without one.")
+@_parameters_option
 @click.option("--bounds", "bounds", metavar="INPUT=LOW:HIGH,...",
               help="Bounds on inputs for the taut-cable solution.")
-@click.option("-o", "--output", "directory", default=".", show_default=True, metavar="DIR",
-              type=click.Path(file_okay=False), help="Folder for the CSV, JSON and figures.")
+@_folder_option("the CSV, JSON and figures")
 @_report_errors
 def trajectory(network, spec, at, bounds, directory):
     """Inverse dynamics and input forces along a motion (figures 7-9 of the memo)."""
-    from pathlib import Path
-
     from .files import output_folder, write_text_atomic
-    from .mechanics import joint_positions
     from .model import load_network
-    from .motion import default_amplitudes, follow, mechanism_values, require_mechanism
-    from .numeric import AssignmentError, parse_assignments, parse_bounds
+    from .motion import chain_points, default_amplitudes, follow, require_mechanism
+    from .numeric import AssignmentError, parse_bounds
     from .plots import trajectory_figures
     from .render import motion_csv, motion_json, motion_text
     from .torques import actuator_torques
-    from .trajectory import TrajectoryError, load_csv, parse_spec
+    from .trajectory import TrajectoryError, load_trajectory
 
     model = load_network(_resolve(network))
     require_mechanism(model)
     try:
-        values = parse_assignments(at, model)
+        values = _parameters_only(at, model, "the trajectory")
         box = parse_bounds(bounds, model.inputs)
-        if set(values) & set(model.configuration):
-            raise AssignmentError("--at gives parameters only: the trajectory sets the "
-                                  "configuration")
-        path = Path(spec)
-        motion_path = load_csv(str(path), model.configuration) if path.suffix == ".csv" \
-            or path.is_file() else parse_spec(spec, model.configuration, default_amplitudes(model))
+        motion_path = load_trajectory(spec, model.configuration, default_amplitudes(model))
     except (AssignmentError, TrajectoryError) as exc:
         raise click.BadParameter(str(exc)) from None
     torques = actuator_torques(model)
     with click.progressbar(length=3 * len(motion_path.time), label="solving",
                            file=sys.stderr) as bar:
         motion = follow(torques, motion_path, values, box, step=lambda: bar.update(1))
-    order = [motion_path.names.index(link.joint) for link in model.mechanism.links]
-    points = joint_positions(model.mechanism, mechanism_values(model, values))(
-        motion_path.angles[:, order])
+    points = chain_points(model, motion_path, values)
     summary = motion_json(model, motion)
     folder = output_folder(directory)
     written = [folder / "trajectory.csv", folder / "trajectory.json"]

@@ -103,6 +103,16 @@ def inverse_dynamics_torques(network, trajectory, values: dict | None = None):
     return torque
 
 
+def chain_points(network, trajectory, values: dict | None = None):
+    """The joints' and the tip's positions (N, n+1, 2) along ``trajectory`` (for figure 7)."""
+    from .mechanics import joint_positions
+
+    mechanism = require_mechanism(network)
+    links = [trajectory.names.index(link.joint) for link in mechanism.links]
+    return joint_positions(mechanism, mechanism_values(network, values))(
+        trajectory.angles[:, links])
+
+
 def scaled(trajectory, factor: float):
     """The same motion with every angle, velocity and acceleration times ``factor``."""
     from dataclasses import replace

@@ -17,27 +17,39 @@ class AssignmentError(ValueError):
     """A malformed ``--at`` (a command-line error, exit code 2)."""
 
 
+def key_values(text: str | None, form: str = "name=value") -> list:
+    """``"a=1, b = 2,"`` -> [("a", "1"), ("b", "2")]: the lists of every option here.
+
+    Empty items are skipped; an item without ``=``, a name or a value, and a name
+    given twice, are command-line errors (:class:`AssignmentError`).
+    """
+    pairs, seen = [], set()
+    for item in (text or "").split(","):
+        if not item.strip():
+            continue
+        name, sep, value = (part.strip() for part in item.partition("="))
+        if not sep or not name or not value:
+            raise AssignmentError(f"`{item.strip()}` is not of the form {form}")
+        if name in seen:
+            raise AssignmentError(f"`{name}` is given twice")
+        seen.add(name)
+        pairs.append((name, value))
+    return pairs
+
+
 def parse_assignments(text: str | None, network) -> dict:
     """``"phi1=0.1,phi2=pi/4"`` -> {name: exact SymPy number}, names checked against the network."""
     if not text:
         return {}
     known = set(network.configuration) | {p.name for p in network.parameters}
     values = {}
-    for item in text.split(","):
-        if not item.strip():
-            continue
-        name, sep, value = item.partition("=")
-        name = name.strip()
-        if not sep or not value.strip():
-            raise AssignmentError(f"`{item.strip()}` is not of the form name=value")
+    for name, value in key_values(text):
         if name in network.inputs:
             raise AssignmentError(f"`{name}` is an input: G and S do not depend on the inputs")
         if name not in known:
             raise AssignmentError(f"`{name}` is not a configuration variable or parameter of "
                                   f"`{network.name}`{did_you_mean(name, known)}")
-        if name in values:
-            raise AssignmentError(f"`{name}` is given twice")
-        values[name] = _real_number(value.strip(), "--at", f"the value of `{name}`",
+        values[name] = _real_number(value, "--at", f"the value of `{name}`",
                                     f"the value of `{name}` must be a real number")
     return values
 
@@ -108,12 +120,10 @@ def parse_bounds(text: str | None, inputs) -> list | None:
     if not text:
         return None
     bounds = {name: (None, None) for name in inputs}
-    for item in text.split(","):
-        name, sep, interval = item.partition("=")
-        name = name.strip()
+    for name, interval in key_values(text, "input=low:high"):
         low, colon, high = interval.partition(":")
-        if not sep or not colon:
-            raise AssignmentError(f"`{item.strip()}` is not of the form input=low:high")
+        if not colon:
+            raise AssignmentError(f"`{name}={interval}` is not of the form input=low:high")
         if name not in bounds:
             raise AssignmentError(f"`{name}` is not an input{did_you_mean(name, inputs)}")
         try:
@@ -166,21 +176,13 @@ def parse_ranges(text: str | None, network) -> list:
     if network.mechanism is not None:
         ranges = {link.joint: tuple(float(b) for b in link.range)
                   for link in network.mechanism.links if link.range is not None}
-    given = set()
-    for item in (text or "").split(","):
-        if not item.strip():
-            continue
-        name, sep, interval = item.partition("=")
-        name = name.strip()
+    for name, interval in key_values(text, "name=low:high"):
         low, colon, high = interval.partition(":")
-        if not sep or not colon or not low.strip() or not high.strip():
-            raise AssignmentError(f"`{item.strip()}` is not of the form name=low:high")
+        if not colon or not low.strip() or not high.strip():
+            raise AssignmentError(f"`{name}={interval}` is not of the form name=low:high")
         if name not in network.configuration:
             raise AssignmentError(f"`{name}` is not a configuration variable of "
                                   f"`{network.name}`{did_you_mean(name, network.configuration)}")
-        if name in given:
-            raise AssignmentError(f"`{name}` is given twice")
-        given.add(name)
         bounds = [float(_real_number(v.strip(), "--range", f"a bound of `{name}`",
                                      f"the bounds of `{name}` must be real numbers"))
                   for v in (low, high)]

@@ -89,7 +89,7 @@ def parse_spec(text: str, names, default_amplitudes) -> Trajectory:
     ``default_amplitudes`` (a sequence aligned with ``names``, or a mapping)
     gives the amplitude of each joint not in the text; None means it must be given.
     """
-    from .numeric import AssignmentError, _real_number
+    from .numeric import AssignmentError, _real_number, key_values
 
     names = tuple(names)
     if default_amplitudes is None:
@@ -102,17 +102,14 @@ def parse_spec(text: str, names, default_amplitudes) -> Trajectory:
                               f"`flex-extend[:key=value,...]`{did_you_mean(kind.strip(), ['flex-extend'])}")
     keys = ("duration", "samples") + names
     values = {}
-    for item in rest.split(","):
-        if not item.strip():
-            continue
-        key, sep, value = (part.strip() for part in item.partition("="))
-        if not sep or not key or not value:
-            raise TrajectoryError(f"`{item.strip()}` is not of the form key=value")
+    try:
+        pairs = key_values(rest, "key=value")
+    except AssignmentError as exc:
+        raise TrajectoryError(str(exc)) from None
+    for key, value in pairs:
         if key not in keys:
             raise TrajectoryError(f"unknown key `{key}` in --trajectory: the keys are "
                                   f"{', '.join(keys)}{did_you_mean(key, keys)}")
-        if key in values:
-            raise TrajectoryError(f"`{key}` is given twice in --trajectory")
         try:
             number = _real_number(value, "--trajectory", f"the value of `{key}`",
                                   f"the value of `{key}` must be a real number")
@@ -131,6 +128,16 @@ def parse_spec(text: str, names, default_amplitudes) -> Trajectory:
                                   f"--trajectory flex-extend:{name}=...")
         amplitudes.append(float(amplitude))
     return flex_extend(names, amplitudes, values.get("duration", 1.0), values.get("samples", 201))
+
+
+def load_trajectory(argument: str, names, default_amplitudes) -> Trajectory:
+    """``--trajectory``: a CSV file (an existing file, or any name ending in .csv) or a SPEC."""
+    from pathlib import Path
+
+    path = Path(argument)
+    if path.suffix.lower() == ".csv" or path.is_file():
+        return load_csv(argument, names)
+    return parse_spec(argument, names, default_amplitudes)
 
 
 def load_csv(path, names) -> Trajectory:
@@ -170,20 +177,29 @@ def load_csv(path, names) -> Trajectory:
     # the header: the time column and every configuration variable, once, nothing else
     sink = DiagnosticSink()
     header_line, header = lines[0]
-    column_of = {}  # name ("t" for the time) -> index of its column
+    # a configuration variable named `t` or `time` leaves the time the other name
+    time_names = tuple(c for c in TIME_COLUMNS if c not in names)
+    if not time_names:
+        raise NetworkError(_diagnostic(SourceLocation(path, header_line, 1), "the configuration "
+                                       "variables `t` and `time` leave no name for the time "
+                                       "column", "missing-column"))
+    shown = " (or ".join(time_names) + ")" * (len(time_names) - 1)
+    column_of = {}  # name (None for the time) -> index of its column
     for index, (col, cell) in enumerate(header):
-        name = "t" if cell in TIME_COLUMNS else cell
+        name = None if cell in time_names else cell
         where = SourceLocation(path, header_line, col)
         if name in column_of:
             sink.error(where, f"the column `{cell}` is given twice", code="duplicate-column")
-        elif name not in names and name != "t":
-            sink.error(where, f"unknown column `{cell}`: the columns are t (or time) and "
-                       f"{', '.join(names)}{did_you_mean(cell, TIME_COLUMNS + names)}",
+        elif name is not None and name not in names:
+            sink.error(where, f"unknown column `{cell}`: the columns are {shown} and "
+                       f"{', '.join(names)}{did_you_mean(cell, time_names + names)}",
                        code="unknown-column")
         column_of.setdefault(name, index)
-    for name in ("t",) + names:
+    for name in (None,) + names:
         if name not in column_of:
-            what = "no time column `t` (or `time`)" if name == "t" else f"no column `{name}`"
+            what = f"no time column `{time_names[0]}`" + (f" (or `{time_names[1]}`)" if
+                                                          len(time_names) > 1 else "") \
+                if name is None else f"no column `{name}`"
             sink.error(SourceLocation(path, header_line, 1), f"the header has {what}",
                        code="missing-column")
     sink.raise_if_errors()
@@ -211,11 +227,11 @@ def load_csv(path, names) -> Trajectory:
                                code="not-finite")
                     value = None
             row.append(value)
-        t = row[column_of["t"]]
+        t = row[column_of[None]]
         if t is not None:
             if previous is not None and t <= previous[0]:
-                sink.error(SourceLocation(path, line, cells[column_of["t"]][0]),
-                           f"the time {cells[column_of['t']][1]} is not after "
+                sink.error(SourceLocation(path, line, cells[column_of[None]][0]),
+                           f"the time {cells[column_of[None]][1]} is not after "
                            f"{previous[0]:g} (line {previous[1]}): time must increase strictly",
                            code="time-not-increasing")
             previous = (t, line)
@@ -227,7 +243,7 @@ def load_csv(path, names) -> Trajectory:
     sink.raise_if_errors()
 
     table = numpy.array(rows, dtype=float)
-    time = table[:, column_of["t"]]
+    time = table[:, column_of[None]]
     angles = table[:, [column_of[name] for name in names]]
     smooth, velocities, accelerations = _smoothing_spline(time, angles)
     return Trajectory(names, time, smooth, velocities, accelerations, path)

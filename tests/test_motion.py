@@ -177,3 +177,18 @@ def test_the_library_follows_the_same_motion_as_the_command(buchner, memo_motion
     motion = api.follow(buchner, "flex-extend:samples=51")
     assert numpy.allclose(motion.nonnegative, memo_motion.nonnegative)
     assert numpy.allclose(motion.torque, memo_motion.torque)
+
+
+def test_bounded_inputs_make_full_flexion_infeasible_and_say_so(tmp_path):
+    code, out, err = run("trajectory", "buchner", "--trajectory", "flex-extend:samples=21",
+                         "--bounds", "F1=0:20", "-o", str(tmp_path))
+    assert code == 0, err
+    summary = json.loads((tmp_path / "trajectory.json").read_text())
+    infeasible = summary["summary"]["infeasible_samples"]
+    assert 0 < infeasible < 21 and f"(infeasible at {infeasible} samples)" in out
+    series = summary["series"]["nonnegative_F1"]
+    assert series[10] is None and series[0] is not None  # at full flexion, not at rest
+    assert max(v for v in series if v is not None) <= 20 + 1e-6
+    rows = list(csv.DictReader(io.StringIO((tmp_path / "trajectory.csv").read_text())))
+    assert rows[10]["nonnegative_F1"] == "" and rows[0]["nonnegative_F1"] != ""
+    assert summary["series"]["sensitivity"][10] is None  # no ratio without a nominal solution

@@ -315,3 +315,15 @@ def test_error_text_has_path_line_and_column(tmp_path):
     path.write_text("t,phi1\n0,0\n0.1,zz\n0.2,0\n0.3,0\n0.4,0\n")
     with pytest.raises(NetworkError, match=r"bad\.csv:3:5: error: `zz` is not a number"):
         load_csv(path, ("phi1",))
+
+
+def test_a_joint_named_t_leaves_the_time_column_its_other_name(tmp_path):
+    path = tmp_path / "t.csv"
+    rows = "".join(f"{k / 10},{k / 100},{-k / 100}\n" for k in range(8))
+    path.write_text("time,t,q\n" + rows)
+    motion = load_csv(str(path), ("t", "q"))
+    assert motion.time[-1] == pytest.approx(0.7) and motion.angles[-1, 0] == pytest.approx(0.07)
+    path.write_text("t,q\n" + "".join(f"{k / 10},{k / 100}\n" for k in range(8)))
+    with pytest.raises(NetworkError) as error:
+        load_csv(str(path), ("t", "q"))
+    assert [d.message for d in error.value.diagnostics] == ["the header has no time column `time`"]
