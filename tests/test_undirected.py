@@ -140,6 +140,11 @@ def rename_tree(raw: dict, mapping: dict) -> dict:
             return {k: (ex(v) if k == "value" else copy.deepcopy(v)) for k, v in spec.items()}
         return spec
 
+    def mechanism_link(spec):  # names its joint; its numbers are expressions
+        return {k: (r(v) if k == "joint" else [ex(b) for b in v] if k == "range" else
+                    copy.deepcopy(v) if k in ("name", "description") else ex(v))
+                for k, v in spec.items()}
+
     out = {}
     for key, value in raw.items():
         if key in ("configuration", "inputs", "torque_branches"):
@@ -160,6 +165,10 @@ def rename_tree(raw: dict, mapping: dict) -> dict:
         elif key == "expect":
             out[key] = {"G": [[ex(v) for v in row] for row in value["G"]],
                         "S": [ex(v) for v in value["S"]]}
+        elif key == "mechanism":
+            out[key] = {k: ([mechanism_link(link) for link in v] if k == "links" else
+                            [ex(g) for g in v] if k == "gravity" else ex(v))
+                        for k, v in value.items()}
         else:
             out[key] = copy.deepcopy(value)
     return out
