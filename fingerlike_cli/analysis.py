@@ -112,17 +112,14 @@ def compiled_network(torques, values: dict | None = None):
     network = torques.network
     cables, P, Q = cable_matrices(torques)
     variables = network.configuration_symbols
-    parts = [vectorized(m, network, values or {}, variables) if len(m) else None
-             for m in (torques.G, torques.S, P, Q)]
+    parts = [vectorized(m, network, values or {}, variables) for m in (torques.G, torques.S, P, Q)]
 
     def networks(points):
         points = numpy.atleast_2d(numpy.asarray(points, dtype=float))
-        G, S, P_c, Q_c = (f(points) if f else numpy.zeros((len(points), 0, 0)) for f in parts)
+        G, S, P_c, Q_c = (f(points) for f in parts)
         found = []
         for k in range(len(points)):
-            numeric = NumericNetwork(G[k], S[k].reshape(-1), cables, P_c[k].reshape(-1),
-                                     Q_c[k].reshape(len(cables), -1) if cables else
-                                     numpy.zeros((0, G.shape[2])))
+            numeric = NumericNetwork(G[k], S[k].reshape(-1), cables, P_c[k].reshape(-1), Q_c[k])
             if not all(numpy.isfinite(a).all() for a in (numeric.G, numeric.S, numeric.P_c,
                                                           numeric.Q_c)):
                 raise _not_finite(network, variables, points[k])
@@ -208,6 +205,13 @@ def force_distribution(numeric: NumericNetwork, torque, bounds=None, tolerance: 
     G, S, P, Q = numeric.G, numeric.S, numeric.P_c, numeric.Q_c
     target = numpy.asarray(torque, dtype=float) - S
     n_inputs = G.shape[1]
+    verdict = controllability(numeric) if controllability_too else None
+    scale = 1 + numpy.abs(target).max(initial=0)
+    if n_inputs == 0:  # no inputs: τ = S or nothing
+        reached = numpy.abs(target).max(initial=0) <= tolerance * scale
+        taut = not len(P) or P.min() >= -tolerance * scale
+        tensions = dict(zip(numeric.cables, (float(t) for t in _snapped(P))))
+        return ForceDistribution([], [] if reached and taut else None, tensions, verdict)
     min_norm = numpy.linalg.pinv(G) @ target
     box = bounds or [(None, None)] * n_inputs
     feasible = linprog(numpy.zeros(n_inputs), A_ub=-Q if len(Q) else None,
@@ -222,15 +226,13 @@ def force_distribution(numeric: NumericNetwork, torque, bounds=None, tolerance: 
                           constraints=constraints, bounds=box if bounds else None,
                           method="SLSQP", options={"maxiter": 500, "ftol": 1e-12})
         u = result.x if result.success else feasible.x
-        scale = 1 + numpy.abs(target).max(initial=0)
         if numpy.abs(G @ u - target).max(initial=0) <= tolerance * scale and \
                 (not len(Q) or (P + Q @ u).min() >= -tolerance * scale):
             nonnegative = [float(v) for v in _snapped(u)]
     chosen = numpy.array(nonnegative if nonnegative is not None else min_norm)
     tensions = {name: float(t) for name, t in zip(numeric.cables, _snapped(P + Q @ chosen))} \
         if len(Q) else {}
-    return ForceDistribution([float(v) for v in min_norm], nonnegative, tensions,
-                             controllability(numeric) if controllability_too else None)
+    return ForceDistribution([float(v) for v in min_norm], nonnegative, tensions, verdict)
 
 
 # -- workspace metrics (the design heuristics closing section 4.4) -----------------
@@ -259,6 +261,7 @@ class WorkspaceMetrics:
     actuators: int
     degrees_of_freedom: int
     cables: int
+    augmenting_sources: int  # torque branches: fewer than the joints cannot match a motion
 
 
 def controllability_margin(numeric: NumericNetwork, tolerance: float = 1e-9) -> float:
@@ -339,7 +342,8 @@ def workspace_metrics(torques, ranges, points: int = 9, values: dict | None = No
     return WorkspaceMetrics(
         configuration=network.configuration, axes=axes, rank=rank, controllable=controllable,
         actuators=len(network.inputs), degrees_of_freedom=len(network.configuration),
-        cables=sum(1 for b in network.branches if b.cable), **arrays)
+        cables=sum(1 for b in network.branches if b.cable),
+        augmenting_sources=len(torques.torque_branches), **arrays)
 
 
 def _snapped(values, relative: float = 1e-9):

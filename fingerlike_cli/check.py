@@ -63,19 +63,18 @@ def mechanism_warnings(network) -> list:
     mechanism = network.mechanism
     if mechanism is None:
         return []
-    values = {network.symbols[p.name]: p.value for p in network.parameters
-              if p.value is not None}
-    found = []
+    from .motion import mechanism_values
+
+    values = {network.symbols[name]: v for name, v in mechanism_values(network).items()}
+    found = [Diagnostic(loc, f"{part} uses " + ", ".join(f"`{n}`" for n in names)
+                        + " without a value: `trajectory` needs one (a `value`, or --at)",
+                        severity="warning", code="mechanism-no-value")
+             for loc, part, names in mechanism.without_values({s.name for s in values})]
+    if found:
+        return found
     for link in mechanism.links:
         numbers = {key: getattr(link, key).xreplace(values)
                    for key in ("length", "mass", "com", "inertia")}
-        unknown = sorted({s.name for v in numbers.values() for s in v.free_symbols})
-        if unknown:
-            found.append(Diagnostic(link.loc, f"the link of `{link.joint}` uses "
-                                    + ", ".join(f"`{u}`" for u in unknown) + " without a value: "
-                                    "`trajectory` needs one (a `value`, or --at)",
-                                    severity="warning", code="mechanism-no-value"))
-            continue
         if not 0 <= numbers["com"] <= numbers["length"]:
             found.append(Diagnostic(link.loc, f"the centre of mass of the link of `{link.joint}` "
                                     f"lies off the link (com = {float(numbers['com']):g}, "

@@ -11,6 +11,7 @@ from __future__ import annotations
 import functools
 import json
 import sys
+from pathlib import Path
 
 import click
 
@@ -272,7 +273,7 @@ def _parameters_only(at, model, setter: str) -> dict:
 def design(network, points, ranges, at, directory):
     """Workspace metrics of G and S on a grid (section 4.4): JSON and heatmaps."""
     from .analysis import MAX_GRID_POINTS, workspace_metrics
-    from .files import output_folder, write_text_atomic
+    from .files import output_folder, write_all
     from .model import load_network
     from .numeric import AssignmentError, parse_ranges
     from .plots import workspace_figures
@@ -293,11 +294,13 @@ def design(network, points, ranges, at, directory):
                            file=sys.stderr) as bar:
         metrics = workspace_metrics(torques, box, points, values, step=lambda: bar.update(1))
     summary = design_json(model, metrics, points)
-    folder = output_folder(directory)
-    written = workspace_figures(metrics, folder)
-    write_text_atomic(folder / "design.json", json.dumps(summary, indent=1) + "\n")
+    folder = Path(directory)
+    files = {folder / "design.json": (json.dumps(summary, indent=1) + "\n").encode("utf-8"),
+             **workspace_figures(metrics, folder)}
+    output_folder(folder)
+    written = write_all(files)
     click.echo(design_text(summary), nl=False)
-    for path in [folder / "design.json", *written]:
+    for path in written:
         click.echo(f"wrote {path}", err=True)
 
 
@@ -313,7 +316,7 @@ def design(network, points, ranges, at, directory):
 @_report_errors
 def trajectory(network, spec, at, bounds, directory):
     """Inverse dynamics and input forces along a motion (figures 7-9 of the memo)."""
-    from .files import output_folder, write_text_atomic
+    from .files import output_folder, write_all
     from .model import load_network
     from .motion import chain_points, default_amplitudes, follow, require_mechanism
     from .numeric import AssignmentError, parse_bounds
@@ -336,11 +339,12 @@ def trajectory(network, spec, at, bounds, directory):
         motion = follow(torques, motion_path, values, box, step=lambda: bar.update(1))
     points = chain_points(model, motion_path, values)
     summary = motion_json(model, motion)
-    folder = output_folder(directory)
-    written = [folder / "trajectory.csv", folder / "trajectory.json"]
-    write_text_atomic(written[0], motion_csv(model, motion))
-    write_text_atomic(written[1], json.dumps(summary, indent=1) + "\n")
-    written += trajectory_figures(motion, model.configuration, points, folder)
+    folder = Path(directory)
+    files = {folder / "trajectory.csv": motion_csv(model, motion).encode("utf-8"),
+             folder / "trajectory.json": (json.dumps(summary, indent=1) + "\n").encode("utf-8"),
+             **trajectory_figures(motion, model.configuration, points, folder)}
+    output_folder(folder)
+    written = write_all(files)
     click.echo(motion_text(summary), nl=False)
     for path in written:
         click.echo(f"wrote {path}", err=True)

@@ -796,10 +796,10 @@ RENDERERS = {"c": render_c, "python": render_python, "latex": render_latex, "jso
 def export(torques, fmt: str, directory=".", template_dir=None) -> list:
     """Render ``fmt`` for ``torques`` and write its files into ``directory``.
 
-    Every file is rendered before any is written, and each is written atomically;
-    returns the paths written.
+    Every file is rendered before any is written, and they are written all or none
+    (:func:`files.write_all`); returns the paths written.
     """
-    from .files import WriteError, write_text_atomic
+    from .files import WriteError, write_all
 
     if fmt not in RENDERERS:
         raise ValueError(f"unknown format {fmt!r}; use one of {', '.join(FORMATS)}")
@@ -809,12 +809,8 @@ def export(torques, fmt: str, directory=".", template_dir=None) -> list:
     if template_dir is not None and not Path(template_dir).is_dir():
         raise ExportError(f"the template folder `{template_dir}` does not exist")
     files = RENDERERS[fmt](torques, template_dir)
-    written = []
-    for filename, text in files.items():
-        path = directory / filename
-        try:
-            write_text_atomic(path, text)
-        except WriteError as exc:
-            raise ExportError(str(exc)) from None
-        written.append(path)
-    return written
+    try:  # all or none: `NAME.h` is never left beside an old `NAME.c`
+        return write_all({directory / filename: text.encode("utf-8")
+                          for filename, text in files.items()})
+    except WriteError as exc:
+        raise ExportError(str(exc)) from None

@@ -19,6 +19,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from .errors import SourceLocation
+from .numeric import compile_columns
 
 
 @dataclass(frozen=True)
@@ -45,12 +46,37 @@ class Mechanism:
     base_angle: object  # rad: link 1's direction when every relative angle is 0
     loc: SourceLocation
 
+    def ranges(self) -> dict:
+        """Joint -> (low, high) as floats, for the links that give a `range`."""
+        return {link.joint: tuple(float(b) for b in link.range)
+                for link in self.links if link.range is not None}
+
+    def without_values(self, known) -> list:
+        """[(location, part, names)] for every part using a symbol not in ``known`` (names).
+
+        ``part`` is "the link of `phi1`" or "the mechanism's gravity or base angle".
+        """
+        found = []
+        for link in self.links:
+            names = _names(link.length, link.mass, link.com, link.inertia) - set(known)
+            if names:
+                found.append((link.loc, f"the link of `{link.joint}`", sorted(names)))
+        names = _names(*self.gravity, self.base_angle) - set(known)
+        if names:
+            found.append((self.loc, "the mechanism's gravity or base angle", sorted(names)))
+        return found
+
+
+def _names(*exprs) -> set:
+    return {s.name for e in exprs for s in getattr(e, "free_symbols", ())}
+
 
 @dataclass(frozen=True)
 class Dynamics:
     """M(q)q̈ + C(q, q̇)q̇ + N(q) = τ, the left-hand side of Corollary 1, as SymPy matrices.
 
-    ``coordinates`` is q (base to tip), ``velocities`` the symbols of q̇ (``<joint>_dot``);
+    ``coordinates`` is q (base to tip), ``velocities`` the symbols of q̇ (Dummies named
+    ``<joint>_dot``, so that no name of the file can be mistaken for one);
     ``M`` is n×n symmetric, ``C`` n×n from the Christoffel symbols of the first kind (so
     Ṁ − 2C is skew-symmetric), ``N`` = (∂V/∂q)ᵀ an n×1 column, ``potential`` is V(q).
     """
@@ -85,8 +111,8 @@ def derive_dynamics(mechanism: Mechanism, symbols: dict) -> Dynamics:
     import sympy
 
     q = _coordinates(mechanism, symbols)
-    velocities = tuple(sympy.Symbol(f"{link.joint}_dot", real=True) for link in mechanism.links)
-    _check_velocity_names(mechanism, velocities)
+    # Dummies: no file name (a parameter or a joint called `phi1_dot`) can be taken for q̇
+    velocities = tuple(sympy.Dummy(f"{link.joint}_dot", real=True) for link in mechanism.links)
     alpha, _, centres = _chain_points(mechanism, q)
     links = mechanism.links
     n = len(links)
@@ -132,17 +158,6 @@ def _coordinates(mechanism: Mechanism, symbols: dict) -> tuple:
     if missing:
         raise ValueError(f"no symbol given for joint variable(s): {', '.join(missing)}")
     return tuple(symbols[j] for j in joints)
-
-
-def _check_velocity_names(mechanism: Mechanism, velocities: tuple) -> None:
-    """A parameter spelled like a velocity (``phi1_dot``) would be confused with it: refuse."""
-    fields = [f for link in mechanism.links
-              for f in (link.length, link.mass, link.com, link.inertia)]
-    fields += [*mechanism.gravity, mechanism.base_angle]
-    names = {s.name for f in fields for s in getattr(f, "free_symbols", ())}
-    clash = sorted(names & {v.name for v in velocities})
-    if clash:
-        raise ValueError(f"parameter name(s) clash with joint velocities: {', '.join(clash)}")
 
 
 def _chain_points(mechanism: Mechanism, q) -> tuple:
@@ -192,25 +207,6 @@ def _bind(exprs, values: dict, variables) -> list:
     return [e.xreplace(substitution) for e in exprs]
 
 
-def _compile(variables, exprs):
-    """A numpy function of one (N,) array per variable returning the (N, len(exprs)) values.
-
-    Constant entries are broadcast to (N,), so every column has the batch's shape.
-    """
-    import numpy
-    import sympy
-
-    function = sympy.lambdify(list(variables), list(exprs), modules="numpy", cse=True)
-
-    def evaluate(*columns):
-        result = numpy.empty((*numpy.shape(columns[0]), len(exprs)))
-        for i, value in enumerate(function(*columns)):
-            result[..., i] = value  # a constant fills its whole column
-        return result
-
-    return evaluate
-
-
 def _batch(n: int, *arrays):
     """Arrays of shape (N, n) or (n,) as float (N, n) arrays, and whether the input was one point."""
     import numpy
@@ -237,8 +233,8 @@ class NumericModel:
         n = self.n = len(q)
         M, C, N, V = _split(_bind([*dynamics.M, *dynamics.C, *dynamics.N, dynamics.potential],
                                   values, (*q, *qd)), n * n, n * n, n)
-        self._M, self._C = _compile(q, M), _compile((*q, *qd), C)
-        self._N, self._V = _compile(q, N), _compile(q, V)
+        self._M, self._C = compile_columns(q, M), compile_columns((*q, *qd), C)
+        self._N, self._V = compile_columns(q, N), compile_columns(q, V)
 
     def mass_matrix(self, q):
         """M(q): (N, n, n), symmetric positive definite."""
@@ -314,7 +310,7 @@ def joint_positions(mechanism: Mechanism, values: dict):
     q = tuple(sympy.Dummy(link.joint, real=True) for link in mechanism.links)
     _coordinates(mechanism, {link.joint: s for link, s in zip(mechanism.links, q)})
     _, joints, _ = _chain_points(mechanism, q)
-    points = _compile(q, _bind([c for p in joints for c in p], values, q))
+    points = compile_columns(q, _bind([c for p in joints for c in p], values, q))
     n = len(q)
 
     def positions(angles):

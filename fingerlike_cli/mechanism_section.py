@@ -12,11 +12,13 @@ side) for the common case, a planar serial chain::
            com: 0.0218, inertia: 2.83e-6, range: [-1.5708, 0]}
 
 Every number may be an expression of the file's parameters (never of the
-configuration or the inputs).  This module is a mix-in of the model builder: it
+configuration or the inputs); a `range` needs their values.  This module is a mix-in of the model builder: it
 uses the builder's located accessors, so its errors join the file's others.
 """
 
 from __future__ import annotations
+
+import math
 
 from .errors import did_you_mean
 from .mechanics import Link, Mechanism
@@ -34,7 +36,7 @@ _SIGNS = {"length": (lambda v: v > 0, "positive"), "mass": (lambda v: v > 0, "po
 class MechanismSection:
     """The `mechanism:` part of the model builder (see :mod:`model`)."""
 
-    def mechanism(self, configuration) -> Mechanism | None:
+    def mechanism(self, configuration, parameters) -> Mechanism | None:
         value = self.tree.get("mechanism")
         if value is None:
             return None
@@ -42,6 +44,10 @@ class MechanismSection:
         if spec is None:
             return None
         self.check_keys(spec, MECHANISM_KEYS, "`mechanism`", ("links",))
+        self.parameter_numbers = {self.symbols[p.name]: p.value for p in parameters
+                                  if p.value is not None and p.name in self.symbols}
+        if spec.get("description") is not None:
+            self.text(spec.get("description"), "`mechanism.description`")
         angles = "relative"
         if spec.get("angles") is not None:
             angles = self.text(spec.get("angles"), "`mechanism.angles`")
@@ -63,11 +69,17 @@ class MechanismSection:
 
     def mechanism_number(self, scalar, what):
         """An expression of parameters only (the mechanism does not move with θ or u)."""
-        forbidden = {n: f"{what} cannot depend on the {role} `{n}`"
-                     for n, (role, _) in self.declared.items()
-                     if role in ("configuration variable", "input")}
+        moving = {n: role for n, (role, _) in self.declared.items()
+                  if role in ("configuration variable", "input")}
+        forbidden = {n: f"{what} cannot depend on the {role} `{n}`" for n, role in moving.items()}
         names = {n: s for n, s in self.names_for(inputs=False).items() if n not in forbidden}
-        return self.parse(scalar, names, what, forbidden=forbidden)
+        value = self.parse(scalar, names, what, forbidden=forbidden)
+        through = sorted(s.name for s in getattr(value, "free_symbols", ()) if s.name in moving)
+        if through:  # a definition brought θ or u in
+            self.error(scalar.loc, f"{what} cannot depend on the {moving[through[0]]} "
+                       f"`{through[0]}` (through a definition it uses)")
+            return None
+        return value
 
     def gravity(self, value):
         if value is None:
@@ -116,6 +128,8 @@ class MechanismSection:
                 self.check_sign(key, numbers[key], spec.get(key))
         joint_range = self.joint_range(spec.get("range")) if spec.get("range") is not None else None
         name = self.text(spec.get("name"), "the link's `name`") if spec.get("name") is not None else None
+        if spec.get("description") is not None:
+            self.text(spec.get("description"), "the link's `description`")
         if joint is None or len(numbers) < 4 or None in numbers.values() or \
                 (spec.get("range") is not None and joint_range is None):
             return None
@@ -167,8 +181,10 @@ class MechanismSection:
         bounds = [self.mechanism_number(b, "the link's `range`") for b in seq.items]
         if None in bounds:
             return None
-        if any(b.free_symbols or not b.is_real for b in bounds):
-            self.error(seq.loc, "the link's `range` must be two numbers (rad)")
+        bounds = [b.xreplace(self.parameter_numbers) for b in bounds]
+        if any(b.free_symbols or not b.is_real or not math.isfinite(float(b)) for b in bounds):
+            self.error(seq.loc, "the link's `range` must be two finite numbers (rad), its "
+                       "parameters with values")
             return None
         if not bounds[0] < bounds[1]:
             self.error(seq.loc, f"the link's `range` must be [low, high] with low < high, "

@@ -265,7 +265,7 @@ class _Builder(MechanismSection):
         attachments, loops = self.geometry(directed, nodes, branches)
         self.check_incidence_lists(nodes, branches, directed)
         expect = self.expectation(len(configuration), len(inputs))
-        mechanism = self.mechanism(configuration)
+        mechanism = self.mechanism(configuration, parameters)
         self.sink.raise_if_errors()
         return Network(
             path=self.path, name=name, title=title, description=description,

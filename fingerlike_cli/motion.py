@@ -31,12 +31,7 @@ class MotionForces:
     tensions: object  # (N, n_c): cable tensions at `nonnegative`
     perturbation: float  # δ of the sensitivity
     sensitivity: object  # (N,): max over ±δ of ‖u(θ(1 ± δ))‖/‖u(θ)‖ (inf: infeasible there)
-
-    @property
-    def feasible(self):
-        import numpy
-
-        return ~numpy.isnan(self.nonnegative).any(axis=1)
+    feasible: object  # (N,) bool: the taut-cable problem has a solution at that sample
 
 
 NEARLY_FULL = 0.9  # "nearly fully flexed" (figure 7): this fraction of the way to the range's end
@@ -49,15 +44,13 @@ def default_amplitudes(network) -> list:
     farther from 0 (full flexion for the memo's φ, whose flexion is negative);
     None for a variable with no range.
     """
-    ranges = {}
-    if network.mechanism is not None:
-        ranges = {link.joint: link.range for link in network.mechanism.links if link.range}
+    ranges = network.mechanism.ranges() if network.mechanism is not None else {}
     amplitudes = []
     for name in network.configuration:
         if name not in ranges:
             amplitudes.append(None)
             continue
-        low, high = (float(b) for b in ranges[name])
+        low, high = ranges[name]
         amplitudes.append(NEARLY_FULL * (low if abs(low) >= abs(high) else high))
     return amplitudes
 
@@ -67,6 +60,21 @@ def mechanism_values(network, values: dict | None = None) -> dict:
     found = {p.name: p.value for p in network.parameters if p.value is not None}
     found.update(values or {})
     return found
+
+
+def valued_mechanism(network, values: dict | None = None):
+    """The mechanism and its parameter values; located errors for every value missing."""
+    from .errors import Diagnostic, EvaluationError
+
+    mechanism = require_mechanism(network)
+    known = mechanism_values(network, values)
+    missing = mechanism.without_values(known)
+    if missing:
+        raise EvaluationError([Diagnostic(loc, f"{part} uses " + ", ".join(f"`{n}`" for n in names)
+                                          + " without a value: give it a `value`, or --at "
+                                          f"{names[0]}=...", code="no-value")
+                               for loc, part, names in missing])
+    return mechanism, known
 
 
 def require_mechanism(network):
@@ -82,35 +90,44 @@ def require_mechanism(network):
 
 def inverse_dynamics_torques(network, trajectory, values: dict | None = None):
     """τ(t) = M θ̈ + C θ̇ + N along ``trajectory``, columns in the order of `configuration`."""
+    return torque_function(network, values)(trajectory)
+
+
+def torque_function(network, values: dict | None = None):
+    """``trajectory -> τ(t)``: the dynamics derived and compiled once, for many motions."""
     import numpy
 
     from .errors import Diagnostic, EvaluationError
     from .mechanics import derive_dynamics, inverse_dynamics
 
-    mechanism = require_mechanism(network)
+    mechanism, known = valued_mechanism(network, values)
     order = [network.configuration.index(link.joint) for link in mechanism.links]
-    dynamics = derive_dynamics(mechanism, network.symbols)
-    try:
-        torque_of = inverse_dynamics(dynamics, mechanism_values(network, values))
-    except ValueError as exc:
-        raise EvaluationError(Diagnostic(mechanism.loc, f"the mechanism cannot be evaluated: "
-                                         f"{exc}", code="no-value")) from None
-    links = [trajectory.names.index(network.configuration[k]) for k in order]
-    chain_torque = torque_of(trajectory.angles[:, links], trajectory.velocities[:, links],
-                             trajectory.accelerations[:, links])
-    torque = numpy.empty_like(chain_torque)
-    torque[:, order] = chain_torque
-    return torque
+    torque_of = inverse_dynamics(derive_dynamics(mechanism, network.symbols), known)
+
+    def torques_along(trajectory):
+        links = [trajectory.names.index(network.configuration[k]) for k in order]
+        with numpy.errstate(over="ignore", invalid="ignore"):
+            chain_torque = torque_of(trajectory.angles[:, links],
+                                     trajectory.velocities[:, links],
+                                     trajectory.accelerations[:, links])
+        torque = numpy.empty_like(chain_torque)
+        torque[:, order] = chain_torque
+        if not numpy.isfinite(torque).all():
+            raise EvaluationError(Diagnostic(
+                mechanism.loc, "inverse dynamics gives torques that are not finite numbers: "
+                "the motion is too large or too fast for floating point", code="not-finite"))
+        return torque
+
+    return torques_along
 
 
 def chain_points(network, trajectory, values: dict | None = None):
     """The joints' and the tip's positions (N, n+1, 2) along ``trajectory`` (for figure 7)."""
     from .mechanics import joint_positions
 
-    mechanism = require_mechanism(network)
+    mechanism, known = valued_mechanism(network, values)
     links = [trajectory.names.index(link.joint) for link in mechanism.links]
-    return joint_positions(mechanism, mechanism_values(network, values))(
-        trajectory.angles[:, links])
+    return joint_positions(mechanism, known)(trajectory.angles[:, links])
 
 
 def scaled(trajectory, factor: float):
@@ -123,27 +140,43 @@ def scaled(trajectory, factor: float):
                    source=f"{trajectory.source}, angles x{factor:g}")
 
 
-def _forces(torques, trajectory, values, bounds, step):
-    """(min_norm, nonnegative, min-norm tensions, tensions) along ``trajectory``."""
+def _solver(torques, values, bounds, step):
+    """``trajectory -> (τ, min_norm, nonnegative, min-norm tensions, tensions)``.
+
+    The dynamics and G, S, P_c, Q_c are compiled once; each call solves every sample.
+    """
     import numpy
 
     from .analysis import compiled_network, force_distribution
 
     network = torques.network
-    torque = inverse_dynamics_torques(network, trajectory, values)
-    columns = [trajectory.names.index(name) for name in network.configuration]
-    networks = compiled_network(torques, values)(trajectory.angles[:, columns])
-    rows = []
-    for numeric, wanted in zip(networks, torque):
-        result = force_distribution(numeric, wanted, bounds, controllability_too=False)
-        nonnegative = numpy.full(len(result.min_norm), numpy.nan) \
-            if result.nonnegative is None else numpy.array(result.nonnegative)
-        pushing = numeric.P_c + numeric.Q_c @ numpy.array(result.min_norm)
-        taut = numeric.P_c + numeric.Q_c @ nonnegative
-        rows.append((result.min_norm, nonnegative, pushing, taut))
-        if step:
-            step()
-    return torque, *(numpy.array([row[k] for row in rows]) for k in range(4))
+    torques_along = torque_function(network, values)
+    networks_at = compiled_network(torques, values)
+
+    def solve(trajectory):
+        torque = torques_along(trajectory)
+        columns = [trajectory.names.index(name) for name in network.configuration]
+        rows = []
+        for numeric, wanted in zip(networks_at(trajectory.angles[:, columns]), torque):
+            result = force_distribution(numeric, wanted, bounds, controllability_too=False)
+            nonnegative = numpy.full(len(result.min_norm), numpy.nan) \
+                if result.nonnegative is None else numpy.array(result.nonnegative)
+            pushing = numeric.P_c + numeric.Q_c @ numpy.array(result.min_norm)
+            taut = numeric.P_c + numeric.Q_c @ nonnegative
+            rows.append((result.min_norm, nonnegative, pushing, taut,
+                         result.nonnegative is not None))
+            if step:
+                step()
+        width = (len(network.inputs), len(network.inputs), _cable_count(torques),
+                 _cable_count(torques))
+        return (torque, *(numpy.array([row[k] for row in rows]).reshape(len(rows), width[k])
+                          for k in range(4)), numpy.array([row[4] for row in rows], dtype=bool))
+
+    return solve
+
+
+def _cable_count(torques) -> int:
+    return sum(1 for b in torques.network.branches if b.cable)
 
 
 def follow(torques, trajectory, values: dict | None = None, bounds=None,
@@ -154,14 +187,13 @@ def follow(torques, trajectory, values: dict | None = None, bounds=None,
     """
     import numpy
 
-    torque, min_norm, nonnegative, pushing, taut = _forces(torques, trajectory, values,
-                                                           bounds, step)
-    nominal = numpy.linalg.norm(nonnegative, axis=1)
+    solve = _solver(torques, values, bounds, step)
+    torque, min_norm, nonnegative, pushing, taut, feasible = solve(trajectory)
+    nominal = numpy.where(feasible, numpy.linalg.norm(nonnegative, axis=1), numpy.nan)
     ratios = []
     for sign in (1, -1):
-        perturbed = _forces(torques, scaled(trajectory, 1 + sign * perturbation), values,
-                            bounds, step)[2]
-        size = numpy.linalg.norm(perturbed, axis=1)
+        _, _, perturbed, _, _, reached = solve(scaled(trajectory, 1 + sign * perturbation))
+        size = numpy.where(reached, numpy.linalg.norm(perturbed, axis=1), numpy.nan)
         with numpy.errstate(invalid="ignore", divide="ignore"):
             ratio = size / nominal  # NaN where the nominal motion is infeasible
         ratios.append(numpy.where(numpy.isnan(size) & ~numpy.isnan(nominal), numpy.inf, ratio))
@@ -170,4 +202,4 @@ def follow(torques, trajectory, values: dict | None = None, bounds=None,
         trajectory=trajectory, inputs=network.inputs,
         cables=tuple(b.name for b in network.branches if b.cable), torque=torque,
         min_norm=min_norm, nonnegative=nonnegative, min_norm_tensions=pushing, tensions=taut,
-        perturbation=perturbation, sensitivity=numpy.fmax(*ratios))
+        perturbation=perturbation, sensitivity=numpy.fmax(*ratios), feasible=feasible)

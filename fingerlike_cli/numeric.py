@@ -8,6 +8,8 @@ a symbol with no value at all is an :class:`EvaluationError` naming it.
 
 from __future__ import annotations
 
+import math
+
 from .errors import Diagnostic, EvaluationError, did_you_mean
 from .expr import ExpressionError, Source, parse_expression
 from .errors import SourceLocation
@@ -86,7 +88,6 @@ def substitution(network, assignments: dict, needed) -> dict:
 
 def evaluate(matrix, network, assignments: dict):
     """A SymPy matrix as nested lists of floats at the given values."""
-    import math
 
     needed = set().union(*(entry.free_symbols for entry in matrix)) if len(matrix) else set()
     subs = substitution(network, assignments, needed)
@@ -133,35 +134,48 @@ def parse_bounds(text: str | None, inputs) -> list | None:
     return [bounds[name] for name in inputs]
 
 
+def compile_columns(variables, exprs):
+    """SymPy expressions as one NumPy function: ``(*columns) -> (N, len(exprs))``.
+
+    Each column is an (N,) array of one variable; constant expressions are broadcast to
+    the batch.  The code is printed by SymPy from expressions built by our own parser,
+    never from a file's text, with the variables dummified (any name is safe).
+    """
+    import numpy
+    import sympy
+
+    exprs = list(exprs)
+    function = sympy.lambdify(list(variables), exprs, modules="numpy", cse=True, dummify=True)
+
+    def evaluate(*columns):
+        result = numpy.empty((*numpy.shape(columns[0]), len(exprs)))
+        for i, value in enumerate(function(*columns)):
+            result[..., i] = value  # a constant fills its whole column
+        return result
+
+    return evaluate
+
+
 def vectorized(matrix, network, assignments: dict, variables):
     """A SymPy matrix as a NumPy function of ``variables``, for grids and trajectories.
 
     Every other symbol takes its value from ``assignments`` or the file (missing ones
     are an :class:`EvaluationError`, as for :func:`evaluate`).  The returned function
     takes an array of shape (N, len(variables)) and returns (N, rows, cols) floats.
-    The code is printed by SymPy from expressions built by our own parser, never from
-    the file's text.
     """
     import numpy
-    import sympy
 
     variables = tuple(variables)
     needed = set().union(*(entry.free_symbols for entry in matrix)) if len(matrix) else set()
     subs = substitution(network, assignments, needed - set(variables))
-    fixed = matrix.xreplace(subs)
-    function = sympy.lambdify([variables], [list(fixed.row(i)) for i in range(fixed.rows)],
-                              modules="numpy", cse=True, dummify=True)
-    shape = (fixed.rows, fixed.cols)
+    rows, cols = matrix.shape
+    function = compile_columns(variables, list(matrix.xreplace(subs))) if len(matrix) else None
 
     def evaluated(points):
         points = numpy.atleast_2d(numpy.asarray(points, dtype=float))
-        columns = tuple(points[:, k] for k in range(points.shape[1]))
-        rows = function(columns)
-        out = numpy.empty((points.shape[0],) + shape)
-        for i, row in enumerate(rows):  # constant entries come back as scalars: broadcast
-            for j, value in enumerate(row):
-                out[:, i, j] = value
-        return out
+        if function is None:  # an empty matrix: no inputs, or no cables
+            return numpy.zeros((len(points), rows, cols))
+        return function(*points.T).reshape(len(points), rows, cols)
 
     return evaluated
 
@@ -172,10 +186,7 @@ def parse_ranges(text: str | None, network) -> list:
     A variable not given takes the ``range`` of its link in the file's `mechanism:`
     section; one with neither is a command-line error.
     """
-    ranges = {}
-    if network.mechanism is not None:
-        ranges = {link.joint: tuple(float(b) for b in link.range)
-                  for link in network.mechanism.links if link.range is not None}
+    ranges = network.mechanism.ranges() if network.mechanism is not None else {}
     for name, interval in key_values(text, "name=low:high"):
         low, colon, high = interval.partition(":")
         if not colon or not low.strip() or not high.strip():
@@ -186,6 +197,8 @@ def parse_ranges(text: str | None, network) -> list:
         bounds = [float(_real_number(v.strip(), "--range", f"a bound of `{name}`",
                                      f"the bounds of `{name}` must be real numbers"))
                   for v in (low, high)]
+        if not all(math.isfinite(b) for b in bounds):
+            raise AssignmentError(f"the bounds of `{name}` must be finite numbers, not {interval}")
         if not bounds[0] < bounds[1]:
             raise AssignmentError(f"the range of `{name}` must have low < high, not {interval}")
         ranges[name] = tuple(bounds)

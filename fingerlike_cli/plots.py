@@ -1,12 +1,14 @@
 """Matplotlib figures: workspace heatmaps (`design`) and the trajectory figures (`trajectory`).
 
-Every figure is built in memory first and written atomically, as PNG and SVG,
-with fixed metadata so that the same data give the same files.  Matplotlib is
+Every figure is drawn in memory, as PNG and SVG bytes with fixed metadata (the
+same data give the same files); the commands write them all at once with
+:func:`files.write_all`, so a failure leaves no mix of new and old files.  Matplotlib is
 imported lazily, with the non-interactive Agg back end (no screen needed).
 """
 
 from __future__ import annotations
 
+import warnings
 from pathlib import Path
 
 from .printing import subscript, unicode_name
@@ -33,18 +35,18 @@ def _pyplot():
     return pyplot
 
 
-def save_figure(figure, stem: Path, formats=FORMATS) -> list[Path]:
-    """Write ``figure`` as ``stem.png`` and ``stem.svg`` (atomically); the paths written."""
-    from .files import write_atomic
+def rendered(figure, stem: Path, formats=FORMATS) -> dict:
+    """``{stem.png: bytes, stem.svg: bytes}``: the figure drawn, nothing written yet."""
+    import io
 
-    written = []
+    files = {}
     for kind in formats:
-        path = stem.with_suffix("." + kind)
         metadata = {"Date": None} if kind == "svg" else {"Software": None}
-        write_atomic(path, lambda tmp, kind=kind: figure.savefig(
-            tmp, format=kind, metadata=metadata, dpi=120))
-        written.append(path)
-    return written
+        buffer = io.BytesIO()
+        figure.savefig(buffer, format=kind, metadata=metadata, dpi=120)
+        files[Path(stem).with_suffix("." + kind)] = buffer.getvalue()
+    _pyplot().close(figure)
+    return files
 
 
 def _folded(values, keep: tuple, how: str):
@@ -55,7 +57,9 @@ def _folded(values, keep: tuple, how: str):
     if not others:
         return values
     fold = numpy.nanmax if how == "max" else numpy.nanmin
-    return fold(values, axis=others)
+    with warnings.catch_warnings():  # a cell all NaN (no cables: no margin) stays NaN
+        warnings.simplefilter("ignore", RuntimeWarning)
+        return fold(values, axis=others)
 
 
 def workspace_figure(metrics, metric: str):
@@ -106,29 +110,36 @@ def workspace_figure(metrics, metric: str):
     return figure
 
 
-def workspace_figures(metrics, directory: Path) -> list[Path]:
-    """Every workspace metric as ``workspace_<metric>.png`` and ``.svg`` in ``directory``."""
-    written = []
+def workspace_figures(metrics, directory: Path) -> dict:
+    """Every workspace metric as ``workspace_<metric>.png`` and ``.svg``: {path: bytes}."""
+    files = {}
     for metric in WORKSPACE_PANELS:
-        figure = workspace_figure(metrics, metric)
-        written += save_figure(figure, Path(directory) / f"workspace_{metric}")
-        _pyplot().close(figure)
-    return written
+        files.update(rendered(workspace_figure(metrics, metric),
+                              Path(directory) / f"workspace_{metric}"))
+    return files
 
 
 # -- the trajectory figures (the memo's figures 7-9) ---------------------------------
 
-def configurations_figure(points, time, every: float = 0.1):
+def configurations_figure(points, time, angles=None, every: float = 0.1):
     """Figure 7: the chain drawn every ``every`` seconds, flexing then extending.
 
     ``points`` (N, n+1, 2) are the joint positions in metres (:func:`mechanics.joint_positions`).
+    The left panel runs up to the sample farthest from the start (by ``angles``, (N, n);
+    the middle of the time when not given), the right one from there; a motion longer
+    than 1.5 s is drawn at ten even steps instead, so the panels stay readable.
     """
     import numpy
 
     pyplot = _pyplot()
-    half = time[0] + (time[-1] - time[0]) / 2
+    duration = time[-1] - time[0]
+    if duration > 1.5:
+        every = duration / 10
+    turn = int(numpy.argmax(numpy.linalg.norm(angles - angles[0], axis=1))) \
+        if angles is not None else int(numpy.argmin(numpy.abs(time - time[0] - duration / 2)))
+    half = time[turn]
     shown = sorted({int(numpy.argmin(numpy.abs(time - t)))
-                    for t in numpy.arange(time[0], time[-1] + every / 2, every)})
+                    for t in numpy.arange(time[0], time[-1] + every / 2, every)} | {turn})
     figure, axes = pyplot.subplots(1, 2, figsize=(9, 4.2), layout="constrained",
                                    sharex=True, sharey=True)
     colours = pyplot.get_cmap("viridis")
@@ -141,7 +152,7 @@ def configurations_figure(points, time, every: float = 0.1):
             shade = colours((time[k] - time[0]) / max(time[-1] - time[0], 1e-12))
             axis.plot(xy[:, 0], xy[:, 1], "-o", color=shade, markersize=3, linewidth=1.6,
                       label=f"{time[k]:.2f} s")
-        axis.set_title(f"{label}: every {every:g} s", fontsize=10)
+        axis.set_title(f"{label}: every {every:.3g} s", fontsize=10)
         axis.set_xlabel("x (mm)")
         axis.set_aspect("equal")
         axis.grid(alpha=0.3)
@@ -189,7 +200,11 @@ def forces_figure(motion):
     for axis in (top, bottom):
         axis.set_ylabel("input (N)")
         axis.grid(alpha=0.3)
-        axis.legend(fontsize=8, ncol=min(5, len(motion.inputs)))
+        if motion.inputs:
+            axis.legend(fontsize=8, ncol=min(5, len(motion.inputs)))
+        else:
+            axis.text(0.5, 0.5, "the network has no inputs", transform=axis.transAxes,
+                      ha="center", va="center")
     bottom.set_xlabel("time (s)")
     figure.suptitle("input forces along the trajectory (the memo's figure 9)", fontsize=11)
     return figure
@@ -212,16 +227,16 @@ def sensitivity_figure(motion):
     return figure
 
 
-def trajectory_figures(motion, configuration, points, directory: Path) -> list[Path]:
-    """Figures 7, 8 and 9 and the sensitivity, as PNG and SVG in ``directory``."""
-    figures = {
-        "figure7_configurations": configurations_figure(points, motion.trajectory.time),
-        "figure8_angles_torques": angles_torques_figure(motion, configuration),
-        "figure9_forces": forces_figure(motion),
-        "sensitivity": sensitivity_figure(motion),
+def trajectory_figures(motion, configuration, points, directory: Path) -> dict:
+    """Figures 7, 8 and 9 and the sensitivity, as PNG and SVG: {path: bytes}."""
+    makers = {
+        "figure7_configurations": lambda: configurations_figure(
+            points, motion.trajectory.time, motion.trajectory.angles),
+        "figure8_angles_torques": lambda: angles_torques_figure(motion, configuration),
+        "figure9_forces": lambda: forces_figure(motion),
+        "sensitivity": lambda: sensitivity_figure(motion),
     }
-    written = []
-    for stem, figure in figures.items():
-        written += save_figure(figure, Path(directory) / stem)
-        _pyplot().close(figure)
-    return written
+    files = {}
+    for stem, make in makers.items():
+        files.update(rendered(make(), Path(directory) / stem))
+    return files

@@ -247,6 +247,7 @@ def design_json(network, metrics, points: int) -> dict:
         "degrees_of_freedom": metrics.degrees_of_freedom,
         "cables": metrics.cables,
         "redundancy": metrics.actuators - metrics.degrees_of_freedom,
+        "augmenting_sources": metrics.augmenting_sources,
         "grid": {"points_per_axis": points, "points": int(singular.size),
                  "axes": {name: axis.tolist() for name, axis in
                           zip(metrics.configuration, metrics.axes)}},
@@ -273,8 +274,12 @@ def design_text(summary: dict) -> str:
 
     s = summary["summary"]
     lines = [f"{summary['actuators']} actuators for {summary['degrees_of_freedom']} degrees of "
-             f"freedom (redundancy {summary['redundancy']}), {summary['cables']} cables; "
+             f"freedom (redundancy {summary['redundancy']}), {summary['cables']} cables, "
+             f"{summary['augmenting_sources']} augmenting sources; "
              f"{summary['grid']['points']} configurations"]
+    if summary["augmenting_sources"] < summary["degrees_of_freedom"]:
+        lines.append("fewer augmenting sources than joints: no motion can be matched "
+                     "instantaneously (section 4.4)")
     for key, label in (("S_norm", "‖S‖"), ("G_norm", "‖G‖")):
         if s[key]:
             lines.append(f"{label:<24}{s[key]['min']:.4g} to {s[key]['max']:.4g} "
@@ -293,15 +298,20 @@ def design_text(summary: dict) -> str:
 
 
 def motion_columns(network, motion) -> dict:
-    """Column name -> values (one per sample): the CSV's columns, the JSON's series."""
+    """Column name -> values (one per sample): the CSV's columns, the JSON's series.
+
+    Every name but ``t`` and ``sensitivity`` has a prefix saying what it is, and no
+    prefix begins another, so a joint called ``t`` or an input called ``sensitivity``
+    cannot take another column's place.
+    """
     trajectory = motion.trajectory
     columns = {"t": trajectory.time}
-    for kind, array in (("", trajectory.angles), ("_dot", trajectory.velocities),
-                        ("_ddot", trajectory.accelerations)):
+    for kind, array in (("angle", trajectory.angles), ("velocity", trajectory.velocities),
+                        ("acceleration", trajectory.accelerations)):
         for name in network.configuration:
-            columns[name + kind] = array[:, trajectory.names.index(name)]
+            columns[f"{kind}_{name}"] = array[:, trajectory.names.index(name)]
     for k, name in enumerate(network.configuration):
-        columns[f"tau_{name}"] = motion.torque[:, k]
+        columns[f"torque_{name}"] = motion.torque[:, k]
     for prefix, array in (("min_norm_", motion.min_norm), ("nonnegative_", motion.nonnegative)):
         for j, name in enumerate(motion.inputs):
             columns[prefix + name] = array[:, j]
@@ -329,8 +339,10 @@ def motion_json(network, motion) -> dict:
 
     trajectory = motion.trajectory
     feasible = motion.feasible
-    finite = numpy.where(numpy.isfinite(motion.sensitivity), motion.sensitivity, numpy.inf)
-    worst = int(numpy.argmax(finite)) if len(finite) else 0
+    # NaN: no nominal solution, so no ratio; inf: ±δ makes the motion infeasible
+    ranked = numpy.where(numpy.isnan(motion.sensitivity), -numpy.inf, motion.sensitivity)
+    worst = int(numpy.argmax(ranked)) if len(ranked) else 0
+    defined = bool(len(ranked)) and not numpy.isnan(motion.sensitivity[worst])
 
     def span(array):
         array = array[numpy.isfinite(array)]
@@ -351,15 +363,16 @@ def motion_json(network, motion) -> dict:
             "nonnegative_range": span(motion.nonnegative),
             "min_norm_pushes_at": int((motion.min_norm_tensions < -1e-9).any(axis=1).sum()),
             "infeasible_samples": int((~feasible).sum()),
-            "least_cable_tension": span(motion.tensions)[0] if feasible.any() else None,
+            "least_cable_tension": (span(motion.tensions) or [None])[0],
             "most_sensitive": {
                 "time": float(trajectory.time[worst]),
                 "angles": {name: float(trajectory.angles[worst, trajectory.names.index(name)])
                            for name in network.configuration},
                 "force_ratio": float(motion.sensitivity[worst]) if
                 numpy.isfinite(motion.sensitivity[worst]) else None,
+                "perturbed_infeasible": bool(numpy.isinf(motion.sensitivity[worst])),
                 "perturbation": motion.perturbation,
-            },
+            } if defined else None,
         },
     }
 
@@ -373,9 +386,6 @@ def motion_text(summary: dict) -> str:
     def span(pair, unit):
         return "none" if pair is None else f"{pair[0]:.4g} to {pair[1]:.4g} {unit}"
 
-    worst = s["most_sensitive"]
-    angles = ", ".join(f"{unicode_name(n)}={v:.3f}" for n, v in worst["angles"].items())
-    ratio = "infeasible" if worst["force_ratio"] is None else f"x{worst['force_ratio']:.3g}"
     lines = [
         f"trajectory: {summary['trajectory']['source']} ({summary['trajectory']['samples']} "
         "samples)",
@@ -385,7 +395,14 @@ def motion_text(summary: dict) -> str:
         f"{'inputs with taut cables':<28}{span(s['nonnegative_range'], 'N')}"
         + (f" (infeasible at {s['infeasible_samples']} samples)" if s["infeasible_samples"]
            else ""),
-        f"{'most sensitive':<28}t={worst['time']:.3g} s ({angles}): angles ±"
-        f"{100 * worst['perturbation']:g}% change the taut-cable forces {ratio}",
     ]
+    worst = s["most_sensitive"]
+    if worst is None:
+        lines.append(f"{'most sensitive':<28}no sample has taut-cable forces to compare")
+    else:
+        angles = ", ".join(f"{unicode_name(n)}={v:.3f}" for n, v in worst["angles"].items())
+        change = "make the motion infeasible" if worst["perturbed_infeasible"] else \
+            f"change the taut-cable forces x{worst['force_ratio']:.3g}"
+        lines.append(f"{'most sensitive':<28}t={worst['time']:.3g} s ({angles}): angles ±"
+                     f"{100 * worst['perturbation']:g}% {change}")
     return "\n".join(lines) + "\n"

@@ -20,7 +20,7 @@ from dataclasses import dataclass
 from .errors import DiagnosticSink, NetworkError, SourceLocation, did_you_mean
 
 MIN_ROWS = 5  # data rows of a CSV trajectory
-MAX_SAMPLES = 1_000_000  # of the analytic trajectory
+MAX_SAMPLES = 100_000  # of the analytic trajectory (each sample is three small QPs)
 MAX_SEGMENTS = 200  # knot intervals of the smoothing spline (cost grows as their cube)
 TIME_COLUMNS = ("t", "time")
 
@@ -75,12 +75,14 @@ def flex_extend(names, amplitudes, duration=1.0, samples=201, start=None) -> Tra
         raise ValueError(f"one amplitude and one start angle per joint ({len(names)}) are needed")
     t = numpy.linspace(0.0, duration, int(samples))
     phase = 2 * numpy.pi * t[:, None] / duration
-    return Trajectory(
-        names, t,
-        offset + amplitude * (1 - numpy.cos(phase)) / 2,
-        amplitude * numpy.pi / duration * numpy.sin(phase),
-        amplitude * 2 * numpy.pi ** 2 / duration ** 2 * numpy.cos(phase),
-        f"cosine flex-extend, {duration:g} s")
+    with numpy.errstate(over="ignore", invalid="ignore"):
+        motion = (offset + amplitude * (1 - numpy.cos(phase)) / 2,
+                  amplitude * numpy.pi / duration * numpy.sin(phase),
+                  amplitude * (2 * numpy.pi ** 2 / duration) / duration * numpy.cos(phase))
+    if not all(numpy.isfinite(part).all() for part in motion):
+        raise TrajectoryError(f"a flex-extend over {duration:g} s with these amplitudes is too "
+                              "fast or too large for floating point")
+    return Trajectory(names, t, *motion, f"cosine flex-extend, {duration:g} s")
 
 
 def parse_spec(text: str, names, default_amplitudes) -> Trajectory:

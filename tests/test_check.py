@@ -195,6 +195,8 @@ def test_the_schema_covers_the_mechanism_section():
      "the centre of mass of the link of `theta` lies off the link (com = 0.2, length = 0.1)"),
     ("{joint: theta, length: 0.1, mass: K, com: 0.05, inertia: 1e-4}", "mechanism-no-value",
      "the link of `theta` uses `K` without a value: `trajectory` needs one (a `value`, or --at)"),
+    ("{joint: theta, length: 0.1, mass: 0.1, com: 0.05, inertia: 1e-4}\n  base_angle: K",
+     "mechanism-no-value", "the mechanism's gravity or base angle uses `K` without a value"),
     ("{joint: theta, length: 0.1, mass: 0.1, com: 0, inertia: 0}", "mechanism-singular",
      "the mechanism's inertia matrix M(θ) is singular at θ = 0: some joint moves no mass"),
 ])

@@ -98,7 +98,7 @@ def run(*args):
 def test_design_writes_the_json_and_every_figure(tmp_path):
     code, out, err = run("design", "buchner", "--grid", "3", "-o", str(tmp_path))
     assert code == 0, err
-    assert "5 actuators for 3 degrees of freedom (redundancy 2), 5 cables; 27 configurations" in out
+    assert "5 actuators for 3 degrees of freedom (redundancy 2), 5 cables, 6 augmenting sources; 27 configurations" in out
     summary = json.loads((tmp_path / "design.json").read_text())
     assert summary["grid"]["axes"]["phi2"] == pytest.approx(
         numpy.linspace(-100 * numpy.pi / 180, 0, 3))  # the mechanism's ranges
@@ -119,6 +119,7 @@ def test_design_writes_the_json_and_every_figure(tmp_path):
     (("--range", "phi1=0:-1"), "the range of `phi1` must have low < high, not 0:-1"),
     (("--range", "ph1=-1:0"), "`ph1` is not a configuration variable of `buchner` (did you mean"),
     (("--range", "phi1=-1"), "`phi1=-1` is not of the form name=low:high"),
+    (("--range", "phi1=-1e400:0"), "the bounds of `phi1` must be finite numbers"),
     (("--at", "phi1=0"), "--at gives parameters only"),
     (("--grid", "101"), "101^3 grid points is more than 200000"),
 ])

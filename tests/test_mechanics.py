@@ -54,7 +54,7 @@ def finger():
 
 # --- an independent derivation: sympy.physics.mechanics --------------------------------------
 
-def reference_equations(mechanism, symbols):
+def reference_equations(mechanism, symbols, qd):
     """(mass matrix, C q̇ + N) from LagrangesMethod with frames, points and rigid bodies.
 
     The frames are chained by sympy's own orientation machinery: with relative angles link
@@ -88,7 +88,6 @@ def reference_equations(mechanism, symbols):
     method = me.LagrangesMethod(lagrangian, qs)
     method.form_lagranges_equations()
     q = [symbols[link.joint] for link in mechanism.links]
-    qd = [sympy.Symbol(f"{link.joint}_dot", real=True) for link in mechanism.links]
     replace = {**{s.diff(t): v for s, v in zip(qs, qd)}, **dict(zip(qs, q))}
     return me.msubs(method.mass_matrix, replace), me.msubs(-method.forcing, replace)
 
@@ -105,7 +104,7 @@ def test_chain_agrees_symbolically_with_sympy_mechanics(angles, n):
     # identically once sines and cosines of sums are expanded
     mechanism = symbolic_chain(n, angles)
     d = derive_dynamics(mechanism, q_symbols(n))
-    mass, forcing = reference_equations(mechanism, q_symbols(n))
+    mass, forcing = reference_equations(mechanism, q_symbols(n), d.velocities)
     qd = sympy.Matrix(d.velocities)
     vanishes = lambda e: sympy.expand(sympy.expand_trig(e)) == 0  # noqa: E731
     assert all(vanishes(e) for e in d.M - mass)
@@ -127,7 +126,7 @@ def test_single_pendulum(angles):
     assert d.C == sympy.zeros(1, 1)
     assert sympy.expand(d.N[0] - m * g * c * sympy.cos(alpha)) == 0
     assert sympy.expand(d.potential - m * g * c * sympy.sin(alpha)) == 0
-    assert d.velocities == (sympy.Symbol("q1_dot", real=True),)
+    assert [v.name for v in d.velocities] == ["q1_dot"]
 
 
 def test_textbook_two_link_arm():
@@ -262,13 +261,22 @@ def test_a_missing_parameter_value_is_named():
     assert model.gravity(np.zeros(2))[1] == pytest.approx(0.5 * 9.81)
 
 
-def test_derive_rejects_a_missing_joint_symbol_and_a_velocity_name_clash():
+def test_derive_rejects_a_missing_joint_symbol_and_no_name_is_taken_by_the_velocities():
     with pytest.raises(ValueError, match="no symbol given for joint variable.*q2"):
         derive_dynamics(symbolic_chain(2, "relative"), {"q1": sympy.Symbol("q1", real=True)})
+    # a parameter, or a second joint, may be called `q1_dot`: the velocities are not names
     m = sympy.Symbol("q1_dot", real=True)
-    clash = Mechanism((Link("q1", S0 + 1, m, R(1, 2), R(1, 10), LOC),), "relative", (S0, S0), S0, LOC)
-    with pytest.raises(ValueError, match="q1_dot"):
-        derive_dynamics(clash, q_symbols(1))
+    mechanism = Mechanism((Link("q1", S0 + 1, m, R(1, 2), R(1, 10), LOC),), "relative",
+                          (S0, -S0 - 10), S0, LOC)
+    d = derive_dynamics(mechanism, q_symbols(1))
+    assert d.parameters == {m}
+    model = numeric_model(d, {"q1_dot": 2.0})
+    assert model.torque([0.0], [3.0], [0.0]) == pytest.approx([2.0 * 10 * 0.5])
+    two = {"q1": sympy.Symbol("q1", real=True), "q1_dot": sympy.Symbol("q1_dot", real=True)}
+    chain = Mechanism((Link("q1", S0 + 1, S0 + 1, R(1, 2), S0, LOC),
+                       Link("q1_dot", S0 + 1, S0 + 1, R(1, 2), S0, LOC)), "relative",
+                      (S0, S0), S0, LOC)
+    numeric_model(derive_dynamics(chain, two), {}).torque([0.1, 0.2], [0.3, 0.4], [0, 0])
 
 
 # --- joint positions ---------------------------------------------------------------------------

@@ -138,7 +138,7 @@ def test_trajectory_from_the_command_line(tmp_path):
     assert "most sensitive              t=0.5 s" in out
     rows = list(csv.DictReader(io.StringIO((tmp_path / "trajectory.csv").read_text())))
     assert len(rows) == 21 and float(rows[10]["t"]) == 0.5
-    assert float(rows[0]["phi2"]) == 0 and float(rows[10]["phi2"]) == pytest.approx(
+    assert float(rows[0]["angle_phi2"]) == 0 and float(rows[10]["angle_phi2"]) == pytest.approx(
         -0.9 * 100 * numpy.pi / 180)
     assert min(float(r[f"tension_b{k}"]) for r in rows for k in range(1, 6)) >= -1e-9
     summary = json.loads((tmp_path / "trajectory.json").read_text())
@@ -151,7 +151,7 @@ def test_trajectory_from_the_command_line(tmp_path):
     # measured data: the same motion as a CSV gives nearly the same forces
     data = tmp_path / "measured.csv"
     data.write_text("t,phi1,phi2,phi3\n" + "".join(
-        f"{r['t']},{r['phi1']},{r['phi2']},{r['phi3']}\n" for r in rows))
+        f"{r['t']},{r['angle_phi1']},{r['angle_phi2']},{r['angle_phi3']}\n" for r in rows))
     code, out, err = run("trajectory", "buchner", "--trajectory", str(data), "-o",
                          str(tmp_path / "measured"))
     assert code == 0, err
@@ -192,3 +192,107 @@ def test_bounded_inputs_make_full_flexion_infeasible_and_say_so(tmp_path):
     rows = list(csv.DictReader(io.StringIO((tmp_path / "trajectory.csv").read_text())))
     assert rows[10]["nonnegative_F1"] == "" and rows[0]["nonnegative_F1"] != ""
     assert summary["series"]["sensitivity"][10] is None  # no ratio without a nominal solution
+    worst = summary["summary"]["most_sensitive"]  # the worst sample that has a solution
+    k = summary["series"]["t"].index(worst["time"])
+    assert series[k] is not None
+
+
+# --- networks built to break the command: every one is a clear error or a clean run ------
+
+ARM = """
+fingerlike: 1
+name: arm
+configuration: [q1, q2]
+inputs: [F1, F2, F3]
+parameters: {a: 0.01, b: 0.02, L2: {}}
+nodes:
+  o: reference
+  m1: mechanical
+  m2: mechanical
+  m3: mechanical
+  t1: {actuator: [[u1], [c1]]}
+  t2: {actuator: [[u2], [c2]]}
+  t3: {actuator: [[u3], [c3]]}
+branches:
+  u1: {type: force, value: F1, between: [o, t1], cable: true}
+  c1: {type: displacement, value: 0, between: [t1, m1]}
+  u2: {type: force, value: F2, between: [o, t2], cable: true}
+  c2: {type: displacement, value: 0, between: [t2, m2]}
+  u3: {type: force, value: F3, between: [o, t3], cable: true}
+  c3: {type: displacement, value: 0, between: [t3, m3]}
+geometry:
+  attachments: {m1: a*q1 + b*q2, m2: -a*q1 - b*q2, m3: a*q1 - b*q2}
+mechanism:
+  links:
+    - {joint: q1, length: 0.04, mass: 0.02, com: 0.02, inertia: 3e-6, range: [-1.5, 0]}
+    - {joint: q2, length: L2, mass: 0.01, com: 0.01, inertia: 1e-6, range: [-1.5, 0]}
+"""
+
+
+def arm_file(tmp_path, text=ARM, **replacements):
+    for old, new in replacements.items():
+        assert old in text
+        text = text.replace(old, new)
+    path = tmp_path / "arm.yaml"
+    path.write_text(text, encoding="utf-8")
+    return str(path)
+
+
+def test_a_length_only_the_drawing_needs_is_still_asked_for(tmp_path):
+    path = arm_file(tmp_path)
+    code, out, err = run("trajectory", path, "--trajectory", "flex-extend:samples=5",
+                         "-o", str(tmp_path / "out"))
+    assert code == 1 and out == ""
+    assert "error: the link of `q2` uses `L2` without a value: give it a `value`, or --at L2=..." in err
+    assert not (tmp_path / "out").exists()
+    code, out, err = run("trajectory", path, "--trajectory", "flex-extend:samples=5",
+                         "--at", "L2=0.03", "-o", str(tmp_path / "out"))
+    assert code == 0, err
+
+
+def test_a_joint_called_t_does_not_take_the_time_column(tmp_path):
+    text = ARM.replace("q1", "t").replace("L2: {}", "L2: 0.03")
+    code, _, err = run("trajectory", arm_file(tmp_path, text), "--trajectory",
+                       "flex-extend:samples=5", "-o", str(tmp_path))
+    assert code == 0, err
+    header, first, *_ = (tmp_path / "trajectory.csv").read_text().splitlines()
+    assert header.split(",")[:3] == ["t", "angle_t", "angle_q2"] and first.startswith("0.0,0.0,")
+
+
+def test_networks_without_cables_or_inputs_run_cleanly(tmp_path):
+    no_cables = ARM.replace(", cable: true", "").replace("L2: {}", "L2: 0.03")
+    code, out, err = run("trajectory", arm_file(tmp_path, no_cables), "--trajectory",
+                         "flex-extend:samples=5", "-o", str(tmp_path / "a"))
+    assert code == 0, err
+    assert "(some cable pushes at 0 samples)" in out
+    code, out, err = run("design", arm_file(tmp_path, no_cables), "--grid", "3",
+                         "-o", str(tmp_path / "b"))
+    assert code == 0 and "tendon controllable     at 100.0%" in out, err
+    passive = (ARM.replace("inputs: [F1, F2, F3]", "inputs: []").replace("L2: {}", "L2: 0.03")
+               .replace("value: F1", "value: 0").replace("value: F2", "value: 0")
+               .replace("value: F3", "value: 0"))
+    code, out, err = run("design", arm_file(tmp_path, passive), "--grid", "3",
+                         "-o", str(tmp_path / "c"))
+    assert code == 0 and "0 actuators for 2 degrees of freedom" in out, err
+    assert "tendon controllable     at 0.0%" in out
+    code, out, err = run("trajectory", arm_file(tmp_path, passive), "--trajectory",
+                         "flex-extend:samples=5", "-o", str(tmp_path / "d"))
+    assert code == 0 and "(infeasible at 5 samples)" in out, err  # gravity wants a torque
+
+
+def test_a_motion_too_fast_for_floating_point_is_an_error(tmp_path):
+    code, out, err = run("trajectory", "buchner", "--trajectory",
+                         "flex-extend:duration=1e-200,samples=5", "-o", str(tmp_path))
+    assert code == 2 and "too fast or too large for floating point" in err
+    code, out, err = run("trajectory", "buchner", "--trajectory",
+                         "flex-extend:phi1=1e200,samples=5", "-o", str(tmp_path))
+    assert code == 1 and "inverse dynamics gives torques that are not finite numbers" in err
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_a_failed_write_leaves_no_new_file_beside_old_ones(tmp_path):
+    (tmp_path / "sensitivity.svg").mkdir()
+    code, _, err = run("trajectory", "buchner", "--trajectory", "flex-extend:samples=5",
+                       "-o", str(tmp_path))
+    assert code == 1 and "a folder of that name is in the way" in err
+    assert [p.name for p in tmp_path.iterdir()] == ["sensitivity.svg"]

@@ -1,4 +1,4 @@
-# expect: {path}:40:79: error: the link's `range` must be two numbers (rad)
+# expect: {path}:40:79: error: the link's `range` must be two finite numbers (rad), its parameters with values
 # mechanism range symbolic
 fingerlike: 1
 name: example1
