@@ -251,6 +251,22 @@ def _folder_option(what: str):
                         help=f"Folder for {what} (created if missing).")
 
 
+def _json_bytes(document) -> bytes:
+    return (json.dumps(document, indent=1) + "\n").encode("utf-8")
+
+
+def _write_then_report(files: dict, text: str) -> None:
+    """Write every file (all or none, into folders made as needed), then print ``text``."""
+    from .files import output_folder, write_all
+
+    for folder in {path.parent for path in files}:
+        output_folder(folder)
+    written = write_all(files)
+    click.echo(text, nl=False)
+    for path in written:
+        click.echo(f"wrote {path}", err=True)
+
+
 def _parameters_only(at, model, setter: str) -> dict:
     """``--at`` values for a command whose ``setter`` sets the configuration itself."""
     from .numeric import AssignmentError, parse_assignments
@@ -273,7 +289,6 @@ def _parameters_only(at, model, setter: str) -> dict:
 def design(network, points, ranges, at, directory):
     """Workspace metrics of G and S on a grid (section 4.4): JSON and heatmaps."""
     from .analysis import MAX_GRID_POINTS, workspace_metrics
-    from .files import output_folder, write_all
     from .model import load_network
     from .numeric import AssignmentError, parse_ranges
     from .plots import workspace_figures
@@ -295,13 +310,8 @@ def design(network, points, ranges, at, directory):
         metrics = workspace_metrics(torques, box, points, values, step=lambda: bar.update(1))
     summary = design_json(model, metrics, points)
     folder = Path(directory)
-    files = {folder / "design.json": (json.dumps(summary, indent=1) + "\n").encode("utf-8"),
-             **workspace_figures(metrics, folder)}
-    output_folder(folder)
-    written = write_all(files)
-    click.echo(design_text(summary), nl=False)
-    for path in written:
-        click.echo(f"wrote {path}", err=True)
+    _write_then_report({folder / "design.json": _json_bytes(summary),
+                        **workspace_figures(metrics, folder)}, design_text(summary))
 
 
 @main.command()
@@ -316,7 +326,6 @@ def design(network, points, ranges, at, directory):
 @_report_errors
 def trajectory(network, spec, at, bounds, directory):
     """Inverse dynamics and input forces along a motion (figures 7-9 of the memo)."""
-    from .files import output_folder, write_all
     from .model import load_network
     from .motion import chain_points, default_amplitudes, follow, require_mechanism
     from .numeric import AssignmentError, parse_bounds
@@ -340,14 +349,10 @@ def trajectory(network, spec, at, bounds, directory):
     points = chain_points(model, motion_path, values)
     summary = motion_json(model, motion)
     folder = Path(directory)
-    files = {folder / "trajectory.csv": motion_csv(model, motion).encode("utf-8"),
-             folder / "trajectory.json": (json.dumps(summary, indent=1) + "\n").encode("utf-8"),
-             **trajectory_figures(motion, model.configuration, points, folder)}
-    output_folder(folder)
-    written = write_all(files)
-    click.echo(motion_text(summary), nl=False)
-    for path in written:
-        click.echo(f"wrote {path}", err=True)
+    _write_then_report({folder / "trajectory.csv": motion_csv(model, motion).encode("utf-8"),
+                        folder / "trajectory.json": _json_bytes(summary),
+                        **trajectory_figures(motion, model.configuration, points, folder)},
+                       motion_text(summary))
 
 
 @main.command()
