@@ -105,7 +105,7 @@ def torque_function(network, values: dict | None = None):
     torque_of = inverse_dynamics(derive_dynamics(mechanism, network.symbols), known)
 
     def torques_along(trajectory):
-        links = [trajectory.names.index(network.configuration[k]) for k in order]
+        links = [trajectory.names.index(link.joint) for link in mechanism.links]
         with numpy.errstate(over="ignore", invalid="ignore"):
             chain_torque = torque_of(trajectory.angles[:, links],
                                      trajectory.velocities[:, links],
@@ -141,7 +141,7 @@ def scaled(trajectory, factor: float):
 
 
 def _solver(torques, values, bounds, step):
-    """``trajectory -> (τ, min_norm, nonnegative, min-norm tensions, tensions)``.
+    """``trajectory -> (τ, min_norm, nonnegative, min-norm tensions, tensions, feasible)``.
 
     The dynamics and G, S, P_c, Q_c are compiled once; each call solves every sample.
     """
@@ -167,16 +167,12 @@ def _solver(torques, values, bounds, step):
                          result.nonnegative is not None))
             if step:
                 step()
-        width = (len(network.inputs), len(network.inputs), _cable_count(torques),
-                 _cable_count(torques))
+        width = (len(network.inputs), len(network.inputs), len(numeric.cables),
+                 len(numeric.cables)) if rows else (0, 0, 0, 0)
         return (torque, *(numpy.array([row[k] for row in rows]).reshape(len(rows), width[k])
                           for k in range(4)), numpy.array([row[4] for row in rows], dtype=bool))
 
     return solve
-
-
-def _cable_count(torques) -> int:
-    return sum(1 for b in torques.network.branches if b.cable)
 
 
 def follow(torques, trajectory, values: dict | None = None, bounds=None,
