@@ -142,5 +142,6 @@ def test_design_without_ranges_says_where_to_give_them(tmp_path):
 
 def test_the_library_takes_the_ranges_from_the_mechanism(buchner):
     metrics = api.workspace(buchner, points=2)
-    assert [(a[0], a[-1]) for a in metrics.axes] == pytest.approx(
-        [(-numpy.pi / 2, 0), (-100 * numpy.pi / 180, 0), (-80 * numpy.pi / 180, 0)])
+    ends = numpy.array([(a[0], a[-1]) for a in metrics.axes])
+    assert numpy.allclose(ends, [(-numpy.pi / 2, 0), (-100 * numpy.pi / 180, 0),
+                                 (-80 * numpy.pi / 180, 0)], rtol=1e-12, atol=0)
