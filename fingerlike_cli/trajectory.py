@@ -247,7 +247,15 @@ def load_csv(path, names) -> Trajectory:
     table = numpy.array(rows, dtype=float)
     time = table[:, column_of[None]]
     angles = table[:, [column_of[name] for name in names]]
-    smooth, velocities, accelerations = _smoothing_spline(time, angles)
+    with numpy.errstate(all="ignore"):  # huge values overflow: found below, not printed
+        smooth, velocities, accelerations = _smoothing_spline(time, angles)
+    fitted = [numpy.isfinite(a).all(axis=0) for a in (smooth, velocities, accelerations)]
+    unusable = [name for k, name in enumerate(names) if not all(f[k] for f in fitted)]
+    if unusable or not numpy.isfinite(time[-1] - time[0]):
+        raise NetworkError(_diagnostic(SourceLocation(path, header_line, 1), "the values of "
+                                       + (", ".join(f"`{n}`" for n in unusable) or "`t`")
+                                       + " are too large to differentiate in floating point",
+                                       "not-finite"))
     return Trajectory(names, time, smooth, velocities, accelerations, path)
 
 
@@ -319,5 +327,6 @@ def _smoothing_spline(t, y):
         score = n * ((B @ c - y) ** 2).sum(axis=0) / (n - dof) ** 2
         better = score < best_score
         best_score[better], coefficients[:, better] = score[better], c[:, better]
+    coefficients[:, ~numpy.isfinite(best_score)] = numpy.nan  # no λ gave a usable fit
     spline = BSpline(knots, coefficients, k)
     return spline(s), spline(s, nu=1), spline(s, nu=2)

@@ -327,3 +327,13 @@ def test_a_joint_named_t_leaves_the_time_column_its_other_name(tmp_path):
     with pytest.raises(NetworkError) as error:
         load_csv(str(path), ("t", "q"))
     assert [d.message for d in error.value.diagnostics] == ["the header has no time column `time`"]
+
+
+def test_angles_too_large_to_differentiate_are_an_error_not_zeros(tmp_path):
+    path = tmp_path / "huge.csv"
+    path.write_text("t,q\n" + "".join(f"{k / 10},{k}e300\n" for k in range(8)))
+    with pytest.raises(NetworkError) as error:
+        load_csv(str(path), ("q",))
+    (diagnostic,) = error.value.diagnostics
+    assert diagnostic.message == "the values of `q` are too large to differentiate in floating point"
+    assert (diagnostic.location.line, diagnostic.location.col) == (1, 1)
