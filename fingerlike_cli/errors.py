@@ -112,9 +112,15 @@ def _diagnostic_order(d: Diagnostic):
     return (loc.path, loc.line, loc.col) if loc else ("", 0, 0)
 
 
-def did_you_mean(name: str, candidates) -> str:
-    """`` (did you mean `x`?)`` for the closest candidate, or an empty string."""
+def closest(name: str, candidates) -> str | None:
+    """The candidate ``name`` most likely misspells, or None when none is close."""
     import difflib
 
     close = difflib.get_close_matches(name, sorted(candidates), n=1, cutoff=0.6)
-    return f" (did you mean `{close[0]}`?)" if close else ""
+    return close[0] if close else None
+
+
+def did_you_mean(name: str, candidates) -> str:
+    """`` (did you mean `x`?)`` for the closest candidate, or an empty string."""
+    match = closest(name, candidates)
+    return f" (did you mean `{match}`?)" if match else ""

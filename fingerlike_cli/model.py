@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from .errors import DiagnosticSink, SourceLocation, did_you_mean
+from .errors import DiagnosticSink, SourceLocation, closest, did_you_mean
 from .expr import (RESERVED_NAMES, ExpressionError, is_identifier, parse_equation,
                    parse_expression, parse_number, source_of, symbol)
 from .laws import BranchLaw, LawError, affine_law, check_configuration_use, residual_of
@@ -35,13 +35,8 @@ def entries(count: int, noun: str = "entry", plural: str = "entries") -> str:
 
 def typo_targets(mapping, allowed) -> set:
     """Allowed keys that an unknown key of ``mapping`` is a likely misspelling of."""
-    import difflib
-
-    targets = set()
-    for key, _ in mapping.entries:
-        if key.text not in allowed:
-            targets.update(difflib.get_close_matches(key.text, sorted(allowed), n=1, cutoff=0.6))
-    return targets
+    return {closest(key.text, allowed) for key, _ in mapping.entries
+            if key.text not in allowed} - {None}
 
 TOP_KEYS = ("fingerlike", "name", "title", "description", "configuration", "inputs",
             "parameters", "definitions", "nodes", "branches", "geometry", "hinge",
@@ -838,18 +833,23 @@ class _Builder(MechanismSection):
                 continue
             listed = [(n, loc) for side, locs in zip(node.sides, node.side_locations)
                       for n, loc in zip(side, locs)]
-            seen = set()
+            seen, meant = set(), set()  # meant: what a misspelt entry most likely names
+            declared = getattr(self, "declared_branches", None)
             for name, loc in listed:
                 if name in seen:
                     self.error(loc, f"branch `{name}` appears twice in the incidence list of `{node.name}`")
-                elif name not in at_node[node.name] and name not in unknown_ends:
-                    if name in self.branch_ends or getattr(self, "declared_branches", None) is None \
-                            or name not in self.declared_branches:
-                        self.error(loc, f"branch `{name}` in the incidence list of `{node.name}` is "
-                                   f"not incident on `{node.name}`")
+                elif name not in self.branch_ends and (declared is None or name not in declared):
+                    # one error for a misspelling, not also "missing branch" for the one meant
+                    self.error(loc, f"unknown branch `{name}` in the incidence list of "
+                               f"`{node.name}`{did_you_mean(name, at_node[node.name])}")
+                    meant.add(closest(name, at_node[node.name]))
+                elif name in self.branch_ends and name not in at_node[node.name] \
+                        and name not in unknown_ends:
+                    self.error(loc, f"branch `{name}` in the incidence list of `{node.name}` is "
+                               f"not incident on `{node.name}`")
                 seen.add(name)
             for name in at_node[node.name]:
-                if name not in seen:
+                if name not in seen and name not in meant:
                     self.error(node.loc, f"the incidence list of `{node.name}` is missing branch `{name}`")
             if directed:
                 self.check_sides(node, branches)

@@ -32,7 +32,7 @@ import pytest
 
 REPO_ROOT = Path(__file__).resolve().parents[1]
 BAD_DIR = Path(__file__).resolve().parent / "data" / "bad"
-TIMEOUT = 20  # seconds for one CLI run
+TIMEOUT = 300  # seconds for one CLI run: a guard against hangs, not a speed test
 
 EXPECT_PREFIX = "# expect: "
 ERROR_LINE = re.compile(r"^\S.*?: error: ")

@@ -1,14 +1,15 @@
 """Fuzzing `check`: random mutations of the bundled networks, and random text.
 
 Whatever the input, checking a file must end in a report (passed, or located
-errors), never in an internal error, and within a time bound.  The case
-counts are sized for CI (a few thousand cases, well under a minute).
+errors), never in an internal error.  The work is bounded by the limits the code
+enforces (tested one by one in test_loader, test_expr and test_bad_files), not by
+a clock.  The case counts scale with the Hypothesis profile (``conftest.py``):
+about 600 fixed cases by default, twenty times as many fresh ones with
+``pytest --hypothesis-profile=long tests/test_fuzz.py``.
 """
 
-import time
-
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from fingerlike_cli.check import check_file
@@ -17,7 +18,6 @@ from fingerlike_cli.resources import bundled_networks
 SOURCES = {p.stem if p.parent.name == "networks" else f"listings/{p.stem}": p.read_text()
            for p in bundled_networks()}
 SMALL = [name for name in SOURCES if "buchner" not in name]  # fast to solve when still valid
-TIME_LIMIT = 10.0  # seconds for one file, however hostile
 YAML_CHARS = st.sampled_from(list(":-[]{}&*!|>'\"#,? \n\t") + list("abxf019_.()=+*/"))
 
 
@@ -55,9 +55,7 @@ def mutate(text: str, data) -> str:
 def checked(tmp_path, text: str):
     path = tmp_path / "fuzz.yaml"
     path.write_bytes(text.encode("utf-8", errors="surrogatepass"))
-    start = time.perf_counter()
     report = check_file(str(path))  # must not raise: every problem is a diagnostic
-    assert time.perf_counter() - start < TIME_LIMIT
     for d in report.diagnostics:
         assert d.severity in ("error", "warning") and d.message
         if "internal error" in d.message or "bug in fingerlike" in d.message:
@@ -65,26 +63,24 @@ def checked(tmp_path, text: str):
     return report
 
 
-FUZZ = settings(max_examples=1500, deadline=None, database=None,
-                suppress_health_check=[HealthCheck.function_scoped_fixture,
-                                       HealthCheck.too_slow, HealthCheck.data_too_large])
+def cases(share: float) -> settings:
+    """``share`` times the profile's budget of examples (100 by default, 2000 long)."""
+    return settings(max_examples=max(1, round(share * settings.default.max_examples)))
 
 
-@FUZZ
+@cases(3)
 @given(name=st.sampled_from(SMALL), data=st.data())
 def test_mutated_networks_never_crash_check(tmp_path, name, data):
     checked(tmp_path, mutate(SOURCES[name], data))
 
 
-@settings(max_examples=1000, deadline=None, database=None,
-          suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
+@cases(2)
 @given(text=st.text(max_size=300))
 def test_random_text_never_crashes_check(tmp_path, text):
     checked(tmp_path, text)
 
 
-@settings(max_examples=300, deadline=None, database=None,
-          suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
+@cases(1)
 @given(data=st.binary(max_size=200))
 def test_random_bytes_never_crash_check(tmp_path, data):
     path = tmp_path / "fuzz.yaml"

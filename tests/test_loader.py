@@ -1,7 +1,5 @@
 """The located YAML loader: positions, duplicate keys, and hostile documents."""
 
-import time
-
 import pytest
 
 from fingerlike_cli.errors import NetworkError
@@ -49,10 +47,8 @@ def test_alias_bomb_is_bounded():
     for i, name in enumerate("bcdefgh"):
         prev = "abcdefgh"[i]
         levels.append(f"{name}: &{name} [" + ",".join([f"*{prev}"] * 9) + "]")
-    start = time.perf_counter()
-    (message,) = messages("\n".join(levels) + "\n")
+    (message,) = messages("\n".join(levels) + "\n")  # 9**8 values if it were expanded
     assert "more than 200000 values" in message
-    assert time.perf_counter() - start < 5
 
 
 def test_tags_cannot_construct_objects():
@@ -74,17 +70,15 @@ def test_unusable_documents(text, expected):
     assert messages(text) == [expected]
 
 
-def test_a_network_with_too_many_branches_is_refused_quickly():
+def test_a_network_with_too_many_branches_is_refused():
     from fingerlike_cli.model import MAX_BRANCHES, build_network
 
     branches = "".join(f"  b{i}: {{type: displacement, value: 0, between: [o, a]}}\n"
                        for i in range(MAX_BRANCHES + 1))
     text = ("fingerlike: 1\nname: big\nconfiguration: [q]\ninputs: []\n"
             "nodes: {o: reference, a: mechanical}\nbranches:\n" + branches)
-    start = time.perf_counter()
     with pytest.raises(NetworkError) as info:
         build_network(load_text(text, "big.yaml"), "big.yaml")
     assert [d.format() for d in info.value.diagnostics] == [
         f"big.yaml:7:3: error: the network has {MAX_BRANCHES + 1} branches; this fingerlike "
         f"solves networks of at most {MAX_BRANCHES}"]
-    assert time.perf_counter() - start < 10

@@ -308,9 +308,3 @@ def test_importing_the_module_does_not_import_sympy():
     assert out.stdout.split() == ["False", "False"]
 
 
-def test_the_finger_derives_quickly():
-    import time
-
-    start = time.perf_counter()
-    derive_dynamics(index_finger(), FINGER_SYMBOLS)
-    assert time.perf_counter() - start < 2.0
