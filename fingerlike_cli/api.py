@@ -75,11 +75,29 @@ def follow(torques, trajectory=None, bounds=None, **values):
 
 
 def _exact(value):
-    """A Python or SymPy number as an exact SymPy number (a float by its decimal repr)."""
+    """A real number (Python, NumPy or SymPy) as an exact SymPy number.
+
+    A float is taken at its shortest decimal repr (0.1 is 1/10), so NumPy's float64
+    and float32 give what they print; a non-finite or non-real value is a ValueError.
+    """
+    import math
+    import numbers
+
     import sympy
 
     if isinstance(value, sympy.Basic):
+        if value.free_symbols or value.is_real is not True or not value.is_finite:
+            raise ValueError(f"expected a finite real number, not {value}")
         return value
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise TypeError(f"expected a number, not {value!r}")
-    return sympy.Integer(value) if isinstance(value, int) else sympy.Rational(repr(value))
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise TypeError(f"expected a real number, not {value!r}")
+    if isinstance(value, numbers.Integral):
+        return sympy.Integer(int(value))
+    if isinstance(value, numbers.Rational):  # fractions.Fraction
+        return sympy.Rational(int(value.numerator), int(value.denominator))
+    if not math.isfinite(float(value)):
+        raise ValueError(f"expected a finite real number, not {value}")
+    try:  # str, not repr: NumPy 2's repr is `np.float64(0.5)`, its str `0.5`
+        return sympy.Rational(str(value))
+    except (TypeError, ValueError):
+        return sympy.Rational(repr(float(value)))

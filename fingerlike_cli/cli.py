@@ -30,6 +30,9 @@ def _report_errors(command):
         except FingerlikeError as exc:
             for diagnostic in exc.diagnostics:
                 click.echo(diagnostic.format(), err=True)
+                if diagnostic.code == "no-value":  # the library's "when calling" is --at here
+                    click.echo("    note: on the command line, values are given with "
+                               "--at NAME=VALUE,...", err=True)
             sys.exit(1)
         except (click.exceptions.ClickException, click.exceptions.Exit, click.exceptions.Abort):
             raise

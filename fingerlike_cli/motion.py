@@ -71,8 +71,9 @@ def valued_mechanism(network, values: dict | None = None):
     missing = mechanism.without_values(known)
     if missing:
         raise EvaluationError([Diagnostic(loc, f"{part} uses " + ", ".join(f"`{n}`" for n in names)
-                                          + " without a value: give it a `value`, or --at "
-                                          f"{names[0]}=...", code="no-value")
+                                          + f" without a value: give it a `value` in `parameters`, "
+                                          f"or one when calling ({names[0]}=...)",
+                                          code="no-value")
                                for loc, part, names in missing])
     return mechanism, known
 

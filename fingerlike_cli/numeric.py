@@ -81,8 +81,8 @@ def substitution(network, assignments: dict, needed) -> dict:
         roles = ["configuration variable" if m in network.configuration else "parameter" for m in missing]
         listed = ", ".join(f"`{m}` ({r})" for m, r in zip(missing, roles))
         raise EvaluationError(Diagnostic(
-            SourceLocation(network.path), f"no value for {listed}: give it with --at "
-            f"{missing[0]}=... or a `value` in `parameters`", code="no-value"))
+            SourceLocation(network.path), f"no value for {listed}: give it a `value` in "
+            f"`parameters`, or one when calling ({missing[0]}=...)", code="no-value"))
     return result
 
 

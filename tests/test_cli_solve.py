@@ -157,7 +157,8 @@ def test_at_accepts_expressions():
 def test_at_missing_value_exits_1_naming_the_symbol():
     result = run("solve", "example1", "--at", "theta=0.5,R1=1,R2=2,K=4,L1=1,L2=1")
     assert result.exit_code == 1
-    assert "R2p" in result.stderr
+    assert "no value for `R2p` (parameter)" in result.stderr
+    assert "note: on the command line, values are given with --at NAME=VALUE" in result.stderr
     assert "Traceback" not in result.output
 
 

@@ -243,7 +243,9 @@ def test_a_length_only_the_drawing_needs_is_still_asked_for(tmp_path):
     code, out, err = run("trajectory", path, "--trajectory", "flex-extend:samples=5",
                          "-o", str(tmp_path / "out"))
     assert code == 1 and out == ""
-    assert "error: the link of `q2` uses `L2` without a value: give it a `value`, or --at L2=..." in err
+    assert ("error: the link of `q2` uses `L2` without a value: give it a `value` in "
+            "`parameters`, or one when calling (L2=...)\n"
+            "    note: on the command line, values are given with --at NAME=VALUE,...") in err
     assert not (tmp_path / "out").exists()
     code, out, err = run("trajectory", path, "--trajectory", "flex-extend:samples=5",
                          "--at", "L2=0.03", "-o", str(tmp_path / "out"))
