@@ -170,6 +170,11 @@ def controllability(numeric: NumericNetwork, tolerance: float = 1e-9) -> Control
                                "cannot be produced at all")
     if not len(numeric.cables):
         return Controllability(True, [0.0] * n_inputs, None)
+    if n_inputs == n_theta:  # G square and invertible: ker G = {0}, no internal tension
+        return Controllability(False, None, f"{n_inputs} actuators for {n_theta} joints: with "
+                               "as many as joints, the only input making no torque is zero, "
+                               f"so no cable can be kept taut; {n_theta} joints need at least "
+                               f"{n_theta + 1} tendons")
     result = linprog(numpy.zeros(n_inputs), A_ub=-Q, b_ub=-numpy.ones(len(Q)), A_eq=G,
                      b_eq=numpy.zeros(n_theta), bounds=[(None, None)] * n_inputs,
                      method="highs")

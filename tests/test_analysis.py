@@ -185,3 +185,15 @@ def test_numeric_buchner_finger_shows_what_section_4_4_reports():
             largest_taut = max(largest_taut, max(result.nonnegative))
     assert pushing == cases  # some muscle pushes in every minimum-norm solution here
     assert largest_taut >= 3 * largest_min_norm  # measured 4.7x (the memo: about 10x)
+
+def test_as_many_tendons_as_joints_is_told_as_such():
+    # G = diag(a, -b) is invertible: ker G = {0}, so no internal tension exists at all;
+    # the reason is the count of tendons, not their sign pattern
+    text = TWO_TENDONS.replace("L1PATH", "a*q1").replace("L2PATH", "-b*q2")
+    numeric = numeric_network(actuator_torques(network(text)), {"q1": 0, "q2": 0})
+    assert numpy.linalg.matrix_rank(numeric.G) == 2
+    verdict = controllability(numeric)
+    assert (verdict.controllable, verdict.certificate) == (False, None)
+    assert verdict.reason == ("2 actuators for 2 joints: with as many as joints, the only "
+                              "input making no torque is zero, so no cable can be kept taut; "
+                              "2 joints need at least 3 tendons")
