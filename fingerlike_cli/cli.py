@@ -101,7 +101,7 @@ def solve(network, output_format, at):
     numeric = None
     if at is not None:
         numeric = {"G": evaluate(torques.G, model, assignments),
-                   "S": evaluate(torques.S, model, assignments),
+                   "S": evaluate(torques.S, model, assignments, "S"),
                    "at": {k: float(v) for k, v in assignments.items()}}
     if output_format == "json":
         click.echo(json.dumps(solve_json(model, torques, numeric=numeric), indent=2))

@@ -12,6 +12,7 @@ import math
 
 from .errors import Diagnostic, EvaluationError, did_you_mean
 from .expr import ExpressionError, Source, parse_expression
+from .printing import file_syntax
 from .errors import SourceLocation
 
 
@@ -86,8 +87,8 @@ def substitution(network, assignments: dict, needed) -> dict:
     return result
 
 
-def evaluate(matrix, network, assignments: dict):
-    """A SymPy matrix as nested lists of floats at the given values."""
+def evaluate(matrix, network, assignments: dict, name: str = "G"):
+    """A SymPy matrix (``name``: G, S, ...) as nested lists of floats at the given values."""
 
     needed = set().union(*(entry.free_symbols for entry in matrix)) if len(matrix) else set()
     subs = substitution(network, assignments, needed)
@@ -95,15 +96,50 @@ def evaluate(matrix, network, assignments: dict):
     for i in range(matrix.rows):
         row = []
         for j in range(matrix.cols):
-            value = matrix[i, j].xreplace(subs).evalf(17)
-            number = complex(value)
+            number = complex(matrix[i, j].xreplace(subs).evalf(17))
             if number.imag != 0 or not math.isfinite(number.real):
+                where = f"{name}[{i + 1}]" if matrix.cols == 1 else f"{name}[{i + 1},{j + 1}]"
                 raise EvaluationError(Diagnostic(
-                    SourceLocation(network.path), f"entry [{i + 1},{j + 1}] is not a finite real "
-                    f"number at these values ({value})", code="not-finite"))
+                    SourceLocation(network.path), f"{where} is not a finite real number at "
+                    f"these values: {_why_not_finite(matrix[i, j], subs)}", code="not-finite"))
             row.append(number.real)
         rows.append(row)
     return rows
+
+
+def _why_not_finite(expr, subs: dict) -> str:
+    """Which part of ``expr`` fails at ``subs``: a denominator that vanishes, say, not `zoo`.
+
+    Walks down to the smallest subexpression whose value is not a finite real number
+    although all its arguments are.
+    """
+    def value(e):
+        return complex(e.xreplace(subs).evalf(17))
+
+    def bad(e):
+        number = value(e)
+        return number.imag != 0 or not math.isfinite(number.real)
+
+    culprit = expr
+    while True:
+        failing = [a for a in culprit.args if bad(a)]
+        if not failing:
+            break
+        culprit = failing[0]
+    shown = ", ".join(f"{s}={float(subs[s]):g}" for s in sorted(culprit.free_symbols, key=str)
+                      if s in subs)
+    at = f" at {shown}" if shown else ""
+    if culprit.is_Pow and culprit.exp.is_negative and value(culprit.base) == 0:
+        import sympy
+
+        _, factors = sympy.factor_list(culprit.base)  # name the factor, not its expansion
+        zero = [f for f, _ in factors if f.free_symbols and bad(1 / f)] or [culprit.base]
+        zero = [-f if f.could_extract_minus_sign() else f for f in zero]
+        shown = ", ".join(f"`{file_syntax(f)}`" for f in zero)
+        return f"it divides by {shown}, which vanishes{at}"
+    number = value(culprit)
+    kind = "is not real" if number.imag != 0 and math.isfinite(abs(number)) else "is not finite"
+    return f"`{file_syntax(culprit)}` {kind}{at}"
 
 
 def parse_vector(text: str, length: int, what: str) -> list:

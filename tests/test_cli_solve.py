@@ -340,3 +340,21 @@ def test_ill_posed_network_json(tmp_path):
     assert text.exit_code == 1
     assert "ill-posed" in text.stderr
     assert "Traceback" not in text.output
+
+
+@pytest.mark.parametrize("P1, at, message", [
+    # G[1,1] = -dP1/dθ = R1/θ²: a pole at θ = 0 names the vanishing denominator
+    ("R1/theta + L1", "theta=0", "G[1,1] is not a finite real number at these values: it "
+                                  "divides by `theta`, which vanishes at theta=0"),
+    ("R1/(theta - R2) + L1", "theta=2", "G[1,1] is not a finite real number at these values: "
+                                         "it divides by `R2 - theta`, which vanishes at R2=2, theta=2"),
+    ("sqrt(theta) + L1", "theta=-1", "G[1,1] is not a finite real number at these values: "
+                                     "`1/sqrt(theta)` is not real at theta=-1"),
+    ("log(theta) + L1", "theta=0", "G[1,1] is not a finite real number at these values: it "
+                                   "divides by `theta`, which vanishes at theta=0"),
+])
+def test_a_pole_names_what_vanishes(tmp_path, P1, at, message):
+    path = _example1_with(tmp_path, "P1: R1*theta + L1", f"P1: {P1}")
+    result = run("solve", str(path), "--at", f"{at},R1=1,R2=2,R2p=1,K=1,L1=1,L2=1")
+    assert result.exit_code == 1
+    assert result.stderr == f"{path}: error: {message}\n"
