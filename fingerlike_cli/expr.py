@@ -251,8 +251,11 @@ class _Converter:
         import sympy
 
         func = node.func
-        if not isinstance(func, ast.Name):
-            self.fail(node, "only the whitelisted functions may be called: " + ", ".join(sorted(FUNCTIONS)))
+        if not isinstance(func, ast.Name):  # `__import__('os').system(...)`: name what is called
+            shown = ast.unparse(func)
+            shown = shown if len(shown) <= 60 else shown[:57] + "..."
+            self.fail(node, f"`{shown}` cannot be called: only the whitelisted functions may be "
+                      "called: " + ", ".join(sorted(FUNCTIONS)))
         if node.keywords:
             self.fail(node, f"`{func.id}` takes no keyword arguments")
         if func.id in BRANCH_REFERENCES:

@@ -65,8 +65,9 @@ def test_law_equation_is_lhs_minus_rhs():
     ("a[0]", "f.yaml:3:10: error: subscripts (`[...]`) are not allowed in an expression"),
     ("lambda: 1", "f.yaml:3:10: error: `lambda` is not allowed in an expression"),
     ("__import__('os').system('ls')",
-     "f.yaml:3:10: error: only the whitelisted functions may be called: abs, acos, asin, atan, "
-     "atan2, cos, cosh, exp, log, sign, sin, sinh, sqrt, tan, tanh"),
+     "f.yaml:3:10: error: `__import__('os').system` cannot be called: only the whitelisted "
+     "functions may be called: abs, acos, asin, atan, atan2, cos, cosh, exp, log, sign, sin, "
+     "sinh, sqrt, tan, tanh"),
     ("open('x')", "f.yaml:3:10: error: `open` is not an allowed function; allowed: abs, acos, asin, "
      "atan, atan2, cos, cosh, exp, log, sign, sin, sinh, sqrt, tan, tanh"),
     ("'text'", "f.yaml:3:10: error: a string is not allowed in an expression"),

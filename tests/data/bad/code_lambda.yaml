@@ -1,4 +1,4 @@
-# expect: {path}:27:34: error: only the whitelisted functions may be called: abs, acos, asin, atan, atan2, cos, cosh, exp, log, sign, sin, sinh, sqrt, tan, tanh
+# expect: {path}:27:34: error: `lambda: K` cannot be called: only the whitelisted functions may be called: abs, acos, asin, atan, atan2, cos, cosh, exp, log, sign, sin, sinh, sqrt, tan, tanh
 # a lambda in an expression
 fingerlike: 1
 name: example1
