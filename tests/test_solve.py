@@ -1,6 +1,8 @@
 """The tableau solution (Lemma 1), Tellegen's theorem and Theorem 2, checked independently.
 
-* structural identities on the symbolic solution (A f = 0, x = Aᵀ e, xᵀ f = 0);
+* structural identities on the symbolic solution (A f = 0);
+* KVL x = Aᵀ e and Tellegen's xᵀ f = 0 against an independent numeric solve (the
+  solver builds x as Aᵀ e, so checking its own x against its own e proves nothing);
 * a numeric solve of the library's dense T and of a tableau assembled here from
   the raw YAML (``IndependentTableau``), both with numpy, against the symbolic
   solution evaluated at random values;
@@ -117,21 +119,6 @@ def test_kcl_holds_on_the_solution(case):
     assert (A_a * f).applyfunc(sympy.cancel) == sympy.zeros(A_a.rows, 1)
 
 
-def test_kvl_holds_on_the_solution(case):
-    tableau, solution = case["tableau"], case["solution"]
-    A = tableau.incidence_matrix(reduced=True)
-    e = _vector(solution.e, tableau.layout.nodes)
-    x = _vector(solution.x, tableau.layout.branches)
-    assert (x - A.T * e).applyfunc(sympy.cancel) == sympy.zeros(x.rows, 1)
-
-
-def test_tellegen_power_is_conserved(case):
-    """Theorem 1: xᵀ f = 0 identically on any solution of the tableau."""
-    solution, branches = case["solution"], case["tableau"].layout.branches
-    power = sum(solution.x[b] * solution.f[b] for b in branches)
-    assert sympy.cancel(power) == 0
-
-
 def test_incidence_matrix_matches_an_independent_one(case):
     """+1 where a branch enters (``to``), -1 where it leaves (``from``), reference last."""
     tableau, independent = case["tableau"], case["independent"]
@@ -229,6 +216,53 @@ def test_independent_tableau_matches_the_symbolic_solution(case, samples, symbol
         numeric = [e[n] for n in layout.nodes] + [x[b] for b in layout.branches] + \
                   [f[b] for b in layout.branches]
         np.testing.assert_allclose(numeric, symbolic_values(values), rtol=1e-9, atol=1e-12)
+
+
+def _library_at(case, symbolic_values, values):
+    """The solver's e, x, f at ``values``, as name -> float dicts."""
+    layout = case["tableau"].layout
+    w = iter(symbolic_values(values))
+    e = {n: next(w) for n in layout.nodes}
+    x = {b: next(w) for b in layout.branches}
+    f = {b: next(w) for b in layout.branches}
+    return e, x, f
+
+
+def _assert_same(got, expected, what):
+    names = list(expected)
+    np.testing.assert_allclose([got[n] for n in names], [expected[n] for n in names],
+                               rtol=1e-9, atol=1e-12, err_msg=f"{what} ({', '.join(names)})")
+
+
+def test_kvl_holds_on_the_solution(case, samples, symbolic_values):
+    """x = Aᵀ e with A and e of the tableau assembled here (``IndependentTableau``).
+
+    The solver builds x as Aᵀe from its own e, so its x is only checked by comparing
+    e and x with an independent numeric solve of equation (5) (KCL, KVL and the
+    device laws as one dense system).
+    """
+    independent = case["independent"]
+    A = np.array(independent.incidence(with_reference=False), dtype=float)
+    for values in samples:
+        e_ind, x_ind, f_ind, _ = independent.solve_numeric(values)
+        e, x, f = _library_at(case, symbolic_values, values)
+        _assert_same(e, e_ind, "e")
+        _assert_same(x, x_ind, "x")
+        kvl = A.T @ np.array([e_ind[n] for n in independent.nodes])
+        _assert_same(x, dict(zip(independent.branches, kvl)), "x = Aᵀe")
+
+
+def test_tellegen_power_is_conserved(case, samples, symbolic_values):
+    """Theorem 1: xᵀ f = 0, on an independent numeric solve and on the solver's x and f."""
+    independent = case["independent"]
+    for values in samples:
+        _, x_ind, f_ind, _ = independent.solve_numeric(values)
+        _, x, f = _library_at(case, symbolic_values, values)
+        for xs, fs, who in ((x_ind, f_ind, "independent"), (x, f, "solver")):
+            terms = np.array([xs[b] * fs[b] for b in independent.branches])
+            assert abs(terms.sum()) <= 1e-9 * np.abs(terms).sum(), (who, terms.sum())
+        _assert_same(x, x_ind, "x")
+        _assert_same(f, f_ind, "f")
 
 
 def test_theorem2_torque_from_numeric_forces_and_path_length_derivatives(case, samples):
