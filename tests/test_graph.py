@@ -62,6 +62,39 @@ def test_hook_loop_of_tendon_segments_halves_their_lengths():
     assert sympy.simplify(s.x["b1"] - (R * theta - 3)) == 0  # x1 = C − (2 + 4)/2
 
 
+def _law_residual(law, solution, symbols):
+    """Γ x + Λ f − Φ u − μ of one branch law, on the solution's (original) x and f."""
+    return (sum(g * solution.x[b] for b, g in law.gamma.items())
+            + sum(g * solution.f[b] for b, g in law.lam.items())
+            - sum(g * symbols[u] for u, g in law.phi.items()) - law.mu)
+
+
+@pytest.mark.parametrize("b2_is_spring", [True, False], ids=["two springs", "tendon and spring"])
+def test_hook_loop_branches_obey_their_own_laws_in_the_original_variables(b2_is_spring):
+    """Appendix A solves the cut loop in x′ = x/2, f′ = 2f; the solution it reports
+    must satisfy each branch's law as written in the file (the figure 10 test only
+    checks the topological relations, which a wrong rescaling of f keeps)."""
+    text = HOOK if b2_is_spring else \
+        HOOK.replace("b2: {type: spring, stiffness: K2,", "b2: {type: displacement, value: 2,")
+    network = network_of(text)
+    s = actuator_torques(network).solution
+    sym = network.symbols
+    K3, F, R, theta = sym["K3"], sym["F"], sym["R"], sym["theta"]
+    for branch in network.branches:  # the laws of the file, before the cut
+        assert sympy.simplify(_law_residual(branch.law, s, sym)) == 0, branch.name
+    # the same, typed in from table 1: spring f = K x (rest length 0), muscle f = F
+    assert sympy.simplify(s.f["b3"] - K3 * s.x["b3"]) == 0
+    assert sympy.simplify(s.f["b1"] - F) == 0
+    if b2_is_spring:
+        assert sympy.simplify(s.f["b2"] - sym["K2"] * s.x["b2"]) == 0
+        # figure 10 worked out: f2 = f3 = F/2, so x1 = C − (F/2K2 + F/2K3)/2
+        expected_x1 = R * theta - (F / (2 * sym["K2"]) + F / (2 * K3)) / 2
+    else:
+        assert s.x["b2"] == 2
+        expected_x1 = R * theta - (2 + F / (2 * K3)) / 2
+    assert sympy.simplify(s.x["b1"] - expected_x1) == 0
+
+
 def test_a_tendon_sling_through_the_mechanism_is_directable():
     # m -> a1 -> a2 -> m: the loop passes a mechanical node, which imposes nothing (G^m)
     network = network_of("""
