@@ -8,8 +8,10 @@ import pytest
 import yaml
 
 from fingerlike_cli.check import check_file, format_github, format_json, format_text
+from fingerlike_cli.model import load_network
 from fingerlike_cli.resources import bundled_networks
 from fingerlike_cli.schema import network_schema
+from fingerlike_cli.torques import actuator_torques
 
 BUNDLED = bundled_networks()
 
@@ -65,6 +67,29 @@ def test_expect_mismatch_shows_expected_and_got(tmp_path):
                     encoding="utf-8")
     (error,) = check_file(str(path)).errors
     assert error.message == "G[1,1] differs from `expect`: expected `R1`, got `-R1`"
+
+
+def test_a_wrong_S_entry_alone_is_reported_by_check_and_solve(tmp_path):
+    """Only S[2] of the planar arm's `expect:` is wrong (its sign): G and S[1] still match."""
+    text = (Path(BUNDLED[0]).parent / "planar_arm.yaml").read_text(encoding="utf-8")
+    right = "    - -r32*Ks*(P3 - L3 - s0)\n"
+    assert text.count(right) == 1
+    path = tmp_path / "arm.yaml"
+    path.write_text(text.replace(right, "    - r32*Ks*(P3 - L3 - s0)\n"), encoding="utf-8")
+    line = text[:text.index(right)].count("\n") + 1
+    (error,) = check_file(str(path)).errors
+    assert error.code == "expect-mismatch"
+    assert (error.location.line, error.location.col) == (line, 7)
+    assert error.message.startswith("S[2] differs from `expect`: expected `")
+    got = actuator_torques(load_network(str(path))).S[1]  # compared with S[2], not another row
+    assert error.message.endswith(f", got `{got}`")
+    checked = run_cli("check", str(path))
+    assert checked.exit_code == 1
+    assert f"arm.yaml:{line}:7: error: S[2] differs from `expect`" in checked.output
+    assert "G[" not in checked.output and "S[1]" not in checked.output
+    solved = run_cli("solve", str(path))
+    assert solved.exit_code == 0  # solve shows the difference; `check` is the gate
+    assert "  expect: 1 entries differ\n    S[2] differs from `expect`" in solved.output
 
 
 def test_a_cable_that_can_only_push_is_a_warning(tmp_path):
