@@ -1,7 +1,7 @@
 """`fingerlike export`: the generated C and Python compute the G and S that SymPy does.
 
-For every bundled network (and a small one with functions, rationals and π),
-the C is compiled with ``gcc -std=c99 -Wall -Wextra -Werror -pedantic`` and
+For every bundled network (and two small ones: functions, rationals and π; bare
+negative powers θ**-n with n ≥ 2), the C is compiled with ``gcc -std=c99 -Wall -Wextra -Werror -pedantic`` and
 called through a driver that reads θ and p from stdin and prints G and S with
 ``%.17g``; the Python module is imported from a temporary folder and called
 for one configuration and for a batch.  Both are compared with SymPy's exact
@@ -74,6 +74,47 @@ geometry:
   loops: {}
 """
 
+# Path lengths in 1/θ: G and S are bare negative powers θ**-2, θ**-4, θ**-3, which the
+# C printer multiplies out under a reciprocal, (1.0/(θ*θ)), and NumPy prints as θ**(-2.0).
+POWERS_NETWORK = """\
+fingerlike: 1
+name: powers
+title: "Example 1 with path lengths in 1/theta: G and S hold bare x**-n, n >= 2"
+configuration: [theta]
+inputs: [F1, F2]
+parameters:
+  K: 2000
+  L1: 0.3
+  L2: 0.3
+  L3: 0.2
+definitions:
+  P1: L1 + 1/theta
+  P2: L2 + 1/(3*theta**3)
+  P3: L3 + 1/theta
+nodes:
+  base: reference
+  n1: mechanical
+  n2: mechanical
+  n7: mechanical
+  n3: {actuator: [[b2], [b3]]}
+  n4: {actuator: [[b3], [b4]]}
+  n5: {actuator: [[b5], [b6]]}
+  n6: {actuator: [[b7], [b8]]}
+branches:
+  b2: {type: force, value: F1, between: [base, n3], cable: true}
+  b3: {type: spring, stiffness: K, between: [n3, n4]}
+  b4: {type: displacement, value: L1, between: [n4, n1]}
+  b5: {type: force, value: F2, between: [base, n5], cable: true}
+  b6: {type: displacement, value: L2, between: [n5, n2]}
+  b7: {type: spring, stiffness: 1, between: [base, n6]}
+  b8: {type: displacement, value: L3, between: [n6, n7]}
+geometry:
+  attachments: {n1: P1, n2: P2, n7: P3}
+  loops: {}
+"""
+
+EXTRA_NETWORKS = {"functions": FUNCTIONS_NETWORK, "powers": POWERS_NETWORK}
+
 DRIVER = r"""
 #include <stdio.h>
 #include "{name}.h"
@@ -115,10 +156,19 @@ def all_networks():
 
 
 @pytest.fixture(scope="module")
-def functions_path(tmp_path_factory):
-    path = tmp_path_factory.mktemp("functions") / "functions.yaml"
-    path.write_text(FUNCTIONS_NETWORK)
-    return path
+def extra_paths(tmp_path_factory):
+    """The networks written here (not bundled), by name -> path of their file."""
+    folder = tmp_path_factory.mktemp("extra")
+    paths = {}
+    for name, text in EXTRA_NETWORKS.items():
+        paths[name] = folder / f"{name}.yaml"
+        paths[name].write_text(text)
+    return paths
+
+
+@pytest.fixture(scope="module")
+def functions_path(extra_paths):
+    return extra_paths["functions"]
 
 
 @pytest.fixture(scope="module")
@@ -209,11 +259,11 @@ def check_object_symbols(folder: Path, name: str):
 
 
 @pytest.mark.skipif(GCC is None, reason="no C compiler")
-@pytest.mark.parametrize("network_id,path", all_networks() + [("functions", None)],
-                         ids=NETWORK_IDS + ["functions"])
+@pytest.mark.parametrize("network_id,path", all_networks() + [(n, None) for n in EXTRA_NETWORKS],
+                         ids=NETWORK_IDS + list(EXTRA_NETWORKS))
 def test_c_compiles_strictly_and_matches_sympy(network_id, path, tmp_path, solved,
-                                               functions_path):
-    torques = solved(path or functions_path)
+                                               extra_paths):
+    torques = solved(path or extra_paths[network_id])
     network = torques.network
     exe = compile_c(torques, tmp_path)
     check_object_symbols(tmp_path, network.name)
@@ -287,13 +337,13 @@ def import_generated(path: Path, name: str):
     return module
 
 
-@pytest.mark.parametrize("network_id,path", all_networks() + [("functions", None)],
-                         ids=NETWORK_IDS + ["functions"])
+@pytest.mark.parametrize("network_id,path", all_networks() + [(n, None) for n in EXTRA_NETWORKS],
+                         ids=NETWORK_IDS + list(EXTRA_NETWORKS))
 def test_python_single_and_batched_match_sympy(network_id, path, tmp_path, solved,
-                                               functions_path):
+                                               extra_paths):
     import numpy
 
-    torques = solved(path or functions_path)
+    torques = solved(path or extra_paths[network_id])
     network = torques.network
     (written,) = export_module.export(torques, "python", tmp_path)
     module = import_generated(written, network.name)
