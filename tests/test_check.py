@@ -92,6 +92,32 @@ def test_a_wrong_S_entry_alone_is_reported_by_check_and_solve(tmp_path):
     assert "  expect: 1 entries differ\n    S[2] differs from `expect`" in solved.output
 
 
+@pytest.mark.parametrize("network, branch", [
+    ("example1", "b3"),  # spring in series with F1: the extra power is quadratic in u
+    ("tendon_loop", "b1"),  # motor F1 at a carriage moved by q: linear in u
+    ("tendon_loop", "b5"),  # the pretension spring: free of u
+])
+def test_a_solver_that_breaks_tellegen_is_reported_as_a_bug(monkeypatch, network, branch):
+    """Theorem 1: xᵀf = 0 on any solution.  A solver whose f is wrong on one branch (not
+    a torque branch, so G, S and `expect:` still agree) must fail `check` on Tellegen."""
+    from fingerlike_cli.solve import Solution
+
+    combination = Solution.combination
+
+    def corrupted(self, kind, name):
+        result = combination(self, kind, name)
+        return {c: 2 * v for c, v in result.items()} if (kind, name) == ("f", branch) else result
+
+    monkeypatch.setattr(Solution, "combination", corrupted)
+    path = str(Path(BUNDLED[0]).parent / f"{network}.yaml")
+    (error,) = check_file(path).errors
+    assert (error.code, error.message) == ("tellegen", "Tellegen's theorem xᵀf = 0 fails on the "
+                                           "solution: this is a bug in fingerlike, please report it")
+    result = run_cli("check", path)
+    assert result.exit_code == 1
+    assert f"{path}:1:1: error: Tellegen's theorem xᵀf = 0 fails on the solution" in result.output
+
+
 def test_a_cable_that_can_only_push_is_a_warning(tmp_path):
     path = tmp_path / "cable.yaml"
     path.write_text(textwrap.dedent("""\
