@@ -12,6 +12,8 @@ from fingerlike_cli.loader import load_text
 from fingerlike_cli.model import build_network
 from fingerlike_cli.torques import actuator_torques
 
+from _listings_support import paper_GS
+
 EXAMPLE1 = dict(R1="0.01", R2="0.012", R2p="0.001", K="2000", L1="0.3", L2="0.3")
 
 
@@ -51,6 +53,45 @@ def test_min_norm_is_the_pseudoinverse_solution():
     null = numpy.array([numeric.G[0, 1], -numeric.G[0, 0]])
     assert abs(u @ null) < 1e-12
     assert u[0] < 0  # the memo's point: the minimum-norm solution asks a muscle to push
+
+
+BUCHNER_POSE = {"phi1": "-0.4", "phi2": "-0.6", "phi3": "-0.3"}
+BUCHNER_TAU = [0.002, -0.001, 0.001]  # N m, the size of the hood springs' S here
+
+
+def test_min_norm_with_springs_is_the_pseudoinverse_of_tau_minus_S():
+    """Equation (8) with S ≠ 0: u = G⁺(τ − S), so G u + S = τ and u ⟂ ker G.
+
+    G and S are the memo's printed ones (section 4.3) at the file's values, evaluated
+    here, independently of the solver; the hood springs make S as large as τ.
+    """
+    torques = api.solve("buchner")
+    network = torques.network
+    values = {network.symbols[k]: v for k, v in network.parameter_values.items()}
+    values.update({network.symbols[k]: sympy.Rational(v) for k, v in BUCHNER_POSE.items()})
+    G_paper, S_paper = paper_GS("buchner", lambda name: network.symbols[name])
+    G = numpy.array(G_paper.xreplace(values), dtype=float)
+    S = numpy.array(S_paper.xreplace(values), dtype=float).ravel()
+    tau = numpy.array(BUCHNER_TAU)
+    assert numpy.abs(S).max() > numpy.abs(tau).max()  # S matters at this pose
+    expected = numpy.linalg.pinv(G) @ (tau - S)
+    assert numpy.abs(expected - numpy.linalg.pinv(G) @ tau).max() > 0.1  # N: ignoring S shows
+    numeric = numeric_network(torques, {k: sympy.Rational(v) for k, v in BUCHNER_POSE.items()})
+    u = numpy.array(force_distribution(numeric, tau).min_norm)
+    assert G @ u + S == pytest.approx(tau, rel=1e-9, abs=1e-12)
+    _, _, vt = numpy.linalg.svd(G)
+    null = vt[numpy.linalg.matrix_rank(G):]  # rows span ker G (dimension 5 - 3 = 2)
+    assert null.shape == (2, 5) and numpy.abs(null @ u).max() < 1e-9 * numpy.abs(u).max()
+    assert u == pytest.approx(expected, rel=1e-9, abs=1e-12)
+    # the command line gives the same inputs
+    import json
+
+    at = ",".join(f"{k}={v}" for k, v in BUCHNER_POSE.items())
+    result = run_cli("forces", "buchner", "--at", at, "--torque",
+                     ",".join(str(t) for t in BUCHNER_TAU), "--format", "json")
+    assert result.exit_code == 0, result.output
+    min_norm = json.loads(result.stdout)["min_norm"]
+    assert [min_norm[name] for name in network.inputs] == pytest.approx(expected, rel=1e-9)
 
 
 def test_controllability_certificate_checks_by_substitution():
