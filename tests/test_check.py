@@ -8,8 +8,10 @@ import pytest
 import yaml
 
 from fingerlike_cli.check import check_file, format_github, format_json, format_text
+from fingerlike_cli.model import load_network
 from fingerlike_cli.resources import bundled_networks
 from fingerlike_cli.schema import network_schema
+from fingerlike_cli.torques import actuator_torques
 
 BUNDLED = bundled_networks()
 
@@ -65,6 +67,55 @@ def test_expect_mismatch_shows_expected_and_got(tmp_path):
                     encoding="utf-8")
     (error,) = check_file(str(path)).errors
     assert error.message == "G[1,1] differs from `expect`: expected `R1`, got `-R1`"
+
+
+def test_a_wrong_S_entry_alone_is_reported_by_check_and_solve(tmp_path):
+    """Only S[2] of the planar arm's `expect:` is wrong (its sign): G and S[1] still match."""
+    text = (Path(BUNDLED[0]).parent / "planar_arm.yaml").read_text(encoding="utf-8")
+    right = "    - -r32*Ks*(P3 - L3 - s0)\n"
+    assert text.count(right) == 1
+    path = tmp_path / "arm.yaml"
+    path.write_text(text.replace(right, "    - r32*Ks*(P3 - L3 - s0)\n"), encoding="utf-8")
+    line = text[:text.index(right)].count("\n") + 1
+    (error,) = check_file(str(path)).errors
+    assert error.code == "expect-mismatch"
+    assert (error.location.line, error.location.col) == (line, 7)
+    assert error.message.startswith("S[2] differs from `expect`: expected `")
+    got = actuator_torques(load_network(str(path))).S[1]  # compared with S[2], not another row
+    assert error.message.endswith(f", got `{got}`")
+    checked = run_cli("check", str(path))
+    assert checked.exit_code == 1
+    assert f"arm.yaml:{line}:7: error: S[2] differs from `expect`" in checked.output
+    assert "G[" not in checked.output and "S[1]" not in checked.output
+    solved = run_cli("solve", str(path))
+    assert solved.exit_code == 0  # solve shows the difference; `check` is the gate
+    assert "  expect: 1 entries differ\n    S[2] differs from `expect`" in solved.output
+
+
+@pytest.mark.parametrize("network, branch", [
+    ("example1", "b3"),  # spring in series with F1: the extra power is quadratic in u
+    ("tendon_loop", "b1"),  # motor F1 at a carriage moved by q: linear in u
+    ("tendon_loop", "b5"),  # the pretension spring: free of u
+])
+def test_a_solver_that_breaks_tellegen_is_reported_as_a_bug(monkeypatch, network, branch):
+    """Theorem 1: xᵀf = 0 on any solution.  A solver whose f is wrong on one branch (not
+    a torque branch, so G, S and `expect:` still agree) must fail `check` on Tellegen."""
+    from fingerlike_cli.solve import Solution
+
+    combination = Solution.combination
+
+    def corrupted(self, kind, name):
+        result = combination(self, kind, name)
+        return {c: 2 * v for c, v in result.items()} if (kind, name) == ("f", branch) else result
+
+    monkeypatch.setattr(Solution, "combination", corrupted)
+    path = str(Path(BUNDLED[0]).parent / f"{network}.yaml")
+    (error,) = check_file(path).errors
+    assert (error.code, error.message) == ("tellegen", "Tellegen's theorem xᵀf = 0 fails on the "
+                                           "solution: this is a bug in fingerlike, please report it")
+    result = run_cli("check", path)
+    assert result.exit_code == 1
+    assert f"{path}:1:1: error: Tellegen's theorem xᵀf = 0 fails on the solution" in result.output
 
 
 def test_a_cable_that_can_only_push_is_a_warning(tmp_path):
