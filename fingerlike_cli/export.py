@@ -434,6 +434,23 @@ def latex_text(text) -> str:
     return "".join(out)
 
 
+_UNIT_POWER = re.compile(r"(?:\^|\*\*)\{?(-?\d+(?:\.\d+)?)\}?")
+
+
+def latex_unit(text) -> str:
+    """A unit as written in a file (``m/rad^2``, ``N*m``, ``kg m**2``) for LaTeX's text mode:
+    powers as superscripts, ``*`` as a centred dot, everything else as :func:`latex_text`."""
+    out, start = [], 0
+    text = str(text)
+    for match in _UNIT_POWER.finditer(text):
+        out.append(latex_text(text[start:match.start()].replace("*", "·")))
+        power = match.group(1).replace("-", r"\ensuremath{-}")
+        out.append(rf"\textsuperscript{{{power}}}")
+        start = match.end()
+    out.append(latex_text(text[start:].replace("*", "·")))
+    return "".join(out)
+
+
 # -- LaTeX names and layout ------------------------------------------------------------
 
 _NAME = re.compile(r"(?P<word>[A-Za-z]+?)(?P<digits>\d+)(?P<primes>p*)\Z|(?P<bare>[A-Za-z]+)\Z")
@@ -647,7 +664,8 @@ def environment(template_dir=None):
                              autoescape=False, keep_trailing_newline=True, trim_blocks=True,
                              lstrip_blocks=True)
     env.filters.update(c_comment=c_comment, python_docstring=python_docstring,
-                       python_literal=python_literal, latex_text=latex_text)
+                       python_literal=python_literal, latex_text=latex_text,
+                       latex_unit=latex_unit)
     return env
 
 

@@ -587,3 +587,34 @@ def test_text_filters_make_titles_safe():
     assert export_module.python_docstring('say """hi""" \\') == 'say \\"\\"\\"hi\\"\\"\\" \\\\'
     assert export_module.latex_text("50% of R_1 & θ ≥ 0 ✓") == \
         r"50\% of R\_1 \& \ensuremath{\theta} \ensuremath{\geq} 0 ?"
+
+
+def latex_document(tmp_path, replacements: dict) -> str:
+    """The --latex document of example 1 with the file's text replaced as given."""
+    text = (bundled_directory("networks") / "example1.yaml").read_text()
+    for old, new in replacements.items():
+        assert old in text
+        text = text.replace(old, new)
+    path = tmp_path / "example1.yaml"
+    path.write_text(text)
+    (written,) = export_module.export(actuator_torques(load_network(str(path))), "latex",
+                                      str(tmp_path))
+    return Path(written).read_text()
+
+
+def test_latex_units_are_typeset_with_superscripts(tmp_path):
+    tex = latex_document(tmp_path, {"R2p: {latex:": "R2p: {unit: m/rad^2, latex:",
+                                    "K: {description": "K: {unit: N*m**-1, description"})
+    assert r"m/rad\textsuperscript{2}" in tex
+    assert r"N\ensuremath{\cdot}m\textsuperscript{\ensuremath{-}1}" in tex
+    assert r"\textasciicircum" not in tex
+
+
+@pytest.mark.parametrize("P2, sentence", [
+    ("L2", "The remaining entry of $G$ is zero."),  # G = [-R1 K/(K + θ)², 0], entry by entry
+])
+def test_latex_counts_the_zero_entries_in_words(tmp_path, P2, sentence):
+    tex = latex_document(tmp_path, {"P1: R1*theta + L1": "P1: R1*theta/(K + theta) + L1",
+                                    "P2: -(R2 + R2p*theta)*theta + L2": f"P2: {P2}",
+                                    "expect:\n  G: [[-R1, R2 + 2*R2p*theta]]\n  S: [0]\n": ""})
+    assert sentence in tex and "The other 1 of" not in tex
