@@ -43,6 +43,7 @@ from pathlib import Path
 
 from . import __version__
 from .errors import Diagnostic, FingerlikeError, SourceLocation
+from .printing import latex_names, latex_printer
 
 FORMATS = ("c", "python", "latex", "json")
 # format -> ((template name, output file name pattern), ...)
@@ -453,52 +454,6 @@ def latex_unit(text) -> str:
 
 # -- LaTeX names and layout ------------------------------------------------------------
 
-_NAME = re.compile(r"(?P<word>[A-Za-z]+?)(?P<digits>\d+)(?P<primes>p*)\Z|(?P<bare>[A-Za-z]+)\Z")
-
-
-def latex_name(name: str) -> str:
-    """The LaTeX of a symbol name, written as the memo writes it.
-
-    Trailing digits are a subscript and a ``p`` after them a prime (``R12p`` →
-    ``R'_{12}``); Greek names are their letters (``phi1`` → ``\\phi_{1}``,
-    ``theta`` → ``\\theta``); in a short name the letters after the first are a
-    subscript (``Ka`` → ``K_{a}``, ``Rl2p`` → ``R'_{l2}``); a longer word is
-    set in italic as one word (``mass`` → ``\\mathit{mass}``).  Names with an
-    underscore are left to SymPy (``K_a`` → ``K_{a}``).
-    """
-    from .printing import GREEK
-
-    match = _NAME.match(name)
-    if not match:
-        import sympy
-
-        return sympy.latex(sympy.Symbol(name))
-    word = match.group("word") or match.group("bare")
-    digits = match.group("digits") or ""
-    primes = len(match.group("primes") or "")
-    if word in GREEK:
-        head, rest = f"\\{word}", ""
-    else:
-        prefix = next((g for g in sorted(GREEK, key=len, reverse=True)
-                       if word.startswith(g) and 0 < len(word) - len(g) <= 2), None)
-        if prefix is not None:
-            head, rest = f"\\{prefix}", word[len(prefix):]
-        elif len(word) <= 3:
-            head, rest = word[0], word[1:]
-        else:
-            head, rest = f"\\mathit{{{word}}}", ""
-    subscript = rest + digits
-    return head + "'" * primes + (f"_{{{subscript}}}" if subscript else "")
-
-
-def latex_names(network) -> dict:
-    """Name -> LaTeX for every configuration variable, input and parameter."""
-    names = {n: latex_name(n) for n in (*network.configuration, *network.inputs)}
-    for p in network.parameters:
-        names[p.name] = p.latex if p.latex else latex_name(p.name)
-    return names
-
-
 _TEX_TOKEN = re.compile(r"\\[A-Za-z]+|\\.|[{}^_]|\s|.")
 _TEX_ZERO = {r"\left", r"\right", r"\bigl", r"\bigr", r"\Bigl", r"\Bigr", r"\biggl", r"\biggr",
              r"\displaystyle", r"\limits", r"\!"}
@@ -557,17 +512,6 @@ def latex_width(text: str) -> float:
         return 1.0
 
     return sequence()
-
-
-def _latex_printer(network):
-    from sympy.printing.latex import LatexPrinter
-
-    def grouped(tex):  # R'_{12}^{2} would be a double superscript: {R'_{12}}^{2}
-        return f"{{{tex}}}" if "'" in tex or "^" in tex else tex
-
-    names = latex_names(network)
-    return LatexPrinter({"symbol_names": {network.symbols[n]: grouped(t)
-                                          for n, t in names.items()}})
 
 
 def _latex_label(kind: str, i: int, j: int | None) -> str:
@@ -773,7 +717,7 @@ def latex_context(torques) -> dict:
     """What the LaTeX template sees: G and S laid out, the symbol table."""
     network = torques.network
     lay = layout(network)
-    printer = _latex_printer(network)
+    printer = latex_printer(network)
     context = _common_context(torques)
     context.update(G=_latex_display("G", torques.G, printer, lay),
                    S=_latex_display("S", torques.S, printer, lay))

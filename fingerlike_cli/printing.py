@@ -1,10 +1,15 @@
-"""Readable one-line Unicode maths for the text output: ``G₂₁ = (Ka⋅R₁₂ + …)/(Ka + Kb)``.
+"""How names and expressions print: one reading of a name for text, LaTeX and exports.
 
-Names are written as the memo writes them: trailing digits become subscripts,
-a ``p`` after them a prime (``R12p`` → ``R′₁₂``), Greek names their letters
-(``phi1`` → ``φ₁``).  Small integer powers are superscripts.  This printer is a
-thin :class:`sympy.printing.str.StrPrinter` subclass; it is also much cheaper
-to start than SymPy's 2-D pretty printer, which imports ``sympy.physics.units``.
+A file's name is read once (:func:`name_parts`) as the memo writes it: a word,
+trailing digits as a subscript, a ``p`` after them a prime (``R12p`` is R′₁₂),
+a Greek word as its letter (``phi1`` is φ₁).  :func:`unicode_name` and
+:func:`latex_name` render that reading, so ``solve`` (text and ``--format
+latex``) and ``export --latex`` name every symbol alike.
+
+The expressions of the text output are one line of Unicode maths
+(``G₂₁ = (Ka⋅R₁₂ + …)/(Ka + Kb)``), small integer powers as superscripts, from a
+thin :class:`sympy.printing.str.StrPrinter` subclass; it is much cheaper to start
+than SymPy's 2-D pretty printer, which imports ``sympy.physics.units``.
 """
 
 from __future__ import annotations
@@ -20,7 +25,7 @@ GREEK = {
 }
 _SUBSCRIPT = str.maketrans("0123456789", "₀₁₂₃₄₅₆₇₈₉")
 _SUPERSCRIPT = str.maketrans("0123456789-", "⁰¹²³⁴⁵⁶⁷⁸⁹⁻")
-_NAME = re.compile(r"(?P<stem>[A-Za-z]+?)(?P<digits>\d+)(?P<primes>p*)\Z|(?P<word>[A-Za-z]+)\Z")
+_NAME = re.compile(r"(?P<word>[A-Za-z]+?)(?P<digits>\d+)(?P<primes>p*)\Z|(?P<bare>[A-Za-z]+)\Z")
 
 
 def subscript(number: int) -> str:
@@ -28,15 +33,75 @@ def subscript(number: int) -> str:
     return str(number).translate(_SUBSCRIPT)
 
 
-def unicode_name(name: str) -> str:
-    """``R12p`` → ``R′₁₂``, ``phi1`` → ``φ₁``, ``theta`` → ``θ``; other names unchanged."""
+def name_parts(name: str) -> tuple | None:
+    """(word, digits, primes) of a name as the memo writes it, or None (``K_a``, ``x2y``).
+
+    ``R12p`` -> ("R", "12", 1), ``phi1`` -> ("phi", "1", 0), ``Ka`` -> ("Ka", "", 0).
+    """
     match = _NAME.match(name)
     if not match:
+        return None
+    return (match.group("word") or match.group("bare"), match.group("digits") or "",
+            len(match.group("primes") or ""))
+
+
+def unicode_name(name: str) -> str:
+    """``R12p`` → ``R′₁₂``, ``phi1`` → ``φ₁``, ``theta`` → ``θ``; other names unchanged."""
+    parts = name_parts(name)
+    if parts is None:
         return name
-    if match.group("word"):
-        return GREEK.get(name, name)
-    stem = GREEK.get(match.group("stem"), match.group("stem"))
-    return stem + "′" * len(match.group("primes")) + match.group("digits").translate(_SUBSCRIPT)
+    word, digits, primes = parts
+    return GREEK.get(word, word) + "′" * primes + digits.translate(_SUBSCRIPT)
+
+
+def latex_name(name: str) -> str:
+    """The LaTeX of a symbol name, the same reading as :func:`unicode_name`.
+
+    ``R12p`` → ``R'_{12}``, ``phi1`` → ``\\phi_{1}``, ``theta`` → ``\\theta``; in a
+    short name the letters after the first are a subscript too (``Ka`` → ``K_{a}``,
+    ``Rl2p`` → ``R'_{l2}``); a longer word is set in italic as one word (``mass`` →
+    ``\\mathit{mass}``).  Names with an underscore are left to SymPy (``K_a`` → ``K_{a}``).
+    """
+    parts = name_parts(name)
+    if parts is None:
+        import sympy
+
+        return sympy.latex(sympy.Symbol(name))
+    word, digits, primes = parts
+    if word in GREEK:
+        head, rest = f"\\{word}", ""
+    else:
+        prefix = next((g for g in sorted(GREEK, key=len, reverse=True)
+                       if word.startswith(g) and 0 < len(word) - len(g) <= 2), None)
+        if prefix is not None:
+            head, rest = f"\\{prefix}", word[len(prefix):]
+        elif len(word) <= 3:
+            head, rest = word[0], word[1:]
+        else:
+            head, rest = f"\\mathit{{{word}}}", ""
+    subscript = rest + digits
+    return head + "'" * primes + (f"_{{{subscript}}}" if subscript else "")
+
+
+def latex_names(network) -> dict:
+    """Name -> LaTeX for every configuration variable, input and parameter (a parameter's
+    own ``latex:`` first)."""
+    names = {n: latex_name(n) for n in (*network.configuration, *network.inputs)}
+    for p in network.parameters:
+        names[p.name] = p.latex if p.latex else latex_name(p.name)
+    return names
+
+
+def latex_printer(network, **settings):
+    """SymPy's LaTeX printer naming the network's symbols by :func:`latex_names`."""
+    from sympy.printing.latex import LatexPrinter
+
+    def grouped(tex):  # R'_{12}^{2} would be a double superscript: {R'_{12}}^{2}
+        return f"{{{tex}}}" if "'" in tex or "^" in tex else tex
+
+    names = latex_names(network)
+    return LatexPrinter({**settings, "symbol_names": {network.symbols[n]: grouped(t)
+                                                      for n, t in names.items()}})
 
 
 def unicode_text(expr) -> str:

@@ -157,19 +157,13 @@ def solve_text(network, torques, expectation_problems=(), numeric=None) -> str:
     return "\n".join(lines) + "\n"
 
 
-def latex_symbol_names(network) -> dict:
-    """Symbol -> LaTeX from each parameter's `latex:` key (others: SymPy's default)."""
-    return {network.symbols[p.name]: p.latex for p in network.parameters if p.latex}
-
-
 def solve_latex(network, torques) -> str:
     """G and S as a LaTeX fragment (``align*``), for pasting into a document."""
-    import sympy
+    from .printing import latex_printer
 
-    names = latex_symbol_names(network)
-    G = sympy.latex(torques.G, symbol_names=names, mat_delim="(")
-    S = sympy.latex(torques.S, symbol_names=names, mat_delim="(")
-    theta = ", ".join(sympy.latex(s) for s in network.configuration_symbols)
+    printer = latex_printer(network, mat_delim="(")
+    G, S = printer.doprint(torques.G), printer.doprint(torques.S)
+    theta = ", ".join(printer.doprint(s) for s in network.configuration_symbols)
     return (f"% {network.name}: tau = G({theta}) u + S({theta})\n"
             "\\begin{align*}\n"
             f"G &= {G} \\\\\n"

@@ -115,6 +115,18 @@ def test_latex_output():
     assert "\\end{align*}" in result.stdout
 
 
+def test_names_print_alike_in_text_latex_and_the_latex_export(tmp_path):
+    """R21p is R′₂₁ in the text, {R'_{21}} in `solve --format latex` and `export --latex`."""
+    text = run("solve", "buchner").stdout
+    latex = run("solve", "buchner", "--format", "latex").stdout
+    assert run("export", "buchner", "--latex", "-o", str(tmp_path)).exit_code == 0
+    document = (tmp_path / "buchner.tex").read_text()
+    for shown, tex in (("R′₂₁", "{R'_{21}}"), ("Ka", "K_{a}"), ("φ₁", "\\phi_{1}")):
+        assert shown in text and tex in latex and tex in document
+    assert "R21p" not in latex and "R'_{12}^{2}" not in latex  # nor a double superscript
+    assert "{R'_{12}}^{2}" in latex
+
+
 def test_text_output_mentions_the_expectation():
     result = run("solve", "example3")
     assert result.exit_code == 0, result.output

@@ -574,11 +574,15 @@ def test_a_failed_write_leaves_no_partial_file(tmp_path, monkeypatch, solved):
     ("K_a", "K_{a}"),
 ])
 def test_latex_names_are_the_memos(name, latex):
-    assert export_module.latex_name(name) == latex
+    from fingerlike_cli.printing import latex_name
+
+    assert latex_name(name) == latex
 
 
 def test_latex_key_of_a_parameter_wins(solved):
-    names = export_module.latex_names(solved(ROOT / "networks" / "example1.yaml").network)
+    from fingerlike_cli.printing import latex_names
+
+    names = latex_names(solved(ROOT / "networks" / "example1.yaml").network)
     assert names["R2p"] == "R'_2" and names["R1"] == "R_{1}" and names["theta"] == r"\theta"
 
 
