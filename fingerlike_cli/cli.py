@@ -16,6 +16,7 @@ from pathlib import Path
 import click
 
 from . import __version__
+from .trajectory import DEFAULT_DURATION, DEFAULT_SAMPLES
 
 
 def _report_errors(command):
@@ -320,8 +321,10 @@ def design(network, points, ranges, at, directory):
 @main.command()
 @click.argument("network")
 @click.option("--trajectory", "spec", metavar="SPEC|FILE", default="flex-extend",
-              show_default=True, help="flex-extend[:duration=1,samples=101,NAME=AMPLITUDE,...] "
-              "or a CSV file of t and the joint angles (rad).")
+              show_default=True, help="The memo's motion, flex-extend[:KEY=VALUE,...] with the "
+              f"keys duration (s, default {DEFAULT_DURATION:g}), samples (default "
+              f"{DEFAULT_SAMPLES}) and a joint's name (its amplitude, rad); or a CSV file of t "
+              "and the joint angles (rad).")
 @_parameters_option
 @click.option("--bounds", "bounds", metavar="INPUT=LOW:HIGH,...",
               help="Bounds on inputs for the taut-cable solution.")

@@ -20,6 +20,8 @@ from dataclasses import dataclass
 from .errors import DiagnosticSink, NetworkError, SourceLocation, did_you_mean
 
 MIN_ROWS = 5  # data rows of a CSV trajectory
+DEFAULT_DURATION = 1.0  # s, the memo's motion (section 4.4)
+DEFAULT_SAMPLES = 201
 MAX_SAMPLES = 100_000  # of the analytic trajectory (each sample is three small QPs)
 MAX_SEGMENTS = 200  # knot intervals of the smoothing spline (cost grows as their cube)
 TIME_COLUMNS = ("t", "time")
@@ -56,7 +58,7 @@ class Trajectory:
             object.__setattr__(self, field, array)
 
 
-def flex_extend(names, amplitudes, duration=1.0, samples=201, start=None) -> Trajectory:
+def flex_extend(names, amplitudes, duration=DEFAULT_DURATION, samples=DEFAULT_SAMPLES, start=None) -> Trajectory:
     """θ(t) = start + A·(1 − cos 2πt/T)/2 per joint, sampled at linspace(0, T, samples).
 
     θ̇ = A·π/T·sin(2πt/T) and θ̈ = A·2π²/T²·cos(2πt/T) are exact: the motion
@@ -129,7 +131,8 @@ def parse_spec(text: str, names, default_amplitudes) -> Trajectory:
             raise TrajectoryError(f"no amplitude for `{name}`: give it as "
                                   f"--trajectory flex-extend:{name}=...")
         amplitudes.append(float(amplitude))
-    return flex_extend(names, amplitudes, values.get("duration", 1.0), values.get("samples", 201))
+    return flex_extend(names, amplitudes, values.get("duration", DEFAULT_DURATION),
+                       values.get("samples", DEFAULT_SAMPLES))
 
 
 def load_trajectory(argument: str, names, default_amplitudes) -> Trajectory:

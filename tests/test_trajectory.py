@@ -337,3 +337,21 @@ def test_angles_too_large_to_differentiate_are_an_error_not_zeros(tmp_path):
     (diagnostic,) = error.value.diagnostics
     assert diagnostic.message == "the values of `q` are too large to differentiate in floating point"
     assert (diagnostic.location.line, diagnostic.location.col) == (1, 1)
+
+
+def test_help_states_the_true_defaults_without_breaking_a_word():
+    from click.testing import CliRunner
+
+    from fingerlike_cli import trajectory as module
+    from fingerlike_cli.cli import main, trajectory as command
+
+    default = module.parse_spec("flex-extend", ("q1",), {"q1": -1.0})
+    assert len(default.time) == module.DEFAULT_SAMPLES
+    assert default.time[-1] == module.DEFAULT_DURATION
+    shown = CliRunner().invoke(main, ["trajectory", "--help"], terminal_width=80).output
+    assert f"samples (default {module.DEFAULT_SAMPLES})" in " ".join(shown.split())
+    option = next(p for p in command.params if p.name == "spec")
+    words = set(option.help.split())
+    start = shown.index("--trajectory SPEC|FILE") + len("--trajectory SPEC|FILE")
+    for word in shown[start:shown.index("[default: flex-extend]")].split():
+        assert word in words, f"`{word}` is a broken word in the help"
