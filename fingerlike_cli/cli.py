@@ -310,8 +310,9 @@ def design(network, points, ranges, at, directory):
         metrics = workspace_metrics(torques, box, points, values, step=lambda: bar.update(1))
     summary = design_json(model, metrics, points)
     folder = Path(directory)
+    angles = model.mechanism.angles if model.mechanism is not None else None
     _write_then_report({folder / "design.json": _json_bytes(summary),
-                        **workspace_figures(metrics, folder)}, design_text(summary))
+                        **workspace_figures(metrics, folder, angles)}, design_text(summary))
 
 
 @main.command()
@@ -351,7 +352,8 @@ def trajectory(network, spec, at, bounds, directory):
     folder = Path(directory)
     _write_then_report({folder / "trajectory.csv": motion_csv(model, motion).encode("utf-8"),
                         folder / "trajectory.json": _json_bytes(summary),
-                        **trajectory_figures(motion, model.configuration, points, folder)},
+                        **trajectory_figures(motion, model.configuration, points, folder,
+                                            model.mechanism.angles)},
                        motion_text(summary))
 
 

@@ -15,14 +15,28 @@ from .printing import subscript, unicode_name
 
 FORMATS = ("png", "svg")
 
-# metric -> (title, how the other axes are folded into a 2-D panel, colour map)
+# metric -> (title, how the other axes are folded into a 2-D panel, colour map,
+#            the colour bar's label: the quantity and its unit)
 WORKSPACE_PANELS = {
-    "S_norm": ("‖S(θ)‖₂: torque with every input at zero (N·m)", "max", "viridis"),
-    "G_norm": ("‖G(θ)‖₂: largest torque per unit input (m)", "max", "viridis"),
-    "condition": ("condition number σmax/σmin of G(θ)", "max", "magma_r"),
+    "S_norm": ("‖S(θ)‖₂: joint torque with every input at zero", "max", "viridis",
+               "‖S(θ)‖₂ (N·m)"),
+    "G_norm": ("‖G(θ)‖₂: largest joint torque per unit input", "max", "viridis",
+               "‖G(θ)‖₂ (m, i.e. N·m per N)"),
+    "condition": ("condition number σmax/σmin of G(θ)", "max", "magma_r",
+                  "condition number of G (dimensionless)"),
     "margin": ("tendon controllability margin (grey: not tendon controllable)", "min",
-               "cividis"),
+               "viridis", "controllability margin (dimensionless)"),  # no grey in the map
 }
+
+# how the configuration variables are measured (mechanics.py): a positive joint variable
+# turns its link counterclockwise about +z; `angles:` says hinge (relative) or segment
+ANGLE_KINDS = {"relative": "hinge angles (relative, as φ in the memo)",
+               "absolute": "segment angles (absolute, as θ in the memo)"}
+SIGN = "+ ccw"  # in axis labels; the footnote spells it out
+
+# one look per series, so that series lying on top of each other stay distinguishable
+LINE_STYLES = ("-", "--", ":", "-.", (0, (6, 2, 1, 2, 1, 2)), (0, (1, 1)))
+MARKERS = ("o", "s", "^", "D", "v", "P", "X", "*")
 
 
 def _pyplot():
@@ -36,9 +50,13 @@ def _pyplot():
 
 
 def rendered(figure, stem: Path, formats=FORMATS) -> dict:
-    """``{stem.png: bytes, stem.svg: bytes}``: the figure drawn, nothing written yet."""
+    """``{stem.png: bytes, stem.svg: bytes}``: the figure drawn, nothing written yet.
+
+    The figure is laid out once (:func:`finished`); each format only draws it.
+    """
     import io
 
+    finished(figure)
     files = {}
     for kind in formats:
         metadata = {"Date": None} if kind == "svg" else {"Software": None}
@@ -47,6 +65,81 @@ def rendered(figure, stem: Path, formats=FORMATS) -> dict:
         files[Path(stem).with_suffix("." + kind)] = buffer.getvalue()
     _pyplot().close(figure)
     return files
+
+
+def _titles(figure):
+    """Every title-like text of the figure: the suptitle, the footnote, each panel's title."""
+    texts = [t for t in (figure._suptitle, figure._supxlabel) if t is not None]
+    for axis in figure.axes:
+        texts += [axis.title, axis._left_title, axis._right_title]
+    return [t for t in texts if t.get_text() and t.get_visible()]
+
+
+def finished(figure):
+    """Lay the figure out once, with every title inside it, and freeze that layout.
+
+    A title wider than the figure is wrapped (at spaces) and the layout redone,
+    at most a few times; then the layout engine is switched off, so that saving
+    as PNG and as SVG does not lay the figure out again.  Idempotent.
+    """
+    import textwrap
+
+    if getattr(figure, "_fingerlike_finished", False):
+        return figure
+    engine = figure.get_layout_engine()
+    renderer = figure.canvas.get_renderer()
+    for _ in range(4):
+        if engine is not None:
+            engine.execute(figure)
+        width = figure.bbox.width
+        wide = [t for t in _titles(figure) if t.get_window_extent(renderer).width > width]
+        if not wide:
+            break
+        for text in wide:
+            words = " ".join(text.get_text().split())
+            scale = width / text.get_window_extent(renderer).width
+            columns = max(10, int(len(max(words.split("\n"), key=len)) * scale * 0.92))
+            text.set_text(textwrap.fill(words, columns))
+    figure.set_layout_engine("none")
+    figure._fingerlike_finished = True
+    return figure
+
+
+def _angle_label(name: str, angles, unit: str = "rad") -> str:
+    """``φ₂ (rad, + ccw)``: the variable, its unit and, with a mechanism, the sign convention."""
+    return f"{name} ({unit}, {SIGN})" if angles else f"{name} ({unit})"
+
+
+def _convention_note(figure, angles):
+    """A footnote: which angles the axes show and which way is positive."""
+    if angles:
+        figure.supxlabel(f"{ANGLE_KINDS.get(angles, 'joint angles')}; positive (+ ccw) turns "
+                         "the link counterclockwise about +z", fontsize=8, color="0.3")
+
+
+def _colour_limits(values, metric: str):
+    """(vmin, vmax, constant): the colour range of the finite values; ``constant`` is the
+    value when they are all the same (None otherwise).
+
+    A constant field gets a range around its value that respects the quantity's bounds
+    (norms and margins are at least 0, condition numbers at least 1), not Matplotlib's
+    ±10 % (or −0.1…0.1 around 0).
+    """
+    import numpy
+
+    finite = values[numpy.isfinite(values)]
+    if not finite.size:
+        return 0.0, 1.0, None
+    low, high = float(finite.min()), float(finite.max())
+    if high - low > 1e-9 * max(abs(low), abs(high), 1e-300):
+        return low, high, None
+    floor = 1.0 if metric == "condition" else 0.0
+    half = abs(high) / 2 if high != floor else 1.0
+    return max(floor, high - half), high + half, high
+
+
+def _constant_text(value: float) -> str:
+    return f"constant = {value:.4g}"
 
 
 def _folded(values, keep: tuple, how: str):
@@ -62,64 +155,103 @@ def _folded(values, keep: tuple, how: str):
         return fold(values, axis=others)
 
 
-def workspace_figure(metrics, metric: str):
+def workspace_figure(metrics, metric: str, angles=None):
     """One metric over the workspace: a heatmap per pair of configuration variables.
 
     With more than two variables each panel shows the worst case over the others
     (largest norm or condition number, smallest margin), so a good-looking panel
-    is good for every value of the hidden variables.
+    is good for every value of the hidden variables.  ``angles`` ("relative" or
+    "absolute", the mechanism's `angles:`) adds the sign convention to the axes;
+    without a mechanism only the unit is known.  A colour bar gives the quantity and
+    its unit; a field constant over the workspace says so.  Singular configurations
+    (condition number ∞) are drawn in the colour map's "over" colour, past the bar.
     """
     import itertools
 
     import numpy
 
     pyplot = _pyplot()
-    title, how, colours = WORKSPACE_PANELS[metric]
+    title, how, colours, quantity = WORKSPACE_PANELS[metric]
     values = numpy.asarray(getattr(metrics, metric), dtype=float)
     names = [unicode_name(n) for n in metrics.configuration]
     if len(names) == 1:
-        figure, axis = pyplot.subplots(figsize=(5.5, 3.6), layout="constrained")
-        axis.plot(metrics.axes[0], values, marker=".")
-        axis.set_xlabel(names[0])
-        axis.set_ylabel(metric)
-        axis.set_title(title, fontsize=10)
-        return figure
+        vmin, vmax, constant = _colour_limits(values, metric)
+        figure, axis = pyplot.subplots(figsize=(6, 3.8), layout="constrained")
+        shown = numpy.where(numpy.isfinite(values), values, numpy.nan)
+        axis.plot(metrics.axes[0], shown, marker=".")
+        axis.set_xlabel(_angle_label(names[0], angles))
+        axis.set_ylabel(quantity)
+        axis.grid(alpha=0.3)
+        if constant is not None:
+            axis.set_ylim(vmin, vmax)
+            axis.text(0.02, 0.95, _constant_text(constant), transform=axis.transAxes,
+                      va="top", fontsize=9)
+        if numpy.isinf(values).any():
+            axis.text(0.98, 0.95, "gaps: G loses rank (∞)", transform=axis.transAxes,
+                      ha="right", va="top", fontsize=9)
+        figure.suptitle(title, fontsize=11)
+        _convention_note(figure, angles)
+        return finished(figure)
     pairs = list(itertools.combinations(range(len(names)), 2))
     columns = min(3, len(pairs))
     rows = -(-len(pairs) // columns)
-    figure, axes = pyplot.subplots(rows, columns, figsize=(4.2 * columns, 3.6 * rows),
+    figure, axes = pyplot.subplots(rows, columns, figsize=(4.4 * columns + 1, 3.8 * rows + 0.4),
                                    layout="constrained", squeeze=False)
-    finite = values[numpy.isfinite(values)]
-    limits = (finite.min(), finite.max()) if finite.size else (0, 1)
-    colour_map = pyplot.get_cmap(colours).with_extremes(bad="lightgrey")
-    for axis, (i, j) in zip(axes.flat, pairs):
-        panel = _folded(values, (i, j), how)  # axes (i, j) in that order
+    colour_map = pyplot.get_cmap(colours).with_extremes(bad="lightgrey", over="red")
+    panels = [_folded(values, pair, how) for pair in pairs]  # axes (i, j) in that order
+    # the colours span what the panels show (a min-fold hides the largest margins)
+    vmin, vmax, constant = _colour_limits(numpy.concatenate([p.ravel() for p in panels]),
+                                          metric)
+    singular = False
+    for axis, (i, j), panel in zip(axes.flat, pairs, panels):
         if metric == "margin":  # where controllability is lost the cell is grey
             panel = numpy.ma.masked_where(~(panel > 0), panel)
+        singular |= bool(numpy.isinf(panel).any())
         image = axis.pcolormesh(metrics.axes[j], metrics.axes[i], panel, shading="nearest",
-                                cmap=colour_map, vmin=limits[0], vmax=limits[1])
-        axis.set_xlabel(names[j])
-        axis.set_ylabel(names[i])
+                                cmap=colour_map, vmin=vmin, vmax=vmax)
+        axis.set_xlabel(_angle_label(names[j], angles))
+        axis.set_ylabel(_angle_label(names[i], angles))
         hidden = [names[k] for k in range(len(names)) if k not in (i, j)]
         if hidden:
             axis.set_title(f"{how} over {', '.join(hidden)}", fontsize=9)
     for axis in list(axes.flat)[len(pairs):]:
         axis.set_visible(False)
-    figure.colorbar(image, ax=axes, shrink=0.9)
+    bar = figure.colorbar(image, ax=axes, shrink=0.9, extend="max" if singular else "neither")
+    if constant is not None:
+        bar.set_ticks([constant], labels=[f"{constant:.4g}"])
+        bar.set_label(f"{quantity}\n{_constant_text(constant)} over the workspace")
+    else:
+        bar.set_label(quantity + ("\n(red: singular, condition ∞)" if singular else ""))
     figure.suptitle(title, fontsize=11)
-    return figure
+    _convention_note(figure, angles)
+    return finished(figure)
 
 
-def workspace_figures(metrics, directory: Path) -> dict:
+def workspace_figures(metrics, directory: Path, angles=None) -> dict:
     """Every workspace metric as ``workspace_<metric>.png`` and ``.svg``: {path: bytes}."""
     files = {}
     for metric in WORKSPACE_PANELS:
-        files.update(rendered(workspace_figure(metrics, metric),
+        files.update(rendered(workspace_figure(metrics, metric, angles),
                               Path(directory) / f"workspace_{metric}"))
     return files
 
 
 # -- the trajectory figures (the memo's figures 7-9) ---------------------------------
+
+def _series_style(k: int, samples: int, series: int) -> dict:
+    """Line style and staggered markers of series ``k``: no two series look alike, and
+    two that coincide still show both markers, one after the other."""
+    step = max(1, samples // 10)
+    return {"linestyle": LINE_STYLES[k % len(LINE_STYLES)],
+            "marker": MARKERS[k % len(MARKERS)], "markersize": 4,
+            "markevery": ((k * step) // max(series, 1), step), "linewidth": 1.5}
+
+
+def _legend_outside(axis, **options):
+    """The legend to the right of the axes, off the data."""
+    return axis.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0,
+                       fontsize=8, **options)
+
 
 def configurations_figure(points, time, angles=None, every: float = 0.1):
     """Figure 7: the chain drawn every ``every`` seconds, flexing then extending.
@@ -127,7 +259,8 @@ def configurations_figure(points, time, angles=None, every: float = 0.1):
     ``points`` (N, n+1, 2) are the joint positions in metres (:func:`mechanics.joint_positions`).
     The left panel runs up to the sample farthest from the start (by ``angles``, (N, n);
     the middle of the time when not given), the right one from there; a motion longer
-    than 1.5 s is drawn at ten even steps instead, so the panels stay readable.
+    than 1.5 s is drawn at ten even steps instead, so the panels stay readable.  Each
+    drawn chain is labelled with its time; the colour bar gives the time.
     """
     import numpy
 
@@ -140,60 +273,81 @@ def configurations_figure(points, time, angles=None, every: float = 0.1):
     half = time[turn]
     shown = sorted({int(numpy.argmin(numpy.abs(time - t)))
                     for t in numpy.arange(time[0], time[-1] + every / 2, every)} | {turn})
-    figure, axes = pyplot.subplots(1, 2, figsize=(9, 4.2), layout="constrained",
-                                   sharex=True, sharey=True)
+    xy_all = points[shown] * 1000
+    span = numpy.ptp(xy_all.reshape(-1, 2), axis=0)
+    aspect = float(span[1] / span[0]) if span[0] > 0 else 1.0
+    panel = 3.8  # inches per panel, wide; the height follows the drawing's aspect
+    height = min(7.5, max(2.4, panel * min(aspect, 1.6) + 1.0))
+    figure, axes = pyplot.subplots(1, 2, figsize=(2 * panel + 1.5, height),
+                                   layout="compressed", sharex=True, sharey=True)
     colours = pyplot.get_cmap("viridis")
+    norm = pyplot.Normalize(time[0], time[-1] if time[-1] > time[0] else time[0] + 1)
     for axis, (label, keep) in zip(axes, (("flexing", lambda t: t <= half + 1e-9),
                                           ("extending", lambda t: t >= half - 1e-9))):
         for k in shown:
             if not keep(time[k]):
                 continue
             xy = points[k] * 1000
-            shade = colours((time[k] - time[0]) / max(time[-1] - time[0], 1e-12))
-            axis.plot(xy[:, 0], xy[:, 1], "-o", color=shade, markersize=3, linewidth=1.6,
-                      label=f"{time[k]:.2f} s")
+            axis.plot(xy[:, 0], xy[:, 1], "-o", color=colours(norm(time[k])), markersize=3,
+                      linewidth=1.6, label=f"{time[k]:.2f} s")
+        axis.scatter([0], [0], marker="^", s=60, color="black", zorder=3)  # the base joint
         axis.set_title(f"{label}: every {every:.3g} s", fontsize=10)
         axis.set_xlabel("x (mm)")
         axis.set_aspect("equal")
         axis.grid(alpha=0.3)
-        axis.legend(fontsize=7, loc="lower left")
     axes[0].set_ylabel("y (mm)")
-    figure.suptitle("configurations along the trajectory (the memo's figure 7)", fontsize=11)
-    return figure
+    bar = figure.colorbar(pyplot.cm.ScalarMappable(norm=norm, cmap=colours), ax=list(axes),
+                          shrink=0.85)
+    bar.set_label("time (s)")
+    figure.suptitle("configurations along the trajectory (the memo's figure 7; ▲ the base)",
+                    fontsize=11)
+    return finished(figure)
 
 
-def angles_torques_figure(motion, configuration):
-    """Figure 8: joint angles (degrees) and the torques inverse dynamics asks for (N·mm)."""
+def angles_torques_figure(motion, configuration, angles=None):
+    """Figure 8: joint angles (degrees) and the torques inverse dynamics asks for (N·mm).
+
+    Angles and torques share the sign convention of :mod:`mechanics`: positive
+    counterclockwise about +z (``angles``, the mechanism's `angles:`, says whether
+    they are hinge or segment angles).
+    """
     import numpy
 
     pyplot = _pyplot()
     trajectory = motion.trajectory
-    figure, (top, bottom) = pyplot.subplots(2, 1, figsize=(7, 6), layout="constrained",
+    samples, series = len(trajectory.time), len(configuration)
+    figure, (top, bottom) = pyplot.subplots(2, 1, figsize=(7.6, 6.2), layout="constrained",
                                             sharex=True)
     for k, name in enumerate(configuration):
         column = trajectory.names.index(name)
+        style = _series_style(k, samples, series)
         top.plot(trajectory.time, numpy.degrees(trajectory.angles[:, column]),
-                 label=unicode_name(name))
-        bottom.plot(trajectory.time, 1000 * motion.torque[:, k], label=f"τ{subscript(k + 1)}")
-    top.set_ylabel("joint angle (degrees)")
-    bottom.set_ylabel("joint torque (N·mm)")
+                 label=unicode_name(name), **style)
+        bottom.plot(trajectory.time, 1000 * motion.torque[:, k], label=f"τ{subscript(k + 1)}",
+                    **style)
+    kind = {"relative": "hinge angle", "absolute": "segment angle"}.get(angles, "joint angle")
+    top.set_ylabel(f"{kind} (degrees, {SIGN})")
+    bottom.set_ylabel(f"joint torque (N·mm, {SIGN})")
     bottom.set_xlabel("time (s)")
     for axis in (top, bottom):
         axis.grid(alpha=0.3)
-        axis.legend(fontsize=8)
+        _legend_outside(axis)
     figure.suptitle("angles and inverse-dynamics torques (the memo's figure 8)", fontsize=11)
-    return figure
+    figure.supxlabel(f"{ANGLE_KINDS.get(angles, 'joint angles')} and torques: positive (+ ccw) "
+                     "turns the link counterclockwise about +z", fontsize=8, color="0.3")
+    return finished(figure)
 
 
 def forces_figure(motion):
     """Figure 9: the minimum-norm inputs (some push) and the smallest taut-cable inputs."""
     pyplot = _pyplot()
     time = motion.trajectory.time
-    figure, (top, bottom) = pyplot.subplots(2, 1, figsize=(7, 6), layout="constrained",
+    figure, (top, bottom) = pyplot.subplots(2, 1, figsize=(7.6, 6.2), layout="constrained",
                                             sharex=True)
     for j, name in enumerate(motion.inputs):
-        top.plot(time, motion.min_norm[:, j], label=unicode_name(name))
-        bottom.plot(time, motion.nonnegative[:, j], label=unicode_name(name))
+        style = _series_style(j, len(time), len(motion.inputs))
+        top.plot(time, motion.min_norm[:, j], label=unicode_name(name), **style)
+        bottom.plot(time, motion.nonnegative[:, j], label=unicode_name(name), **style)
     top.axhline(0, color="black", linewidth=0.6)
     top.set_title("minimum norm u⁺ = G⁺(τ − S) (equation 8)", fontsize=10)
     bottom.set_title("smallest inputs with every cable taut", fontsize=10)
@@ -201,13 +355,26 @@ def forces_figure(motion):
         axis.set_ylabel("input (N)")
         axis.grid(alpha=0.3)
         if motion.inputs:
-            axis.legend(fontsize=8, ncol=min(5, len(motion.inputs)))
+            _legend_outside(axis)
         else:
             axis.text(0.5, 0.5, "the network has no inputs", transform=axis.transAxes,
                       ha="center", va="center")
     bottom.set_xlabel("time (s)")
     figure.suptitle("input forces along the trajectory (the memo's figure 9)", fontsize=11)
-    return figure
+    return finished(figure)
+
+
+def _plain_log_formatter():
+    """Log-axis tick labels as plain numbers (1.2, 50, 0.003) wherever Matplotlib labels
+    a tick at all; scientific notation only far from 1 (below 10⁻⁴, from 10⁵)."""
+    from matplotlib.ticker import LogFormatterSciNotation
+
+    class Plain(LogFormatterSciNotation):
+        def __call__(self, x, pos=None):
+            label = super().__call__(x, pos)
+            return f"{x:.6g}" if label and 1e-4 <= abs(x) < 1e5 else label
+
+    return Plain(labelOnlyBase=False)
 
 
 def sensitivity_figure(motion):
@@ -215,24 +382,32 @@ def sensitivity_figure(motion):
     import numpy
 
     pyplot = _pyplot()
-    figure, axis = pyplot.subplots(figsize=(7, 3.4), layout="constrained")
+    figure, axis = pyplot.subplots(figsize=(7, 3.6), layout="constrained")
     ratio = numpy.where(numpy.isfinite(motion.sensitivity), motion.sensitivity, numpy.nan)
     axis.semilogy(motion.trajectory.time, ratio)
     axis.axhline(1, color="black", linewidth=0.6)
+    for ticks in (axis.yaxis.set_major_formatter, axis.yaxis.set_minor_formatter):
+        ticks(_plain_log_formatter())
+    infeasible = numpy.isinf(motion.sensitivity)
+    if infeasible.any():
+        for t in motion.trajectory.time[infeasible]:
+            axis.axvline(t, color="red", alpha=0.25, linewidth=2)
+        axis.text(0.01, 0.97, "red: ±δ makes the motion infeasible", transform=axis.transAxes,
+                  va="top", fontsize=8, color="red")
     axis.set_xlabel("time (s)")
-    axis.set_ylabel("force ratio")
+    axis.set_ylabel("force ratio (dimensionless)")
     axis.set_title(f"‖u(θ·(1 ± {motion.perturbation:g}))‖ / ‖u(θ)‖, the larger of the two",
                    fontsize=10)
     axis.grid(alpha=0.3, which="both")
-    return figure
+    return finished(figure)
 
 
-def trajectory_figures(motion, configuration, points, directory: Path) -> dict:
+def trajectory_figures(motion, configuration, points, directory: Path, angles=None) -> dict:
     """Figures 7, 8 and 9 and the sensitivity, as PNG and SVG: {path: bytes}."""
     makers = {
         "figure7_configurations": lambda: configurations_figure(
             points, motion.trajectory.time, motion.trajectory.angles),
-        "figure8_angles_torques": lambda: angles_torques_figure(motion, configuration),
+        "figure8_angles_torques": lambda: angles_torques_figure(motion, configuration, angles),
         "figure9_forces": lambda: forces_figure(motion),
         "sensitivity": lambda: sensitivity_figure(motion),
     }

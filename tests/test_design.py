@@ -84,7 +84,8 @@ def test_each_panel_is_the_worst_case_over_the_hidden_variable(buchner_metrics):
     figure = workspace_figure(buchner_metrics, "condition")
     panels = [a for a in figure.axes if a.get_title()]
     assert [(a.get_xlabel(), a.get_ylabel(), a.get_title()) for a in panels] == [
-        ("φ₂", "φ₁", "max over φ₃"), ("φ₃", "φ₁", "max over φ₂"), ("φ₃", "φ₂", "max over φ₁")]
+        ("φ₂ (rad)", "φ₁ (rad)", "max over φ₃"), ("φ₃ (rad)", "φ₁ (rad)", "max over φ₂"),
+        ("φ₃ (rad)", "φ₂ (rad)", "max over φ₁")]
     shown = panels[0].collections[0].get_array().reshape(4, 4)
     assert numpy.allclose(shown, buchner_metrics.condition.max(axis=2))
     assert len(figure.axes) == 4  # three panels and the colour bar
