@@ -146,3 +146,130 @@ def test_the_library_takes_the_ranges_from_the_mechanism(buchner):
     ends = numpy.array([(a[0], a[-1]) for a in metrics.axes])
     assert numpy.allclose(ends, [(-numpy.pi / 2, 0), (-100 * numpy.pi / 180, 0),
                                  (-80 * numpy.pi / 180, 0)], rtol=1e-12, atol=0)
+
+
+# -- the figures' appearance, read from the Figure objects (no image comparison) ------------
+
+UNITS = {"S_norm": "(N·m)", "G_norm": "(m", "condition": "(dimensionless)",
+         "margin": "(dimensionless)"}
+
+
+def colour_bar(figure):
+    """The colour bar of a workspace figure (one panel's image carries it)."""
+    bars = [c.colorbar for a in figure.axes for c in a.collections
+            if getattr(c, "colorbar", None) is not None]
+    assert len(bars) == 1
+    return bars[0]
+
+
+@pytest.fixture(autouse=True)
+def close_figures():
+    yield
+    import matplotlib.pyplot
+
+    matplotlib.pyplot.close("all")
+
+
+def titles_fit(figure):
+    """Every title-like text (suptitle, footnote, panel titles) lies inside the figure."""
+    renderer = figure.canvas.get_renderer()
+    box = figure.bbox
+    texts = [t for t in [figure._suptitle, figure._supxlabel] + [a.title for a in figure.axes]
+             if t is not None and t.get_text() and t.get_visible()]
+    assert texts
+    for text in texts:
+        extent = text.get_window_extent(renderer)
+        assert (extent.x0 >= box.x0 - 0.5 and extent.x1 <= box.x1 + 0.5
+                and extent.y0 >= box.y0 - 0.5 and extent.y1 <= box.y1 + 0.5), text.get_text()
+
+
+def two_variables(metrics):
+    """The Buchner metrics at φ₃ = 0 as a two-variable workspace (a single panel)."""
+    from dataclasses import replace
+
+    return replace(metrics, configuration=metrics.configuration[:2], axes=metrics.axes[:2],
+                   **{m: numpy.asarray(getattr(metrics, m))[:, :, -1] for m in UNITS})
+
+
+def one_variable(metrics, **fields):
+    from dataclasses import replace
+
+    return replace(metrics, configuration=("q",), axes=(numpy.linspace(-1, 1, 4),),
+                   **{m: numpy.asarray(getattr(metrics, m))[:, 0, 0] for m in UNITS}, **fields)
+
+
+@pytest.mark.parametrize("metric", list(UNITS))
+def test_each_colour_bar_names_the_quantity_and_its_unit(buchner_metrics, metric):
+    label = colour_bar(workspace_figure(buchner_metrics, metric)).ax.get_ylabel()
+    assert UNITS[metric] in label
+    assert {"S_norm": "‖S", "G_norm": "‖G", "condition": "condition",
+            "margin": "margin"}[metric] in label
+
+
+def test_the_angle_axes_give_the_unit_and_the_sign_convention(buchner_metrics):
+    figure = workspace_figure(buchner_metrics, "S_norm", angles="relative")
+    panels = [a for a in figure.axes if a.get_title()]
+    for axis in panels:
+        for label in (axis.get_xlabel(), axis.get_ylabel()):
+            assert "(rad, + ccw)" in label
+    note = figure._supxlabel.get_text()
+    assert "hinge angles" in note and "counterclockwise" in note
+    # a network without a mechanism: the unit, but no convention the file did not state
+    assert workspace_figure(buchner_metrics, "S_norm")._supxlabel is None
+    line = workspace_figure(one_variable(buchner_metrics), "G_norm", angles="absolute").axes[0]
+    assert line.get_xlabel() == "q (rad, + ccw)" and line.get_ylabel() == "‖G(θ)‖₂ (m, i.e. N·m per N)"
+
+
+@pytest.mark.parametrize("metric", list(UNITS))
+@pytest.mark.parametrize("shape", ["three", "two", "one"])
+def test_every_title_fits_inside_its_figure(buchner_metrics, metric, shape):
+    metrics = {"three": buchner_metrics, "two": two_variables(buchner_metrics),
+               "one": one_variable(buchner_metrics)}[shape]
+    titles_fit(workspace_figure(metrics, metric, angles="relative"))
+
+
+@pytest.mark.parametrize("value, metric", [(0.0, "S_norm"), (0.6667, "margin"),
+                                           (1.0, "condition"), (0.0212, "G_norm")])
+def test_a_constant_field_gets_a_sensible_colour_range_and_says_so(buchner_metrics, value,
+                                                                   metric):
+    from dataclasses import replace
+
+    constant = replace(buchner_metrics, **{metric: numpy.full((4, 4, 4), value)})
+    bar = colour_bar(workspace_figure(constant, metric))
+    low, high = bar.norm.vmin, bar.norm.vmax
+    wide = 0.5 * value if value else 0.5  # not Matplotlib's ±10 % (±0.1 around 0)
+    assert low <= value < high and high - low >= wide
+    assert low >= (1.0 if metric == "condition" else 0.0)  # within the quantity's bounds
+    assert f"constant = {value:.4g}" in bar.ax.get_ylabel()
+    assert list(bar.get_ticks()) == [value]
+    line = workspace_figure(one_variable(constant), metric).axes[0]
+    bottom, top = line.get_ylim()
+    assert bottom <= value < top and top - bottom >= wide
+    assert any(f"constant = {value:.4g}" == t.get_text() for t in line.texts)
+
+
+def test_singular_configurations_are_past_the_colour_bar_not_its_top(buchner_metrics):
+    from dataclasses import replace
+
+    condition = numpy.array(buchner_metrics.condition, dtype=float)
+    condition[0, 0, 0] = numpy.inf
+    bar = colour_bar(workspace_figure(replace(buchner_metrics, condition=condition),
+                                      "condition"))
+    assert bar.extend == "max" and "∞" in bar.ax.get_ylabel()
+    assert bar.norm.vmax == pytest.approx(numpy.nanmax(condition[numpy.isfinite(condition)]))
+    assert colour_bar(workspace_figure(buchner_metrics, "condition")).extend == "neither"
+
+
+def test_a_figure_is_laid_out_once_and_saving_does_not_move_it(buchner_metrics, tmp_path):
+    from matplotlib.layout_engine import ConstrainedLayoutEngine
+
+    from fingerlike_cli.plots import rendered
+
+    figure = workspace_figure(buchner_metrics, "margin")
+    assert not isinstance(figure.get_layout_engine(), ConstrainedLayoutEngine)
+    before = [a.get_position(original=True).bounds for a in figure.axes]
+    files = rendered(figure, tmp_path / "m")
+    assert [a.get_position(original=True).bounds for a in figure.axes] == before
+    assert sorted(p.suffix for p in files) == [".png", ".svg"]
+    again = rendered(workspace_figure(buchner_metrics, "margin"), tmp_path / "m")
+    assert again == files  # byte for byte, PNG and SVG
