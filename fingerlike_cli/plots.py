@@ -241,7 +241,7 @@ def workspace_figures(metrics, directory: Path, angles=None) -> dict:
 def _series_style(k: int, samples: int, series: int) -> dict:
     """Line style and staggered markers of series ``k``: no two series look alike, and
     two that coincide still show both markers, one after the other."""
-    step = max(1, samples // 10)
+    step = max(series, samples // 10, 1)  # at least one sample per series: distinct offsets
     return {"linestyle": LINE_STYLES[k % len(LINE_STYLES)],
             "marker": MARKERS[k % len(MARKERS)], "markersize": 4,
             "markevery": ((k * step) // max(series, 1), step), "linewidth": 1.5}

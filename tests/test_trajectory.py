@@ -337,3 +337,110 @@ def test_angles_too_large_to_differentiate_are_an_error_not_zeros(tmp_path):
     (diagnostic,) = error.value.diagnostics
     assert diagnostic.message == "the values of `q` are too large to differentiate in floating point"
     assert (diagnostic.location.line, diagnostic.location.col) == (1, 1)
+
+
+# --- the trajectory figures (7, 8, 9, sensitivity), read from the Figure objects ------------
+
+@pytest.fixture(scope="module")
+def finger_motion():
+    from fingerlike_cli import api
+    from fingerlike_cli.motion import chain_points, default_amplitudes, follow
+
+    buchner = api.solve("buchner")
+    network = buchner.network
+    trajectory = flex_extend(network.configuration, default_amplitudes(network), 1.0, 41)
+    return network, follow(buchner, trajectory), chain_points(network, trajectory)
+
+
+@pytest.fixture(scope="module")
+def figures(finger_motion):
+    import matplotlib.pyplot
+
+    from fingerlike_cli.plots import (angles_torques_figure, configurations_figure,
+                                      forces_figure, sensitivity_figure)
+
+    network, motion, points = finger_motion
+    made = {"7": configurations_figure(points, motion.trajectory.time, motion.trajectory.angles),
+            "8": angles_torques_figure(motion, network.configuration, "relative"),
+            "9": forces_figure(motion), "sensitivity": sensitivity_figure(motion)}
+    yield made
+    for figure in made.values():
+        matplotlib.pyplot.close(figure)
+
+
+def data_lines(axis):
+    return [line for line in axis.get_lines() if not line.get_label().startswith("_")]
+
+
+@pytest.mark.parametrize("which", ["7", "8", "9", "sensitivity"])
+def test_every_title_of_a_trajectory_figure_fits_inside_it(figures, which):
+    figure = figures[which]
+    renderer = figure.canvas.get_renderer()
+    texts = [t for t in [figure._suptitle, figure._supxlabel] + [a.title for a in figure.axes]
+             if t is not None and t.get_text()]
+    assert texts
+    for text in texts:
+        box = text.get_window_extent(renderer)
+        assert box.x0 >= -0.5 and box.x1 <= figure.bbox.width + 0.5, text.get_text()
+        assert box.y0 >= -0.5 and box.y1 <= figure.bbox.height + 0.5, text.get_text()
+
+
+@pytest.mark.parametrize("which", ["8", "9"])
+def test_legends_sit_beside_the_axes_off_the_data(figures, which):
+    figure = figures[which]
+    renderer = figure.canvas.get_renderer()
+    for axis in figure.axes:
+        legend = axis.get_legend()
+        assert legend is not None
+        assert legend.get_window_extent(renderer).x0 >= axis.get_window_extent(renderer).x1
+        assert legend.get_window_extent(renderer).x1 <= figure.bbox.width + 0.5  # not clipped
+
+
+def test_figure_7_has_a_time_colour_bar_instead_of_legends_on_the_chains(figures):
+    flexing, extending, bar = figures["7"].axes
+    assert flexing.get_legend() is None and extending.get_legend() is None
+    assert bar.get_ylabel() == "time (s)"
+    assert [l.get_label() for l in data_lines(flexing)][0] == "0.00 s"  # each chain its time
+
+
+@pytest.mark.parametrize("which", ["8", "9"])
+def test_series_that_coincide_still_look_different(figures, finger_motion, which):
+    for axis in figures[which].axes:
+        lines = data_lines(axis)
+        looks = [(str(l.get_linestyle()), l.get_marker()) for l in lines]
+        assert len(set(looks)) == len(lines) >= 3
+        assert len({l.get_markevery() for l in lines}) == len(lines)  # staggered markers
+    if which == "9":  # the taut solution keeps F3 and F5 on top of each other (0 N) mostly
+        lines = data_lines(figures["9"].axes[1])
+        _, motion, _ = finger_motion
+        same = numpy.isclose(motion.nonnegative[:, 2], motion.nonnegative[:, 4], atol=1e-6)
+        assert same.mean() > 0.5
+        assert lines[2].get_linestyle() != lines[4].get_linestyle()
+        assert lines[2].get_marker() != lines[4].get_marker()
+
+
+def test_angles_and_torques_give_their_units_and_the_sign_convention(figures):
+    figure = figures["8"]
+    angles, torques = figure.axes
+    assert angles.get_ylabel() == "hinge angle (degrees, + ccw)"
+    assert torques.get_ylabel() == "joint torque (N·mm, + ccw)"
+    note = figure._supxlabel.get_text()
+    assert "hinge angles" in note and "counterclockwise" in note
+
+
+def test_the_log_axis_ticks_are_plain_numbers(figures):
+    figure = figures["sensitivity"]
+    figure.canvas.draw()
+    axis = figure.axes[0]
+    labels = [t.get_text() for t in axis.yaxis.get_ticklabels(which="both") if t.get_text()]
+    assert len(labels) >= 3
+    for label in labels:
+        assert "times" not in label and "^" not in label and "$" not in label, label
+        float(label)
+    # far from 1 the powers of ten stay scientific, and read as such
+    from fingerlike_cli.plots import _plain_log_formatter
+
+    formatter = _plain_log_formatter()
+    formatter.set_axis(axis.yaxis)
+    formatter.set_locs([1e-6, 1e-5])
+    assert "10^{-6}" in formatter(1e-6) and formatter(50.0) in ("50", "")
