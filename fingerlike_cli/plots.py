@@ -182,14 +182,15 @@ def workspace_figure(metrics, metric: str, angles=None):
         axis.set_xlabel(_angle_label(names[0], angles))
         axis.set_ylabel(quantity)
         axis.grid(alpha=0.3)
-        if constant is not None:
-            axis.set_ylim(vmin, vmax)
+        if constant is not None:  # padded, so a value at the range's floor stays in view
+            pad = 0.05 * (vmax - vmin)
+            axis.set_ylim(vmin - pad, vmax + pad)
             axis.text(0.02, 0.95, _constant_text(constant), transform=axis.transAxes,
                       va="top", fontsize=9)
         if numpy.isinf(values).any():
             axis.text(0.98, 0.95, "gaps: G loses rank (∞)", transform=axis.transAxes,
                       ha="right", va="top", fontsize=9)
-        figure.suptitle(title, fontsize=11)
+        figure.suptitle(title.split(" (grey")[0], fontsize=11)  # a line has no grey cells
         _convention_note(figure, angles)
         return finished(figure)
     pairs = list(itertools.combinations(range(len(names)), 2))
