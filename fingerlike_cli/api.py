@@ -10,6 +10,8 @@ Everything the CLI does is available here for Python users::
     metrics = api.workspace(result)        # section 4.4's design metrics on a grid
     motion = api.follow(result)            # forces along the memo's 1 s motion
     motion.torque, motion.min_norm, motion.nonnegative, motion.sensitivity
+    dynamics = api.dynamics("buchner")     # M(θ), C(θ, θ̇), N(θ) of Corollary 1
+    dynamics.M, dynamics.C, dynamics.N, dynamics.velocities
 """
 
 from __future__ import annotations
@@ -31,6 +33,20 @@ def solve(network: Network | str):
     if isinstance(network, str):
         network = load(network)
     return actuator_torques(network)
+
+
+def dynamics(network: Network | str):
+    """M(θ), C(θ, θ̇), N(θ) of the network's `mechanism:` (:class:`~fingerlike_cli.mechanics.Dynamics`).
+
+    Rows and columns follow the file's `configuration` (the rows of G and S);
+    ``velocities`` are the θ̇ symbols of C.  A network without a `mechanism:` section
+    raises :class:`~fingerlike_cli.errors.EvaluationError`, located at the file.
+    """
+    from .dynamics import network_dynamics
+
+    if isinstance(network, str):
+        network = load(network)
+    return network_dynamics(network)
 
 
 def evaluate(torques, **values) -> dict:

@@ -109,6 +109,39 @@ def solve(network, output_format, at):
 
 
 @main.command()
+@click.argument("network")
+@click.option("--format", "output_format", type=click.Choice(["text", "latex", "json"]),
+              default="text", show_default=True, help="How to print M, C and N.")
+@click.option("--at", "at", metavar="NAME=VALUE,...",
+              help="Evaluate numerically (velocities as phi1_dot=...); values missing here "
+                   "come from the file's parameters.")
+@_report_errors
+def dynamics(network, output_format, at):
+    """M(θ), C(θ, θ̇) and N(θ) of NETWORK's `mechanism:` (Corollary 1's left-hand side)."""
+    from . import api
+    from .dynamics import evaluate_dynamics, named_dynamics, velocity_names
+    from .model import load_network
+    from .numeric import AssignmentError, parse_assignments
+    from .render import dynamics_json, dynamics_latex, dynamics_text
+
+    if at is not None and output_format == "latex":
+        raise click.BadParameter("--at is not available with --format latex", param_hint="--at")
+    model = load_network(_resolve(network))
+    try:
+        assignments = parse_assignments(at, model, velocity_names(model))
+    except AssignmentError as exc:
+        raise click.BadParameter(str(exc), param_hint="--at") from None
+    named = named_dynamics(model, api.dynamics(model))
+    numeric = evaluate_dynamics(named, assignments) if at is not None else None
+    if output_format == "json":
+        click.echo(json.dumps(dynamics_json(named, numeric), indent=2))
+    elif output_format == "latex":
+        click.echo(dynamics_latex(named), nl=False)
+    else:
+        click.echo(dynamics_text(named, numeric), nl=False)
+
+
+@main.command()
 @_report_errors
 def examples():
     """List the bundled networks (usable by name from any folder)."""

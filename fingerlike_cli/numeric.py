@@ -39,17 +39,21 @@ def key_values(text: str | None, form: str = "name=value") -> list:
     return pairs
 
 
-def parse_assignments(text: str | None, network) -> dict:
-    """``"phi1=0.1,phi2=pi/4"`` -> {name: exact SymPy number}, names checked against the network."""
+def parse_assignments(text: str | None, network, velocities=()) -> dict:
+    """``"phi1=0.1,phi2=pi/4"`` -> {name: exact SymPy number}, names checked against the network.
+
+    ``velocities``: names of θ̇ that may be given too (``phi1_dot``, for C(θ, θ̇)).
+    """
     if not text:
         return {}
-    known = set(network.configuration) | {p.name for p in network.parameters}
+    known = set(network.configuration) | {p.name for p in network.parameters} | set(velocities)
+    kinds = "a configuration variable, velocity" if velocities else "a configuration variable"
     values = {}
     for name, value in key_values(text):
         if name in network.inputs:
             raise AssignmentError(f"`{name}` is an input: G and S do not depend on the inputs")
         if name not in known:
-            raise AssignmentError(f"`{name}` is not a configuration variable or parameter of "
+            raise AssignmentError(f"`{name}` is not {kinds} or parameter of "
                                   f"`{network.name}`{did_you_mean(name, known)}")
         values[name] = _real_number(value, "--at", f"the value of `{name}`",
                                     f"the value of `{name}` must be a real number")
@@ -78,7 +82,9 @@ def substitution(network, assignments: dict, needed) -> dict:
         else:
             missing.append(sym.name)
     if missing:
-        roles = ["configuration variable" if m in network.configuration else "parameter" for m in missing]
+        parameters = {p.name for p in network.parameters}
+        roles = ["configuration variable" if m in network.configuration else
+                 "parameter" if m in parameters else "velocity" for m in missing]
         listed = ", ".join(f"`{m}` ({r})" for m, r in zip(missing, roles))
         raise EvaluationError(Diagnostic(
             SourceLocation(network.path), f"no value for {listed}: give it with --at "

@@ -39,8 +39,17 @@ def unicode_name(name: str) -> str:
     return stem + "′" * len(match.group("primes")) + match.group("digits").translate(_SUBSCRIPT)
 
 
-def unicode_text(expr) -> str:
-    """One line of Unicode maths for ``expr``."""
+def dotted_name(name: str) -> str:
+    """The time derivative's name: ``phi1`` → ``φ̇₁``, ``theta`` → ``θ̇`` (a combining dot)."""
+    text = unicode_name(name)
+    stem = len(text.rstrip("′₀₁₂₃₄₅₆₇₈₉"))
+    return text[:stem] + "\u0307" + text[stem:]
+
+
+def unicode_text(expr, names: dict | None = None) -> str:
+    """One line of Unicode maths for ``expr``; ``names`` (Symbol -> text) overrides names."""
+    if names:
+        return _printer("unicode", names).doprint(expr)
     return _printer("unicode").doprint(expr)
 
 
@@ -59,8 +68,10 @@ def _printer_classes():
             return f"abs({self._print(expr.args[0])})"
 
     class UnicodePrinter(StrPrinter):
+        _default_settings = {**StrPrinter._default_settings, "symbol_names": {}}
+
         def _print_Symbol(self, expr):
-            return unicode_name(expr.name)
+            return self._settings["symbol_names"].get(expr) or unicode_name(expr.name)
 
         def _print_Pow(self, expr, rational=False):
             exponent = expr.exp
@@ -90,8 +101,11 @@ def _printer_classes():
 _PRINTERS: dict = {}
 
 
-def _printer(kind: str):
+def _printer(kind: str, names: dict | None = None):
     """A printer instance; the classes are built on first use so importing stays cheap."""
     if not _PRINTERS:
         _PRINTERS.update(_printer_classes())
-    return _PRINTERS[kind](settings={"order": "lex"} if kind == "file" else {})
+    settings = {"order": "lex"} if kind == "file" else {}
+    if names:
+        settings["symbol_names"] = names
+    return _PRINTERS[kind](settings=settings)

@@ -1,13 +1,16 @@
-"""What `fingerlike solve` prints: text, LaTeX and the JSON contract of the design.
+"""What `fingerlike solve` and `fingerlike dynamics` print: text, LaTeX and JSON.
 
 The JSON object (``solve --format json``) is a contract: ``configuration``,
 ``inputs``, ``parameters`` (in file order), ``parameter_values`` (name -> number
 or null), ``G`` (rows of expression strings our parser reads back), ``S``,
 ``torque_branches``, ``well_posed`` and, when it is false, ``diagnostics``.
-With ``--at`` G and S are numbers.
+With ``--at`` G and S are numbers.  ``dynamics --format json`` has the same style:
+``configuration``, ``velocities`` (the names θ̇ prints with), ``M``, ``C``, ``N``.
 """
 
 from __future__ import annotations
+
+COLUMNS = ("S", "N")  # printed as vectors: one index per entry
 
 
 def expression_text(expr) -> str:
@@ -74,9 +77,7 @@ def solve_json(network, torques=None, diagnostics=(), numeric=None) -> dict:
         result["G"], result["S"] = numeric["G"], [row[0] for row in numeric["S"]]
         result["at"] = numeric["at"]
     elif torques is not None:
-        result["G"] = [[expression_text(torques.G[i, j]) for j in range(torques.G.cols)]
-                       for i in range(torques.G.rows)]
-        result["S"] = [expression_text(s) for s in torques.S]
+        result["G"], result["S"] = _matrix_json(torques.G, False), _matrix_json(torques.S, True)
     else:
         result["G"], result["S"] = None, None
     result["summary"] = network_summary(network, torques.solution.tableau if torques else None)
@@ -106,12 +107,12 @@ def _graph_lines(tableau) -> list[str]:
     return lines
 
 
-def _entry(name: str, indices, expr) -> str:
-    """``G₂₁ = …``: one entry of G or S as a line of Unicode maths (``G₁,₁₀`` past 9)."""
+def _entry(name: str, indices, expr, names=None) -> str:
+    """``G₂₁ = …``: one entry of a matrix as a line of Unicode maths (``G₁,₁₀`` past 9)."""
     from .printing import subscript, unicode_text
 
     label = ("" if all(i < 10 for i in indices) else ",").join(subscript(i) for i in indices)
-    return f"{name}{label} = {unicode_text(expr)}"
+    return f"{name}{label} = {unicode_text(expr, names)}"
 
 
 def solve_text(network, torques, expectation_problems=(), numeric=None) -> str:
@@ -137,24 +138,34 @@ def solve_text(network, torques, expectation_problems=(), numeric=None) -> str:
             lines.append("  expect: G and S match the file's `expect:` block")
     lines.append("")
     lines.append("τ = G(θ)·u + S(θ)")
+    lines += _matrix_lines((("G", torques.G), ("S", torques.S)), numeric)
+    return "\n".join(lines) + "\n"
+
+
+def _matrix_lines(matrices, numeric=None, names=None) -> list[str]:
+    """The entries of each (name, SymPy matrix), or with ``numeric`` its numbers at ``at``.
+
+    The columns S and N are numbered with one index (``S₂``), matrices with two (``G₂₁``).
+    """
+    lines = []
     if numeric is not None:
         at = ", ".join(f"{k}={v}" for k, v in numeric["at"].items())
         lines.append(f"at {at}" if at else "at the file's parameter values")
         lines.append("")
-        width = max([len(f"{v:.6g}") for row in numeric["G"] + numeric["S"] for v in row] + [1])
-        lines.append("G =")
-        lines += ["  [" + "  ".join(f"{v:>{width}.6g}" for v in row) + "]" for row in numeric["G"]]
-        lines.append("S =")
-        lines += ["  [" + f"{row[0]:>{width}.6g}" + "]" for row in numeric["S"]]
-        return "\n".join(lines) + "\n"
-    lines.append("")
-    for i in range(torques.G.rows):
-        for j in range(torques.G.cols):
-            lines.append(_entry("G", (i + 1, j + 1), torques.G[i, j]))
-    lines.append("")
-    for i in range(torques.S.rows):
-        lines.append(_entry("S", (i + 1,), torques.S[i]))
-    return "\n".join(lines) + "\n"
+        width = max([len(f"{v:.6g}") for name, _ in matrices for row in numeric[name]
+                     for v in row] + [1])
+        for name, _ in matrices:
+            lines.append(f"{name} =")
+            lines += ["  [" + "  ".join(f"{v:>{width}.6g}" for v in row) + "]"
+                      for row in numeric[name]]
+        return lines
+    for name, matrix in matrices:
+        lines.append("")
+        for i in range(matrix.rows):
+            for j in range(matrix.cols):
+                indices = (i + 1,) if name in COLUMNS else (i + 1, j + 1)
+                lines.append(_entry(name, indices, matrix[i, j], names))
+    return lines
 
 
 def latex_symbol_names(network) -> dict:
@@ -164,17 +175,88 @@ def latex_symbol_names(network) -> dict:
 
 def solve_latex(network, torques) -> str:
     """G and S as a LaTeX fragment (``align*``), for pasting into a document."""
+    theta = _latex_configuration(network)
+    return _latex_align(f"{network.name}: tau = G({theta}) u + S({theta})",
+                        (("G", torques.G), ("S", torques.S)), latex_symbol_names(network))
+
+
+def _latex_configuration(network) -> str:
     import sympy
 
+    return ", ".join(sympy.latex(s) for s in network.configuration_symbols)
+
+
+def _latex_align(comment: str, matrices, names: dict) -> str:
+    """``% comment`` and an ``align*`` block, one ``NAME &= (matrix)`` line per matrix."""
+    import sympy
+
+    rows = [f"{name} &= {sympy.latex(matrix, symbol_names=names, mat_delim='(')}"
+            for name, matrix in matrices]
+    return f"% {comment}\n\\begin{{align*}}\n" + " \\\\\n".join(rows) + "\n\\end{align*}\n"
+
+
+def _matrix_json(matrix, column: bool):
+    """Rows of expression strings in the file's syntax (a column: one string per entry)."""
+    rows = [[expression_text(matrix[i, j]) for j in range(matrix.cols)] for i in range(matrix.rows)]
+    return [row[0] for row in rows] if column else rows
+
+
+def dynamics_json(named, numeric=None) -> dict:
+    """`dynamics --format json`: ``configuration``, ``velocities`` (the names of θ̇ as they
+    print in C), ``parameters``, ``parameter_values``, and M, C (rows) and N (a list) of
+    expression strings in the file's syntax; with ``numeric``, numbers and ``at``."""
+    network = named.network
+    result = {
+        "name": network.name,
+        "title": network.title,
+        "configuration": list(network.configuration),
+        "velocities": list(named.velocities),
+        "parameters": [p.name for p in network.parameters],
+        "parameter_values": {p.name: json_number(p.value) for p in network.parameters},
+    }
+    for kind, matrix in named.matrices:
+        if numeric is not None:
+            result[kind] = [row[0] for row in numeric[kind]] if kind in COLUMNS else numeric[kind]
+        else:
+            result[kind] = _matrix_json(matrix, kind in COLUMNS)
+    if numeric is not None:
+        result["at"] = numeric["at"]
+    return result
+
+
+def dynamics_text(named, numeric=None) -> str:
+    """M, C and N entry by entry (``M₁₁ = …``), after what the mechanism is."""
+    from .printing import dotted_name
+
+    network = named.network
+    mechanism = network.mechanism
+    links = ", ".join(link.name or link.joint for link in mechanism.links)
+    gravity = ", ".join(expression_text(g) if g.free_symbols else f"{float(g):g}"
+                        for g in mechanism.gravity)
+    lines = [f"{network.name}: {network.title}" if network.title else network.name,
+             f"  mechanism: planar serial chain of {len(mechanism.links)} links ({links}), "
+             f"{mechanism.angles} angles, gravity ({gravity}) m/s²",
+             f"  configuration: {', '.join(network.configuration)}; velocities: "
+             f"{', '.join(named.velocities)}",
+             "",
+             "M(θ)·θ̈ + C(θ, θ̇)·θ̇ + N(θ) = τ  (Corollary 1)"]
+    dots = {named.symbols[v]: dotted_name(q) for v, q in zip(named.velocities,
+                                                             network.configuration)}
+    lines += _matrix_lines(named.matrices, numeric, dots)
+    return "\n".join(lines) + "\n"
+
+
+def dynamics_latex(named) -> str:
+    """M, C and N as a LaTeX fragment (``align*``), θ̇ written with dots."""
+    import sympy
+
+    network = named.network
     names = latex_symbol_names(network)
-    G = sympy.latex(torques.G, symbol_names=names, mat_delim="(")
-    S = sympy.latex(torques.S, symbol_names=names, mat_delim="(")
-    theta = ", ".join(sympy.latex(s) for s in network.configuration_symbols)
-    return (f"% {network.name}: tau = G({theta}) u + S({theta})\n"
-            "\\begin{align*}\n"
-            f"G &= {G} \\\\\n"
-            f"S &= {S}\n"
-            "\\end{align*}\n")
+    names.update({named.symbols[v]: rf"\dot{{{sympy.latex(network.symbols[q])}}}"
+                  for v, q in zip(named.velocities, network.configuration)})
+    theta = _latex_configuration(network)
+    return _latex_align(f"{network.name}: M({theta}) ddtheta + C({theta}, dtheta) dtheta "
+                        f"+ N({theta}) = tau", named.matrices, names)
 
 
 def forces_json(network, result) -> dict:
