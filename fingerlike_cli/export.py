@@ -1,4 +1,4 @@
-"""Exports of G(θ) and S(θ): C99, Python (NumPy), LaTeX and JSON, through Jinja templates.
+"""Exports of G(θ) and S(θ) (and M, C, N): C99, Python (NumPy), LaTeX and JSON, through Jinja.
 
 This module owns ``fingerlike export``.  One exporter layer serves every format
 (the shape of pydy's ``codegen``): the code here decides the maths, the
@@ -12,6 +12,12 @@ templates in ``templates/`` decide only the layout of the files.
 * **Common subexpressions** (:func:`common_subexpressions`): ``sympy.cse`` over
   a block of entries.  There are three blocks: G alone, S alone, and G and S
   together (the ``NAME_GS`` function, whose temporaries serve both).
+* **Dynamics**: a network with a `mechanism:` section also exports M(θ), C(θ, θ̇)
+  and N(θ) of Corollary 1 (:mod:`dynamics`), one block each: ``NAME_M(theta, p, M)``,
+  ``NAME_C(theta, theta_dot, p, C)`` (``theta_dot`` in the order of ``theta``) and
+  ``NAME_N(theta, p, N)``, M and C row-major; in Python ``M(theta, p)``,
+  ``C(theta, theta_dot, p)``, ``N(theta, p)``.  Without a mechanism the files are
+  exactly what they were before dynamics existed.
 * **Printers**: SymPy's C99 printer (:class:`CPrinter`: small integer powers
   multiplied out, rationals and number constants as exact doubles, only
   ``<math.h>``), its NumPy printer (:class:`NumPyModulePrinter`: the module
@@ -45,6 +51,16 @@ from . import __version__
 from .errors import Diagnostic, FingerlikeError, SourceLocation
 
 FORMATS = ("c", "python", "latex", "json")
+VECTORS = ("S", "N")  # exported as vectors, one index per entry
+# function -> (the arrays it reads, the arrays it writes, what it is, for a comment)
+FUNCTIONS = {
+    "G": (("theta", "p"), ("G",), ""),
+    "S": (("theta", "p"), ("S",), ""),
+    "GS": (("theta", "p"), ("G", "S"), ""),
+    "M": (("theta", "p"), ("M",), "the mass matrix"),
+    "C": (("theta", "theta_dot", "p"), ("C",), "Coriolis and centrifugal terms, C theta_dot"),
+    "N": (("theta", "p"), ("N",), "gravity, dV/dtheta"),
+}
 # format -> ((template name, output file name pattern), ...)
 TEMPLATES = {
     "c": (("c_header.h.j2", "{name}.h"), ("c_source.c.j2", "{name}.c")),
@@ -75,6 +91,7 @@ class Layout:
     inputs: tuple  # names, the columns of G
     parameters: tuple  # names, p[k], every parameter of the file in file order
     symbols: dict  # name -> SymPy symbol
+    velocities: tuple = ()  # SymPy symbols of θ̇, theta_dot[i] (networks with a mechanism)
 
     @property
     def theta_symbols(self) -> tuple:
@@ -93,24 +110,51 @@ class Layout:
         return len(self.inputs)
 
 
-def layout(network) -> Layout:
+def layout(network, named=None) -> Layout:
+    """The argument layout; with ``named`` (:class:`dynamics.NamedDynamics`), θ̇ too."""
+    velocities = tuple(named.symbols[v] for v in named.velocities) if named is not None else ()
     return Layout(tuple(network.configuration), tuple(network.inputs),
-                  tuple(p.name for p in network.parameters), dict(network.symbols))
+                  tuple(p.name for p in network.parameters), dict(network.symbols), velocities)
+
+
+def exported_dynamics(network):
+    """The network's :class:`dynamics.NamedDynamics`, or None without a `mechanism:`."""
+    from .dynamics import named_dynamics
+
+    return named_dynamics(network) if network.mechanism is not None else None
+
+
+def _matrix_entries(kind: str, matrix) -> list:
+    """(kind, flat index, row, column, expression) of every entry, row-major; a column
+    vector (S, N) has no column index."""
+    if kind in VECTORS:
+        return [(kind, i, i, None, matrix[i]) for i in range(matrix.rows)]
+    return [(kind, i * matrix.cols + j, i, j, matrix[i, j])
+            for i in range(matrix.rows) for j in range(matrix.cols)]
+
+
+def _checked(entries, allowed, what: str, network_name: str, known: str):
+    stray = set().union(*(e[4].free_symbols for e in entries)) - set(allowed)
+    if stray:
+        names = ", ".join(f"`{s}`" for s in sorted(stray, key=str))
+        raise ExportError(f"{what} of `{network_name}` depends on {names}, which is {known}")
+    return entries
 
 
 def _entries(torques, lay: Layout):
     """(kind, flat index, row, column, expression) of every entry of G (row-major), then S."""
-    G, S = torques.G, torques.S
-    allowed = set(lay.theta_symbols) | set(lay.parameter_symbols)
-    entries = [("G", i * lay.columns + j, i, j, G[i, j])
-               for i in range(lay.rows) for j in range(lay.columns)]
-    entries += [("S", i, i, None, S[i]) for i in range(lay.rows)]
-    stray = set().union(*(e[4].free_symbols for e in entries)) - allowed
-    if stray:  # G and S depend only on θ and the parameters (Theorem 2)
-        names = ", ".join(f"`{s}`" for s in sorted(stray, key=str))
-        raise ExportError(f"G or S of `{torques.network.name}` depends on {names}, which is "
-                          "neither a configuration variable nor a parameter")
-    return entries
+    entries = _matrix_entries("G", torques.G) + _matrix_entries("S", torques.S)
+    # G and S depend only on θ and the parameters (Theorem 2)
+    return _checked(entries, (*lay.theta_symbols, *lay.parameter_symbols), "G or S",
+                    torques.network.name, "neither a configuration variable nor a parameter")
+
+
+def _dynamics_entries(named, lay: Layout):
+    """The entries of M, C (row-major) and N, θ̇ as ``lay.velocities``."""
+    entries = [e for kind, matrix in named.matrices for e in _matrix_entries(kind, matrix)]
+    return _checked(entries, (*lay.theta_symbols, *lay.velocities, *lay.parameter_symbols),
+                    "M, C or N", named.network.name,
+                    "neither a configuration variable, a velocity nor a parameter")
 
 
 # -- common subexpressions -----------------------------------------------------------
@@ -239,26 +283,38 @@ def _print_code(printer, expr, where: str) -> str:
 class Assignment:
     target: str  # C: G[3]; Python: G[..., 0, 3]
     code: str
-    kind: str  # "G" or "S"
+    kind: str  # "G", "S", "M", "C" or "N"
     row: str  # the configuration variable of the row
-    column: str | None  # the input of the column (G only)
+    column: str | None  # the input (G) or configuration variable (M, C) of the column
 
 
 @dataclass(frozen=True)
 class Function:
     """One exported function: its name, temporaries and assignments, printed."""
 
-    name: str  # G, S or GS (the C name is NAME_G ...)
-    outputs: tuple  # "G", "S" or both
+    name: str  # G, S, GS, M, C or N (the C name is NAME_G ...)
+    outputs: tuple  # "G", "S" or both; "M", "C" or "N"
     temporaries: tuple  # (name, code)
     assignments: tuple  # Assignment
     unused: tuple  # argument names the body does not read (C: (void)x;)
+    arguments: tuple = ("theta", "p")  # the arrays it reads, in order (C: theta_dot too)
+    description: str = ""  # what it computes, for a comment ("" for G and S)
+    allocations: tuple = ()  # (output, shape text): Python's numpy.zeros(batch + shape)
+
+
+def _shape(lay: Layout, kind: str) -> str:
+    """The shape of one output array for Python, as text: ``(3, 5)``, ``(3,)``."""
+    if kind in VECTORS:
+        return f"({lay.rows},)"
+    return f"({lay.rows}, {lay.columns if kind == 'G' else lay.rows})"
 
 
 def _functions(blocks: dict, lay: Layout, printer, target, language: str, skip_zeros: bool):
-    """Print the three blocks (G, S, GS) with ``printer``; ``target(kind, k, i, j)``."""
+    """Print the blocks (G, S, GS; M, C, N) with ``printer``; ``target(kind, k, i, j)``."""
     functions = []
-    theta_set, p_set = set(lay.theta_symbols), set(lay.parameter_symbols)
+    reads = {"theta": set(lay.theta_symbols), "theta_dot": set(lay.velocities),
+             "p": set(lay.parameter_symbols)}
+    columns = {"G": lay.inputs, "M": lay.configuration, "C": lay.configuration}
     for name, block in blocks.items():
         names = printer.names
         temporaries = []
@@ -277,30 +333,35 @@ def _functions(blocks: dict, lay: Layout, printer, target, language: str, skip_z
             assignments.append(Assignment(target(kind, k, i, j),
                                           _print_code(printer, expr, f"the {language} of {name}"),
                                           kind, lay.configuration[i],
-                                          lay.inputs[j] if j is not None else None))
-        outputs = tuple(kind for kind in ("G", "S") if kind in name)
-        unused = []
-        if not used & theta_set:
-            unused.append("theta")
-        if not used & p_set:
-            unused.append("p")
+                                          columns[kind][j] if j is not None else None))
+        arguments, outputs, description = FUNCTIONS[name]
+        unused = [argument for argument in arguments if not used & reads[argument]]
         unused += [kind for kind in outputs
                    if not any(e[0] == kind for e in block.entries)]  # an empty G (no inputs)
         functions.append(Function(name, outputs, tuple(temporaries), tuple(assignments),
-                                  tuple(unused)))
+                                  tuple(unused), arguments, description,
+                                  tuple((kind, _shape(lay, kind)) for kind in outputs)))
     return functions
 
 
-def _blocks(torques, lay: Layout) -> dict:
+def _blocks(torques, lay: Layout, named=None) -> dict:
+    """G, S and GS; with ``named`` (:class:`dynamics.NamedDynamics`), M, C and N too."""
     entries = _entries(torques, lay)
-    return {"G": common_subexpressions([e for e in entries if e[0] == "G"]),
-            "S": common_subexpressions([e for e in entries if e[0] == "S"]),
-            "GS": common_subexpressions(entries)}
+    blocks = {"G": common_subexpressions([e for e in entries if e[0] == "G"]),
+              "S": common_subexpressions([e for e in entries if e[0] == "S"]),
+              "GS": common_subexpressions(entries)}
+    if named is not None:
+        dynamics = _dynamics_entries(named, lay)
+        blocks.update({kind: common_subexpressions([e for e in dynamics if e[0] == kind])
+                       for kind, _ in named.matrices})
+    return blocks
 
 
-def _argument_names(lay: Layout, theta: str, p: str) -> dict:
+def _argument_names(lay: Layout, theta: str, p: str, theta_dot: str | None = None) -> dict:
     names = {lay.symbols[n]: theta.format(i) for i, n in enumerate(lay.configuration)}
     names.update({lay.symbols[n]: p.format(k) for k, n in enumerate(lay.parameters)})
+    if theta_dot is not None:
+        names.update({s: theta_dot.format(i) for i, s in enumerate(lay.velocities)})
     return names
 
 
@@ -377,6 +438,7 @@ def _common_context(torques) -> dict:
         "parameters": table["parameters"],
         "parameters_without_value": missing,
         "torque_branches": list(torques.torque_branches),
+        "dynamics": network.mechanism is not None,  # NAME_M, NAME_C, NAME_N are exported
     }
 
 
@@ -717,12 +779,14 @@ def _render_all(fmt: str, context: dict, template_dir) -> dict:
 # -- one function per format -------------------------------------------------------------
 
 def c_context(torques) -> dict:
-    """What the C templates see: the layout, and NAME_G, NAME_S, NAME_GS printed."""
+    """What the C templates see: the layout, and NAME_G, NAME_S, NAME_GS printed (and
+    NAME_M, NAME_C, NAME_N for a network with a `mechanism:`)."""
     CPrinter, _ = _printer_classes()
     network = torques.network
-    lay = layout(network)
-    printer = CPrinter(_argument_names(lay, "theta[{}]", "p[{}]"))
-    functions = _functions(_blocks(torques, lay), lay, printer,
+    named = exported_dynamics(network)
+    lay = layout(network, named)
+    printer = CPrinter(_argument_names(lay, "theta[{}]", "p[{}]", "theta_dot[{}]"))
+    functions = _functions(_blocks(torques, lay, named), lay, printer,
                            lambda kind, k, i, j: f"{kind}[{k}]", "C", skip_zeros=False)
     context = _common_context(torques)
     context.update(functions=functions, guard=f"FINGERLIKE_{network.name.upper()}_H",
@@ -731,16 +795,18 @@ def c_context(torques) -> dict:
 
 
 def python_context(torques) -> dict:
-    """What the Python template sees: the layout, and G, S, GS printed for NumPy."""
+    """What the Python template sees: the layout, and G, S, GS (M, C, N) printed for NumPy."""
     _, NumPyModulePrinter = _printer_classes()
     network = torques.network
-    lay = layout(network)
-    printer = NumPyModulePrinter(_argument_names(lay, "theta[..., {}]", "p[..., {}]"))
+    named = exported_dynamics(network)
+    lay = layout(network, named)
+    printer = NumPyModulePrinter(_argument_names(lay, "theta[..., {}]", "p[..., {}]",
+                                                 "theta_dot[..., {}]"))
 
     def target(kind, k, i, j):
-        return f"{kind}[..., {i}, {j}]" if kind == "G" else f"{kind}[..., {i}]"
+        return f"{kind}[..., {i}]" if j is None else f"{kind}[..., {i}, {j}]"
 
-    functions = _functions(_blocks(torques, lay), lay, printer, target, "Python",
+    functions = _functions(_blocks(torques, lay, named), lay, printer, target, "Python",
                            skip_zeros=True)
     modules = set(printer.module_imports)
     if not modules <= {"numpy"}:  # pragma: no cover (the printers of our functions need numpy)

@@ -191,7 +191,7 @@ def compile_c(torques, folder: Path) -> Path:
     return exe
 
 
-def check_object_symbols(folder: Path, name: str):
+def check_object_symbols(folder: Path, name: str, dynamics: bool = False):
     """No globals, no allocation: the object defines the three functions only and needs
     nothing beyond libm."""
     nm = shutil.which("nm")
@@ -200,7 +200,8 @@ def check_object_symbols(folder: Path, name: str):
     defined = subprocess.run([nm, "--defined-only", f"{name}.o"], cwd=folder,
                              capture_output=True, text=True, check=True).stdout.split("\n")
     symbols = {line.split()[-1]: line.split()[-2] for line in defined if line.strip()}
-    assert symbols == {f"{name}_G": "T", f"{name}_S": "T", f"{name}_GS": "T"}
+    functions = ("G", "S", "GS") + (("M", "C", "N") if dynamics else ())
+    assert symbols == {f"{name}_{f}": "T" for f in functions}
     undefined = subprocess.run([nm, "--undefined-only", f"{name}.o"], cwd=folder,
                                capture_output=True, text=True, check=True).stdout.split()
     libm = {"sin", "cos", "tan", "asin", "acos", "atan", "atan2", "sinh", "cosh", "tanh", "exp",
@@ -216,7 +217,7 @@ def test_c_compiles_strictly_and_matches_sympy(network_id, path, tmp_path, solve
     torques = solved(path or functions_path)
     network = torques.network
     exe = compile_c(torques, tmp_path)
-    check_object_symbols(tmp_path, network.name)
+    check_object_symbols(tmp_path, network.name, network.mechanism is not None)
     cases = random_cases(network, seed=network_id)
     stdin = f"{len(cases)}\n" + "\n".join(
         " ".join(repr(v) for v in theta + p) for theta, p in cases) + "\n"
@@ -537,3 +538,153 @@ def test_text_filters_make_titles_safe():
     assert export_module.python_docstring('say """hi""" \\') == 'say \\"\\"\\"hi\\"\\"\\" \\\\'
     assert export_module.latex_text("50% of R_1 & θ ≥ 0 ✓") == \
         r"50\% of R\_1 \& \ensuremath{\theta} \ensuremath{\geq} 0 ?"
+
+
+# -- M, C, N of a network with a `mechanism:` -------------------------------------------------
+
+DYNAMICS_DRIVER = r"""
+#include <stdio.h>
+#include "{name}.h"
+
+/* Reads the number of cases, then per case theta, theta_dot and p; prints per case one
+   line: M and C (row-major) and N. */
+int main(void)
+{{
+    double theta[{macro}_N_THETA], theta_dot[{macro}_N_THETA], p[{macro}_N_P + 1];
+    double M[{macro}_N_THETA * {macro}_N_THETA], C[{macro}_N_THETA * {macro}_N_THETA];
+    double N[{macro}_N_THETA];
+    int cases, c, k;
+    if (scanf("%d", &cases) != 1) return 2;
+    for (c = 0; c < cases; ++c) {{
+        for (k = 0; k < {macro}_N_THETA; ++k) if (scanf("%lf", &theta[k]) != 1) return 2;
+        for (k = 0; k < {macro}_N_THETA; ++k) if (scanf("%lf", &theta_dot[k]) != 1) return 2;
+        for (k = 0; k < {macro}_N_P; ++k) if (scanf("%lf", &p[k]) != 1) return 2;
+        {name}_M(theta, p, M);
+        {name}_C(theta, theta_dot, p, C);
+        {name}_N(theta, p, N);
+        for (k = 0; k < {macro}_N_THETA * {macro}_N_THETA; ++k) printf("%.17g ", M[k]);
+        for (k = 0; k < {macro}_N_THETA * {macro}_N_THETA; ++k) printf("%.17g ", C[k]);
+        for (k = 0; k < {macro}_N_THETA; ++k) printf("%.17g ", N[k]);
+        printf("\n");
+    }}
+    return 0;
+}}
+"""
+
+
+@pytest.fixture(scope="module")
+def mechanism_path(tmp_path_factory):
+    """Buchner with mechanism numbers that are parameters (p moves M, C, N) and its
+    configuration shuffled (rows follow `configuration`, not the links)."""
+    text = (ROOT / "networks" / "buchner.yaml").read_text(encoding="utf-8")
+    for old, new in (("configuration: [phi1, phi2, phi3]", "configuration: [phi2, phi3, phi1]"),
+                     ("parameters:\n", "parameters:\n  L1m: 0.0436\n  m1: 1.55e-2\n  I3: 1.7e-7\n"
+                      "  gx: 0\n  gy: -9.81\n  c2: 0.5\n"),
+                     ("length: 0.0436", "length: L1m"), ("mass: 1.55e-2", "mass: m1"),
+                     ("inertia: 1.70e-7", "inertia: I3"), ("gravity: [0, -9.81]", "gravity: [gx, gy]"),
+                     ("com: 0.01235", "com: c2*0.0247")):
+        assert old in text
+        text = text.replace(old, new, 1)
+    path = tmp_path_factory.mktemp("mechanism") / "buchner.yaml"
+    path.write_text(text, encoding="utf-8")
+    return path
+
+
+def dynamics_reference(network, theta, theta_dot, p):
+    """M, C (nested lists) and N by SymPy at the exact rationals of the doubles given."""
+    import sympy
+
+    from fingerlike_cli import api
+
+    dynamics = api.dynamics(network)
+    subs = {network.symbols[n]: sympy.Rational(v) for n, v in zip(network.configuration, theta)}
+    subs.update({d: sympy.Rational(v) for d, v in zip(dynamics.velocities, theta_dot)})
+    subs.update({network.symbols[q.name]: sympy.Rational(v) for q, v in zip(network.parameters, p)})
+
+    def value(e):
+        return float(e.xreplace(subs).evalf(30))
+
+    return ([[value(e) for e in row] for row in dynamics.M.tolist()],
+            [[value(e) for e in row] for row in dynamics.C.tolist()],
+            [value(e) for e in dynamics.N], dynamics)
+
+
+def compare_dynamics(M, C, N, expected, label):
+    eM, eC, eN, dynamics = expected
+    n = len(eN)
+    for i in range(n):
+        for j in range(n):
+            assert_close(M[i][j], eM[i][j], dynamics.M[i, j] == 0, f"{label} M[{i}][{j}]")
+            assert_close(C[i][j], eC[i][j], dynamics.C[i, j] == 0, f"{label} C[{i}][{j}]")
+        assert_close(N[i], eN[i], dynamics.N[i] == 0, f"{label} N[{i}]")
+
+
+def dynamics_cases(network, seed, count=CASES):
+    """(theta, theta_dot, p): as random_cases, velocities in [-3, 3]."""
+    rng = random.Random(f"{seed} velocities")  # not the stream of θ: independent values
+    return [(theta, [rng.uniform(-3.0, 3.0) for _ in network.configuration], p)
+            for theta, p in random_cases(network, seed, count)]
+
+
+@pytest.mark.skipif(GCC is None, reason="no C compiler")
+@pytest.mark.parametrize("which", ["buchner", "mechanism"])
+def test_c_dynamics_match_sympy(which, tmp_path, solved, mechanism_path):
+    torques = solved(ROOT / "networks" / "buchner.yaml" if which == "buchner" else mechanism_path)
+    network = torques.network
+    compile_c(torques, tmp_path)  # the strict compile of NAME.c, and the G/S driver
+    name = network.name
+    (tmp_path / "dynamics.c").write_text(DYNAMICS_DRIVER.format(name=name, macro=name.upper()))
+    build = subprocess.run([GCC, *CFLAGS, "-O1", "dynamics.c", f"{name}.c", "-o", "dynamics",
+                            "-lm"], cwd=tmp_path, capture_output=True, text=True)
+    assert build.returncode == 0, build.stderr
+    cases = dynamics_cases(network, seed="c-dynamics" + which)
+    stdin = f"{len(cases)}\n" + "\n".join(" ".join(repr(v) for v in theta + theta_dot + p)
+                                          for theta, theta_dot, p in cases) + "\n"
+    result = subprocess.run([str(tmp_path / "dynamics")], input=stdin, capture_output=True,
+                            text=True, timeout=60)
+    assert result.returncode == 0, result.stderr
+    n = len(network.configuration)
+    for (theta, theta_dot, p), line in zip(cases, result.stdout.splitlines(), strict=True):
+        values = [float(v) for v in line.split()]
+        assert len(values) == 2 * n * n + n
+        M = [values[i * n:(i + 1) * n] for i in range(n)]
+        C = [values[n * n + i * n:n * n + (i + 1) * n] for i in range(n)]
+        compare_dynamics(M, C, values[2 * n * n:], dynamics_reference(network, theta, theta_dot, p),
+                         f"{which} at θ={theta}, θ̇={theta_dot}")
+    header = (tmp_path / f"{name}.h").read_text()
+    assert (f"void {name}_C(const double *theta, const double *theta_dot, const double *p, "
+            "double *C);") in header
+    assert f"void {name}_M(const double *theta, const double *p, double *M);" in header
+    assert "theta_dot[3]  the velocities" in header
+
+
+@pytest.mark.parametrize("which", ["buchner", "mechanism"])
+def test_python_dynamics_single_and_batched_match_sympy(which, tmp_path, solved, mechanism_path):
+    import numpy
+
+    torques = solved(ROOT / "networks" / "buchner.yaml" if which == "buchner" else mechanism_path)
+    network = torques.network
+    module = import_generated(export_module.export(torques, "python", tmp_path)[0],
+                              network.name + which)
+    cases = dynamics_cases(network, seed="py-dynamics" + which)
+    expected = [dynamics_reference(network, *case) for case in cases]
+    for (theta, theta_dot, p), exp in zip(cases, expected):
+        M, C, N = module.M(theta, p), module.C(theta, theta_dot, p), module.N(theta, p)
+        assert M.shape == C.shape == (3, 3) and N.shape == (3,)
+        compare_dynamics(M.tolist(), C.tolist(), N.tolist(), exp, f"{which} single")
+    thetas, theta_dots, ps = (numpy.array([case[k] for case in cases]) for k in range(3))
+    M, C, N = module.M(thetas, ps), module.C(thetas, theta_dots, ps), module.N(thetas, ps)
+    assert M.shape == C.shape == (len(cases), 3, 3) and N.shape == (len(cases), 3)
+    for k, exp in enumerate(expected):
+        compare_dynamics(M[k].tolist(), C[k].tolist(), N[k].tolist(), exp, f"{which} batch {k}")
+    with pytest.raises(ValueError, match=r"theta_dot must have shape \(3,\) or \(N, 3\)"):
+        module.C(thetas[0], [1.0, 2.0], ps[0])
+
+
+def test_networks_without_a_mechanism_export_no_dynamics(solved):
+    arm = solved(ROOT / "networks" / "planar_arm.yaml")
+    assert arm.network.mechanism is None
+    source = export_module.render_c(arm)["planar_arm.c"]
+    module = export_module.render_python(arm)["planar_arm.py"]
+    assert "planar_arm_M" not in source and "theta_dot" not in source
+    assert "def M(" not in module and "theta_dot" not in module
