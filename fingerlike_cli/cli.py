@@ -1,9 +1,12 @@
 """The `fingerlike` command line: parse arguments, call the library, print, exit.
 
 Exit codes: 0 success; 1 the network is invalid, ill-posed or fails a check;
-2 the command line is wrong; 3 an internal error (a bug).  Errors go to stderr
-as ``path:line:col: error: message``.  Nothing here imports SymPy at start-up,
-so ``fingerlike --help`` is quick.
+2 the command line is wrong; 3 an internal error (a bug); 4 the output was written
+only in part because a tool is missing (`draw` without Graphviz `dot` writes the
+DOT file, not the picture).  Errors go to stderr as ``path:line:col: error:
+message``; every file written is reported on stderr as ``fingerlike: wrote PATH``,
+one line each.  Nothing here imports SymPy at start-up, so ``fingerlike --help``
+is quick.
 """
 
 from __future__ import annotations
@@ -16,6 +19,14 @@ from pathlib import Path
 import click
 
 from . import __version__
+
+EXIT_PARTIAL = 4  # some output written, some not: a tool (Graphviz `dot`) is missing
+
+
+def _report_written(paths) -> None:
+    """``fingerlike: wrote PATH`` on stderr, one line per file: every command's report."""
+    for path in paths:
+        click.echo(f"fingerlike: wrote {path}", err=True)
 
 
 def _report_errors(command):
@@ -54,6 +65,28 @@ def _resolve(argument: str) -> str:
     if bundled:
         click.echo(f"fingerlike: using the bundled network {path}", err=True)
     return path
+
+
+def _folder_option(what: str):
+    return click.option("-o", "--output", "directory", default=".", show_default=True,
+                        metavar="DIR", type=click.Path(file_okay=False),
+                        help=f"Folder for {what} (created if missing).")
+
+
+def _json_bytes(document) -> bytes:
+    return (json.dumps(document, indent=1) + "\n").encode("utf-8")
+
+
+def _write_then_report(files: dict, text: str = "") -> None:
+    """Write every file (all or none, into folders made as needed), print ``text``, then
+    report the files written."""
+    from .files import output_folder, write_all
+
+    for folder in sorted({path.parent for path in files}):
+        output_folder(folder)
+    written = write_all(files)
+    click.echo(text, nl=False)
+    _report_written(written)
 
 
 @click.group(context_settings={"help_option_names": ["-h", "--help"]})
@@ -171,7 +204,7 @@ def examples():
 @_report_errors
 def draw(network, stage, output):
     """Draw the actuator graph of NETWORK (Graphviz): tree bold, links thin, augmenting dashed."""
-    from .draw import DrawError, OutputPathError, network_dot, output_kind, render
+    from .draw import DrawError, GraphvizMissing, OutputPathError, network_dot, output_kind, render
     from .model import load_network
 
     if output is not None:
@@ -185,9 +218,13 @@ def draw(network, stage, output):
         return
     try:
         written = render(text, output)
+    except GraphvizMissing as exc:
+        _report_written([exc.dot_path])
+        click.echo(f"fingerlike: {exc}", err=True)
+        sys.exit(EXIT_PARTIAL)
     except DrawError as exc:
         raise click.ClickException(str(exc)) from None
-    click.echo(f"fingerlike: wrote {written}", err=True)
+    _report_written([written])
 
 
 @main.command("export")
@@ -196,8 +233,7 @@ def draw(network, stage, output):
 @click.option("--python", "to_python", is_flag=True, help="NAME.py (NumPy).")
 @click.option("--latex", "to_latex", is_flag=True, help="NAME.tex (a document for pdflatex).")
 @click.option("--json", "to_json", is_flag=True, help="NAME.json (as `solve --format json`).")
-@click.option("-o", "--output", "directory", default=".", show_default=True, metavar="DIR",
-              type=click.Path(exists=True, file_okay=False), help="The folder to write into.")
+@_folder_option("the exported files")
 @click.option("--template-dir", metavar="DIR", type=click.Path(exists=True, file_okay=False),
               help="Templates here replace the bundled ones of the same name.")
 @_report_errors
@@ -207,13 +243,13 @@ def export_command(network, to_c, to_python, to_latex, to_json, directory, templ
                                     ("json", to_json)) if flag]
     if len(chosen) != 1:
         raise click.UsageError("give exactly one of --c, --python, --latex, --json")
-    from .export import export
+    from .export import rendered
     from .model import load_network
     from .torques import actuator_torques
 
     torques = actuator_torques(load_network(_resolve(network)))
-    written = export(torques, chosen[0], directory, template_dir)
-    click.echo(f"fingerlike: wrote {', '.join(str(p) for p in written)}", err=True)
+    files = rendered(torques, chosen[0], template_dir, argument=network)
+    _write_then_report({Path(directory) / name: data for name, data in files.items()})
 
 
 @main.command()
@@ -276,28 +312,6 @@ def forces(network, at, torque, bounds, output_format):
 def _parameters_option(command):
     return click.option("--at", "at", metavar="NAME=VALUE,...",
                         help="Values for parameters the file leaves without one.")(command)
-
-
-def _folder_option(what: str):
-    return click.option("-o", "--output", "directory", default=".", show_default=True,
-                        metavar="DIR", type=click.Path(file_okay=False),
-                        help=f"Folder for {what} (created if missing).")
-
-
-def _json_bytes(document) -> bytes:
-    return (json.dumps(document, indent=1) + "\n").encode("utf-8")
-
-
-def _write_then_report(files: dict, text: str) -> None:
-    """Write every file (all or none, into folders made as needed), then print ``text``."""
-    from .files import output_folder, write_all
-
-    for folder in {path.parent for path in files}:
-        output_folder(folder)
-    written = write_all(files)
-    click.echo(text, nl=False)
-    for path in written:
-        click.echo(f"wrote {path}", err=True)
 
 
 def _parameters_only(at, model, setter: str) -> dict:

@@ -32,7 +32,7 @@ templates in ``templates/`` decide only the layout of the files.
   :class:`ExportError` naming the template, its line and the variable.
 * **One function per format** (:func:`render_c`, :func:`render_python`,
   :func:`render_latex`, :func:`render_json`) returns ``{file name: text}``;
-  :func:`export` renders everything first, then writes each file atomically
+  :func:`export` renders everything first (:func:`rendered`), then writes each file atomically
   (:mod:`files`), so a failed export writes nothing partial.
 
 The output is deterministic: the same network gives byte-identical files (no
@@ -420,7 +420,25 @@ def _symbol_table(network, lay: Layout) -> dict:
     return table
 
 
-def _common_context(torques) -> dict:
+def network_argument(network) -> str:
+    """NETWORK as `fingerlike export` needs it to find this network again: the bundled
+    name (``listings/example1``) for a bundled file, else the file's path."""
+    from .resources import bundled_directory, find_network
+
+    path = Path(network.path)
+    root = bundled_directory("networks").resolve()
+    if path.resolve().is_relative_to(root):
+        name = path.resolve().relative_to(root).with_suffix("").as_posix()
+        if Path(find_network(name)[0]).resolve() == path.resolve():
+            return name
+    return str(network.path)
+
+
+def _common_context(torques, argument: str | None = None) -> dict:
+    """What every template sees; ``argument`` is NETWORK as the user gave it (default:
+    :func:`network_argument`), for the line saying how to regenerate the file."""
+    import shlex
+
     network = torques.network
     lay = layout(network)
     table = _symbol_table(network, lay)
@@ -439,6 +457,7 @@ def _common_context(torques) -> dict:
         "parameters_without_value": missing,
         "torque_branches": list(torques.torque_branches),
         "dynamics": network.mechanism is not None,  # NAME_M, NAME_C, NAME_N are exported
+        "network_argument": shlex.quote(argument or network_argument(network)),
     }
 
 
@@ -471,6 +490,11 @@ _LATEX_UNICODE = {"–": "--", "—": "---", "‘": "`", "’": "'", "“": "``"
                   "≠": r"\ensuremath{\neq}", "±": r"\ensuremath{\pm}", "−": "-",
                   "\u00a0": "~", "é": r"\'e", "è": r"\`e", "ä": r"\"a", "ö": r"\"o",
                   "ü": r"\"u", "ß": r"\ss{}"}
+
+
+def latex_comment(text) -> str:
+    """Text for a LaTeX ``%`` comment: one line."""
+    return " ".join(str(text).split())
 
 
 def latex_text(text) -> str:
@@ -709,7 +733,8 @@ def environment(template_dir=None):
                              autoescape=False, keep_trailing_newline=True, trim_blocks=True,
                              lstrip_blocks=True)
     env.filters.update(c_comment=c_comment, python_docstring=python_docstring,
-                       python_literal=python_literal, latex_text=latex_text)
+                       python_literal=python_literal, latex_text=latex_text,
+                       latex_comment=latex_comment)
     return env
 
 
@@ -778,7 +803,7 @@ def _render_all(fmt: str, context: dict, template_dir) -> dict:
 
 # -- one function per format -------------------------------------------------------------
 
-def c_context(torques) -> dict:
+def c_context(torques, argument: str | None = None) -> dict:
     """What the C templates see: the layout, and NAME_G, NAME_S, NAME_GS printed (and
     NAME_M, NAME_C, NAME_N for a network with a `mechanism:`)."""
     CPrinter, _ = _printer_classes()
@@ -788,13 +813,13 @@ def c_context(torques) -> dict:
     printer = CPrinter(_argument_names(lay, "theta[{}]", "p[{}]", "theta_dot[{}]"))
     functions = _functions(_blocks(torques, lay, named), lay, printer,
                            lambda kind, k, i, j: f"{kind}[{k}]", "C", skip_zeros=False)
-    context = _common_context(torques)
+    context = _common_context(torques, argument)
     context.update(functions=functions, guard=f"FINGERLIKE_{network.name.upper()}_H",
                    macro=network.name.upper(), header=f"{network.name}.h")
     return context
 
 
-def python_context(torques) -> dict:
+def python_context(torques, argument: str | None = None) -> dict:
     """What the Python template sees: the layout, and G, S, GS (M, C, N) printed for NumPy."""
     _, NumPyModulePrinter = _printer_classes()
     network = torques.network
@@ -812,71 +837,77 @@ def python_context(torques) -> dict:
     if not modules <= {"numpy"}:  # pragma: no cover (the printers of our functions need numpy)
         raise ExportError(f"the Python of `{network.name}` would import "
                           f"{', '.join(sorted(modules - {'numpy'}))}")
-    context = _common_context(torques)
+    context = _common_context(torques, argument)
     context.update(functions=functions)
     return context
 
 
-def latex_context(torques) -> dict:
+def latex_context(torques, argument: str | None = None) -> dict:
     """What the LaTeX template sees: G and S laid out, the symbol table."""
     network = torques.network
     lay = layout(network)
     printer = _latex_printer(network)
-    context = _common_context(torques)
+    context = _common_context(torques, argument)
     context.update(G=_latex_display("G", torques.G, printer, lay),
                    S=_latex_display("S", torques.S, printer, lay))
     return context
 
 
-def json_context(torques) -> dict:
+def json_context(torques, argument: str | None = None) -> dict:
     from .render import solve_json
 
-    context = _common_context(torques)
+    context = _common_context(torques, argument)
     context.update(json_text=json.dumps(solve_json(torques.network, torques), indent=2))
     return context
 
 
-def render_c(torques, template_dir=None) -> dict:
+def render_c(torques, template_dir=None, argument: str | None = None) -> dict:
     """``{NAME.h: text, NAME.c: text}``."""
-    return _render_all("c", c_context(torques), template_dir)
+    return _render_all("c", c_context(torques, argument), template_dir)
 
 
-def render_python(torques, template_dir=None) -> dict:
+def render_python(torques, template_dir=None, argument: str | None = None) -> dict:
     """``{NAME.py: text}``."""
-    return _render_all("python", python_context(torques), template_dir)
+    return _render_all("python", python_context(torques, argument), template_dir)
 
 
-def render_latex(torques, template_dir=None) -> dict:
+def render_latex(torques, template_dir=None, argument: str | None = None) -> dict:
     """``{NAME.tex: text}``: a standalone document for pdflatex."""
-    return _render_all("latex", latex_context(torques), template_dir)
+    return _render_all("latex", latex_context(torques, argument), template_dir)
 
 
-def render_json(torques, template_dir=None) -> dict:
+def render_json(torques, template_dir=None, argument: str | None = None) -> dict:
     """``{NAME.json: text}``: the object of ``solve --format json``."""
-    return _render_all("json", json_context(torques), template_dir)
+    return _render_all("json", json_context(torques, argument), template_dir)
 
 
 RENDERERS = {"c": render_c, "python": render_python, "latex": render_latex, "json": render_json}
 
 
-def export(torques, fmt: str, directory=".", template_dir=None) -> list:
-    """Render ``fmt`` for ``torques`` and write its files into ``directory``.
+def rendered(torques, fmt: str, template_dir=None, argument: str | None = None) -> dict:
+    """``{file name: bytes}`` of ``fmt`` for ``torques``; ``argument``: NETWORK as given
+    on the command line (the files say to run `fingerlike export ARGUMENT ...` again)."""
+    if fmt not in RENDERERS:
+        raise ValueError(f"unknown format {fmt!r}; use one of {', '.join(FORMATS)}")
+    if template_dir is not None and not Path(template_dir).is_dir():
+        raise ExportError(f"the template folder `{template_dir}` does not exist")
+    return {filename: text.encode("utf-8")
+            for filename, text in RENDERERS[fmt](torques, template_dir, argument).items()}
+
+
+def export(torques, fmt: str, directory=".", template_dir=None,
+           argument: str | None = None) -> list:
+    """Render ``fmt`` for ``torques`` and write its files into ``directory`` (created
+    when missing).
 
     Every file is rendered before any is written, and they are written all or none
     (:func:`files.write_all`); returns the paths written.
     """
-    from .files import WriteError, write_all
+    from .files import WriteError, output_folder, write_all
 
-    if fmt not in RENDERERS:
-        raise ValueError(f"unknown format {fmt!r}; use one of {', '.join(FORMATS)}")
-    directory = Path(directory)
-    if not directory.is_dir():
-        raise ExportError(f"the output folder `{directory}` does not exist")
-    if template_dir is not None and not Path(template_dir).is_dir():
-        raise ExportError(f"the template folder `{template_dir}` does not exist")
-    files = RENDERERS[fmt](torques, template_dir)
+    files = rendered(torques, fmt, template_dir, argument)
     try:  # all or none: `NAME.h` is never left beside an old `NAME.c`
-        return write_all({directory / filename: text.encode("utf-8")
-                          for filename, text in files.items()})
+        directory = output_folder(directory)
+        return write_all({directory / filename: data for filename, data in files.items()})
     except WriteError as exc:
         raise ExportError(str(exc)) from None

@@ -113,6 +113,8 @@ def test_design_writes_the_json_and_every_figure(tmp_path):
     first = (tmp_path / "workspace_margin.svg").read_bytes()
     assert run("design", "buchner", "--grid", "3", "-o", str(tmp_path))[0] == 0
     assert (tmp_path / "workspace_margin.svg").read_bytes() == first  # reproducible
+    reported = [line for line in err.splitlines() if line.startswith("fingerlike: wrote ")]
+    assert sorted(reported) == sorted(f"fingerlike: wrote {p}" for p in tmp_path.iterdir())
 
 
 @pytest.mark.parametrize("args, message", [

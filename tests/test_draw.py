@@ -198,6 +198,7 @@ def test_output_dot_file(tmp_path):
     assert result.stdout == ""
     assert target.read_text(encoding="utf-8") == run("draw", BUCHNER).stdout
     assert sorted(p.name for p in tmp_path.iterdir()) == ["x.dot"]  # no temporary left
+    assert result.stderr.splitlines() == [f"fingerlike: wrote {target}"]  # as export, design
 
 
 @pytest.mark.skipif(shutil.which("dot") is None, reason="Graphviz `dot` is not installed")
@@ -216,7 +217,8 @@ def test_without_dot_the_dot_text_is_written_with_how_to_render(tmp_path, monkey
     monkeypatch.setattr(draw_module.shutil, "which", lambda name: None)
     target = tmp_path / "x.svg"
     result = run("draw", BUCHNER, "-o", target)
-    assert result.exit_code == 1
+    assert result.exit_code == 4  # written in part: not 1, which says the network is bad
+    assert result.stderr.splitlines()[0] == f"fingerlike: wrote {tmp_path / 'x.dot'}"
     assert not target.exists()
     fallback = tmp_path / "x.dot"
     assert fallback.read_text(encoding="utf-8") == run("draw", BUCHNER).stdout

@@ -400,7 +400,8 @@ def test_export_writes_into_the_current_folder_by_default(tmp_path, monkeypatch)
     result = run("export", "example1", "--c")
     assert result.exit_code == 0, result.output
     assert sorted(p.name for p in tmp_path.iterdir()) == ["example1.c", "example1.h"]
-    assert "wrote example1.h, example1.c" in result.stderr
+    assert result.stderr.splitlines()[-2:] == ["fingerlike: wrote example1.h",
+                                               "fingerlike: wrote example1.c"]
 
 
 @pytest.mark.parametrize("flags", [[], ["--c", "--python"], ["--latex", "--json", "--c"]])
@@ -411,10 +412,58 @@ def test_exactly_one_format_flag(flags, tmp_path):
     assert list(tmp_path.iterdir()) == []
 
 
-def test_missing_output_folder_is_a_usage_error(tmp_path):
-    result = run("export", "example1", "--c", "-o", tmp_path / "nowhere")
-    assert result.exit_code == 2
-    assert "does not exist" in result.stderr
+def test_a_missing_output_folder_is_created(tmp_path):
+    folder = tmp_path / "new" / "out"
+    result = run("export", "example1", "--python", "-o", folder)
+    assert result.exit_code == 0, result.output
+    assert sorted(p.name for p in folder.iterdir()) == ["example1.py"]
+    assert f"fingerlike: wrote {folder / 'example1.py'}" in result.stderr.splitlines()
+
+
+def test_an_output_folder_that_is_a_file_exits_1(tmp_path):
+    (tmp_path / "taken").write_text("")
+    result = run("export", "example1", "--c", "-o", tmp_path / "taken" / "out")
+    assert result.exit_code == 1
+    assert "cannot create the folder" in result.stderr and "Traceback" not in result.stderr
+
+
+REGENERATE = {"c": ("example1.c", " * Do not edit: run `fingerlike export "),
+              "python": ("example1.py", "Do not edit: run `fingerlike export "),
+              "latex": ("example1.tex", "% Do not edit: run `fingerlike export ")}
+
+
+@pytest.mark.parametrize("fmt", sorted(REGENERATE))
+@pytest.mark.parametrize("given", ["path", "listings/example1", "example1"])
+def test_the_regeneration_line_names_the_network_as_given_and_works(fmt, given, tmp_path,
+                                                                   monkeypatch):
+    import shlex
+
+    monkeypatch.chdir(tmp_path)
+    if given == "path":  # a relative path with a space: quoted for the shell
+        (tmp_path / "my nets").mkdir()
+        source = ROOT / "networks" / "listings" / "example1.yaml"
+        (tmp_path / "my nets" / "one.yaml").write_text(source.read_text(encoding="utf-8"))
+        given = "my nets/one.yaml"
+    result = run("export", given, f"--{fmt}", "-o", "first")
+    assert result.exit_code == 0, result.output
+    filename, prefix = REGENERATE[fmt]
+    text = (tmp_path / "first" / filename).read_text(encoding="utf-8")
+    (line,) = [line for line in text.splitlines() if line.startswith(prefix)]
+    command = line[line.index("`") + 1:line.rindex("`")]
+    words = shlex.split(command)
+    assert words[:2] == ["fingerlike", "export"] and words[2] == given
+    again = run(*words[1:], "-o", "second")  # the command, as the file says
+    assert again.exit_code == 0, again.output
+    assert (tmp_path / "second" / filename).read_bytes() == text.encode("utf-8")
+
+
+def test_the_api_names_a_bundled_network_by_its_bundled_name(solved):
+    listing = solved(bundled_directory("networks") / "listings" / "example1.yaml")
+    assert "`fingerlike export listings/example1 --c`" in export_module.render_c(listing)[
+        "example1.c"]
+    undirected = solved(bundled_directory("networks") / "example1.yaml")
+    assert "`fingerlike export example1 --python`" in export_module.render_python(undirected)[
+        "example1.py"]
 
 
 def test_invalid_network_exits_1(tmp_path):
