@@ -1,9 +1,12 @@
 """The `fingerlike` command line: parse arguments, call the library, print, exit.
 
 Exit codes: 0 success; 1 the network is invalid, ill-posed or fails a check;
-2 the command line is wrong; 3 an internal error (a bug).  Errors go to stderr
-as ``path:line:col: error: message``.  Nothing here imports SymPy at start-up,
-so ``fingerlike --help`` is quick.
+2 the command line is wrong; 3 an internal error (a bug); 4 the output was written
+only in part because a tool is missing (`draw` without Graphviz `dot` writes the
+DOT file, not the picture).  Errors go to stderr as ``path:line:col: error:
+message``; every file written is reported on stderr as ``fingerlike: wrote PATH``,
+one line each.  Nothing here imports SymPy at start-up, so ``fingerlike --help``
+is quick.
 """
 
 from __future__ import annotations
@@ -17,6 +20,14 @@ import click
 
 from . import __version__
 from .trajectory import DEFAULT_DURATION, DEFAULT_SAMPLES
+
+EXIT_PARTIAL = 4  # some output written, some not: a tool (Graphviz `dot`) is missing
+
+
+def _report_written(paths) -> None:
+    """``fingerlike: wrote PATH`` on stderr, one line per file: every command's report."""
+    for path in paths:
+        click.echo(f"fingerlike: wrote {path}", err=True)
 
 
 def _report_errors(command):
@@ -58,6 +69,28 @@ def _resolve(argument: str) -> str:
     if bundled:
         click.echo(f"fingerlike: using the bundled network {path}", err=True)
     return path
+
+
+def _folder_option(what: str):
+    return click.option("-o", "--output", "directory", default=".", show_default=True,
+                        metavar="DIR", type=click.Path(file_okay=False),
+                        help=f"Folder for {what} (created if missing).")
+
+
+def _json_bytes(document) -> bytes:
+    return (json.dumps(document, indent=1) + "\n").encode("utf-8")
+
+
+def _write_then_report(files: dict, text: str = "") -> None:
+    """Write every file (all or none, into folders made as needed), print ``text``, then
+    report the files written."""
+    from .files import output_folder, write_all
+
+    for folder in sorted({path.parent for path in files}):
+        output_folder(folder)
+    written = write_all(files)
+    click.echo(text, nl=False)
+    _report_written(written)
 
 
 @click.group(context_settings={"help_option_names": ["-h", "--help"]})
@@ -113,6 +146,39 @@ def solve(network, output_format, at):
 
 
 @main.command()
+@click.argument("network")
+@click.option("--format", "output_format", type=click.Choice(["text", "latex", "json"]),
+              default="text", show_default=True, help="How to print M, C and N.")
+@click.option("--at", "at", metavar="NAME=VALUE,...",
+              help="Evaluate numerically (velocities as phi1_dot=...); values missing here "
+                   "come from the file's parameters.")
+@_report_errors
+def dynamics(network, output_format, at):
+    """M(θ), C(θ, θ̇) and N(θ) of NETWORK's `mechanism:` (Corollary 1's left-hand side)."""
+    from . import api
+    from .dynamics import evaluate_dynamics, named_dynamics, velocity_names
+    from .model import load_network
+    from .numeric import AssignmentError, parse_assignments
+    from .render import dynamics_json, dynamics_latex, dynamics_text
+
+    if at is not None and output_format == "latex":
+        raise click.BadParameter("--at is not available with --format latex", param_hint="--at")
+    model = load_network(_resolve(network))
+    try:
+        assignments = parse_assignments(at, model, velocity_names(model))
+    except AssignmentError as exc:
+        raise click.BadParameter(str(exc), param_hint="--at") from None
+    named = named_dynamics(model, api.dynamics(model))
+    numeric = evaluate_dynamics(named, assignments) if at is not None else None
+    if output_format == "json":
+        click.echo(json.dumps(dynamics_json(named, numeric), indent=2))
+    elif output_format == "latex":
+        click.echo(dynamics_latex(named), nl=False)
+    else:
+        click.echo(dynamics_text(named, numeric), nl=False)
+
+
+@main.command()
 @_report_errors
 def examples():
     """List the bundled networks (usable by name from any folder)."""
@@ -142,7 +208,7 @@ def examples():
 @_report_errors
 def draw(network, stage, output):
     """Draw the actuator graph of NETWORK (Graphviz): tree bold, links thin, augmenting dashed."""
-    from .draw import DrawError, OutputPathError, network_dot, output_kind, render
+    from .draw import DrawError, GraphvizMissing, OutputPathError, network_dot, output_kind, render
     from .model import load_network
 
     if output is not None:
@@ -156,9 +222,13 @@ def draw(network, stage, output):
         return
     try:
         written = render(text, output)
+    except GraphvizMissing as exc:
+        _report_written([exc.dot_path])
+        click.echo(f"fingerlike: {exc}", err=True)
+        sys.exit(EXIT_PARTIAL)
     except DrawError as exc:
         raise click.ClickException(str(exc)) from None
-    click.echo(f"fingerlike: wrote {written}", err=True)
+    _report_written([written])
 
 
 @main.command("export")
@@ -167,8 +237,7 @@ def draw(network, stage, output):
 @click.option("--python", "to_python", is_flag=True, help="NAME.py (NumPy).")
 @click.option("--latex", "to_latex", is_flag=True, help="NAME.tex (a document for pdflatex).")
 @click.option("--json", "to_json", is_flag=True, help="NAME.json (as `solve --format json`).")
-@click.option("-o", "--output", "directory", default=".", show_default=True, metavar="DIR",
-              type=click.Path(exists=True, file_okay=False), help="The folder to write into.")
+@_folder_option("the exported files")
 @click.option("--template-dir", metavar="DIR", type=click.Path(exists=True, file_okay=False),
               help="Templates here replace the bundled ones of the same name.")
 @_report_errors
@@ -178,13 +247,13 @@ def export_command(network, to_c, to_python, to_latex, to_json, directory, templ
                                     ("json", to_json)) if flag]
     if len(chosen) != 1:
         raise click.UsageError("give exactly one of --c, --python, --latex, --json")
-    from .export import export
+    from .export import rendered
     from .model import load_network
     from .torques import actuator_torques
 
     torques = actuator_torques(load_network(_resolve(network)))
-    written = export(torques, chosen[0], directory, template_dir)
-    click.echo(f"fingerlike: wrote {', '.join(str(p) for p in written)}", err=True)
+    files = rendered(torques, chosen[0], template_dir, argument=network)
+    _write_then_report({Path(directory) / name: data for name, data in files.items()})
 
 
 @main.command()
@@ -247,28 +316,6 @@ def forces(network, at, torque, bounds, output_format):
 def _parameters_option(command):
     return click.option("--at", "at", metavar="NAME=VALUE,...",
                         help="Values for parameters the file leaves without one.")(command)
-
-
-def _folder_option(what: str):
-    return click.option("-o", "--output", "directory", default=".", show_default=True,
-                        metavar="DIR", type=click.Path(file_okay=False),
-                        help=f"Folder for {what} (created if missing).")
-
-
-def _json_bytes(document) -> bytes:
-    return (json.dumps(document, indent=1) + "\n").encode("utf-8")
-
-
-def _write_then_report(files: dict, text: str) -> None:
-    """Write every file (all or none, into folders made as needed), then print ``text``."""
-    from .files import output_folder, write_all
-
-    for folder in {path.parent for path in files}:
-        output_folder(folder)
-    written = write_all(files)
-    click.echo(text, nl=False)
-    for path in written:
-        click.echo(f"wrote {path}", err=True)
 
 
 def _parameters_only(at, model, setter: str) -> dict:
