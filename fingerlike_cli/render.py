@@ -235,8 +235,21 @@ def dynamics_text(named, numeric=None) -> str:
              "M(θ)·θ̈ + C(θ, θ̇)·θ̇ + N(θ) = τ  (Corollary 1)"]
     dots = {named.symbols[v]: dotted_name(q) for v, q in zip(named.velocities,
                                                              network.configuration)}
-    lines += _matrix_lines(named.matrices, numeric, dots)
+    matrices = [(kind, _rounded(matrix)) for kind, matrix in named.matrices]
+    if numeric is None and matrices != list(named.matrices):
+        lines.append("(numbers with long denominators rounded to 6 digits here; "
+                     "--format json and the exports are exact)")
+    lines += _matrix_lines(matrices, numeric, dots)
     return "\n".join(lines) + "\n"
+
+
+def _rounded(matrix):
+    """``matrix`` with every rational of a denominator over 1000 as a 6-digit float: the
+    mechanism's measured masses and lengths make M's exact coefficients unreadable."""
+    import sympy
+
+    long = {r: sympy.Float(r, 6) for r in matrix.atoms(sympy.Rational) if r.q > 1000}
+    return matrix.xreplace(long) if long else matrix
 
 
 def dynamics_latex(named) -> str:

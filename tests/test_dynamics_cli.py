@@ -170,6 +170,12 @@ def test_text_names_every_entry_with_dotted_velocities():
             assert f"C{chr(0x2080 + i)}{chr(0x2080 + j)} = " in text
     assert "C₃₃ = 0" in text and "φ̇₂⋅sin(φ₂)" in text and "cos(φ₁ + φ₂ + φ₃)" in text
     assert "velocities: phi1_dot, phi2_dot, phi3_dot" in text
+    # the finger's measured values make exact coefficients like 39334503/2500000000000:
+    # the text rounds them (said so), the JSON keeps them exact
+    assert "M₁₁ = 1.57338e-5⋅cos(φ₂) + " in text and "/2500000000000" not in text
+    assert "rounded to 6 digits here; --format json and the exports are exact" in text
+    exact = json.loads(run("dynamics", "buchner", "--format", "json").stdout)
+    assert exact["M"][0][0].startswith("39334503*cos(phi2)/2500000000000")
     numeric = run("dynamics", "buchner", "--at",
                   "phi1=0,phi2=0,phi3=0,phi1_dot=0,phi2_dot=0,phi3_dot=0").stdout
     assert "M =\n  [" in numeric and "C =\n" in numeric and "N =\n" in numeric
