@@ -23,3 +23,21 @@ def test_readme_shows_the_two_setup_commands():
     text = README.read_text(encoding="utf-8")
     assert "pip install . && fingerlike solve buchner" in text
     assert "pip install '.[test]' && pytest" in text
+
+
+def test_readme_lists_every_dependency_pip_installs():
+    pyproject = (README.parent / "pyproject.toml").read_text()  # no tomllib on Python 3.10
+    lists = re.findall(r"^(?:dependencies|test) = \[(.*?)\]", pyproject, flags=re.S | re.M)
+    wanted = [name for block in lists for name in re.findall(r'"([A-Za-z0-9_.-]+)', block)]
+    assert "matplotlib" in wanted and "hypothesis" in wanted
+    setup = README.read_text(encoding="utf-8").split("## A tour")[0].lower()
+    for requirement in wanted:
+        name = requirement.lower()
+        assert name in setup, f"the README's set-up does not name {name}"
+
+
+def test_ci_runs_the_readme_test_command_and_the_long_fuzz_run():
+    ci = (README.parent / ".ci" / "run").read_text()
+    assert "pip install '.[test]' && pytest\n" in ci
+    assert "--hypothesis-profile=long tests/test_fuzz.py" in ci
+    assert "pytest --hypothesis-profile=long tests/test_fuzz.py" in README.read_text()
