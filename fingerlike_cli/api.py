@@ -51,7 +51,6 @@ def dynamics(network: Network | str):
 
 def evaluate(torques, **values) -> dict:
     """G and S as floats at ``values`` (names to numbers); missing ones come from the file."""
-    import sympy
 
     from .numeric import evaluate as evaluate_matrix
 

@@ -58,7 +58,6 @@ def check_file(path: str) -> FileReport:
 
 def mechanism_warnings(network) -> list:
     """A `mechanism:` that `trajectory` could not use, or whose mass sits off its link."""
-    import sympy
 
     mechanism = network.mechanism
     if mechanism is None:

@@ -12,13 +12,13 @@ is quick.
 from __future__ import annotations
 
 import functools
-import json
 import sys
 from pathlib import Path
 
 import click
 
 from . import __version__
+from .render import json_text
 from .trajectory import DEFAULT_DURATION, DEFAULT_SAMPLES
 
 EXIT_PARTIAL = 4  # some output written, some not: a tool (Graphviz `dot`) is missing
@@ -78,7 +78,7 @@ def _folder_option(what: str):
 
 
 def _json_bytes(document) -> bytes:
-    return (json.dumps(document, indent=1) + "\n").encode("utf-8")
+    return (json_text(document, indent=1) + "\n").encode("utf-8")
 
 
 def _write_then_report(files: dict, text: str = "") -> None:
@@ -130,7 +130,7 @@ def solve(network, output_format, at):
         torques = actuator_torques(model)
     except IllPosedError as exc:
         if output_format == "json":
-            click.echo(json.dumps(solve_json(model, None, exc.diagnostics), indent=2))
+            click.echo(json_text(solve_json(model, None, exc.diagnostics)))
         raise
     numeric = None
     if at is not None:
@@ -138,7 +138,7 @@ def solve(network, output_format, at):
                    "S": evaluate(torques.S, model, assignments, "S"),
                    "at": {k: float(v) for k, v in assignments.items()}}
     if output_format == "json":
-        click.echo(json.dumps(solve_json(model, torques, numeric=numeric), indent=2))
+        click.echo(json_text(solve_json(model, torques, numeric=numeric)))
     elif output_format == "latex":
         click.echo(solve_latex(model, torques), nl=False)
     else:
@@ -171,7 +171,7 @@ def dynamics(network, output_format, at):
     named = named_dynamics(model, api.dynamics(model))
     numeric = evaluate_dynamics(named, assignments) if at is not None else None
     if output_format == "json":
-        click.echo(json.dumps(dynamics_json(named, numeric), indent=2))
+        click.echo(json_text(dynamics_json(named, numeric)))
     elif output_format == "latex":
         click.echo(dynamics_latex(named), nl=False)
     else:
@@ -273,7 +273,7 @@ def check(networks, output_format, strict):
 
     reports = [check_file(_resolve(network)) for network in networks]
     if output_format == "json":
-        click.echo(json.dumps(format_json(reports, strict), indent=2))
+        click.echo(json_text(format_json(reports, strict)))
     else:
         formatter = format_github if output_format == "github" else format_text
         click.echo(formatter(reports, strict), nl=False)
@@ -308,7 +308,7 @@ def forces(network, at, torque, bounds, output_format):
         raise click.BadParameter(str(exc)) from None
     result = force_distribution(numeric_network(actuator_torques(model), values), wanted, box)
     if output_format == "json":
-        click.echo(json.dumps(forces_json(model, result), indent=2))
+        click.echo(json_text(forces_json(model, result)))
     else:
         click.echo(forces_text(model, result), nl=False)
 
@@ -415,7 +415,7 @@ def schema():
     """Print the JSON Schema of the network file format (for editors)."""
     from .schema import network_schema
 
-    click.echo(json.dumps(network_schema(), indent=2))
+    click.echo(json_text(network_schema()))
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -41,7 +41,6 @@ dates, no absolute paths, no hash-dependent ordering).
 
 from __future__ import annotations
 
-import json
 import re
 from dataclasses import dataclass
 from fractions import Fraction
@@ -815,10 +814,10 @@ def latex_context(torques, argument: str | None = None) -> dict:
 
 
 def json_context(torques, argument: str | None = None) -> dict:
-    from .render import solve_json
+    from .render import json_text, solve_json
 
     context = _common_context(torques, argument)
-    context.update(json_text=json.dumps(solve_json(torques.network, torques), indent=2))
+    context.update(json_text=json_text(solve_json(torques.network, torques)))
     return context
 
 

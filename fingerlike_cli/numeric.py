@@ -69,6 +69,12 @@ def _real_number(text: str, option: str, what: str, not_real: str):
         raise AssignmentError(exc.diagnostics[0].message) from None
     if value.free_symbols or not value.is_real:
         raise AssignmentError(not_real)
+    try:
+        finite = math.isfinite(float(value))
+    except (OverflowError, ValueError, TypeError):
+        finite = False
+    if not finite:  # 1e400 is exact, but no double holds it: G, S and the LPs work in doubles
+        raise AssignmentError(f"{what} is too large for a double (at most about 1.8e308): `{text}`")
     return value
 
 
@@ -169,10 +175,13 @@ def parse_bounds(text: str | None, inputs) -> list | None:
             raise AssignmentError(f"`{name}={interval}` is not of the form input=low:high")
         if name not in bounds:
             raise AssignmentError(f"`{name}` is not an input{did_you_mean(name, inputs)}")
-        try:
-            bounds[name] = tuple(float(v) if v.strip() else None for v in (low, high))
-        except ValueError:
-            raise AssignmentError(f"the bounds of `{name}` must be numbers: `{interval}`") from None
+        low, high = (float(_real_number(v.strip(), "--bounds", f"a bound of `{name}`",
+                                        f"the bounds of `{name}` must be real numbers: "
+                                        f"`{interval}`")) if v.strip() else None
+                     for v in (low, high))
+        if low is not None and high is not None and low > high:
+            raise AssignmentError(f"the bounds of `{name}` must have low <= high, not `{interval}`")
+        bounds[name] = (low, high)
     return [bounds[name] for name in inputs]
 
 

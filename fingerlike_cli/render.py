@@ -13,6 +13,14 @@ from __future__ import annotations
 COLUMNS = ("S", "N")  # printed as vectors: one index per entry
 
 
+
+def json_text(document, indent: int = 2) -> str:
+    """``document`` as strict JSON: a NaN or infinity is a bug here (it was refused on
+    the way in), never ``NaN``/``Infinity``, which no JSON reader accepts."""
+    import json
+
+    return json.dumps(document, indent=indent, allow_nan=False)
+
 def expression_text(expr) -> str:
     """An expression in the file's syntax (names as written, ``**`` powers)."""
     from .printing import file_syntax

@@ -197,7 +197,6 @@ class RationalField:
         """A ring element as one SymPy fraction N/D (D the gains' common denominator)."""
         import sympy
 
-        ring = self.ring.ring
         gens = [self._back.get(g, g) for g in (self.ring_gens or (sympy.S.One,))]
         if not self.coefficient_gens:
             expr = self.ring.to_sympy(element)

@@ -206,6 +206,28 @@ def test_forces_command_errors(args, code):
     assert "Traceback" not in result.output
 
 
+@pytest.mark.parametrize("args, message", [
+    (["--torque", "1e400"], "`1e400` is too large for a double (at most about 1.8e308): `1e400`"),
+    (["--torque", "0.05", "--bounds", "F1=nan:nan"], "unknown name `nan`"),
+    (["--torque", "0.05", "--bounds", "F1=5:1"], "the bounds of `F1` must have low <= high, "
+                                                 "not `5:1`"),
+    (["--torque", "0.05", "--bounds", "F1=0:1e999"], "the number `1e999` is too large to work with"),
+    (["--torque", "0.05", "--bounds", "F1=0:1e309"], "a bound of `F1` is too large for a double"),
+])
+def test_numbers_no_double_holds_are_usage_errors(args, message):
+    result = run_cli("forces", "example1", "--at", AT, *args)
+    assert result.exit_code == 2, result.output
+    assert message in result.output and "Traceback" not in result.output
+
+
+def test_bounds_may_leave_a_side_open():
+    from fingerlike_cli.numeric import parse_bounds
+
+    assert parse_bounds("F1=:5, F2=0:", ["F1", "F2"]) == [(None, 5.0), (0.0, None)]
+    assert parse_bounds("F2=pi/2:pi", ["F1", "F2"]) == [(None, None), (1.5707963267948966,
+                                                                       3.141592653589793)]
+
+
 def test_numeric_buchner_finger_shows_what_section_4_4_reports():
     """Minimum-norm forces ask muscles to push; taut cables need a several-fold range."""
     torques = api.solve("buchner")

@@ -370,3 +370,19 @@ def test_a_pole_names_what_vanishes(tmp_path, P1, at, message):
     result = run("solve", str(path), "--at", f"{at},R1=1,R2=2,R2p=1,K=1,L1=1,L2=1")
     assert result.exit_code == 1
     assert result.stderr == f"{path}: error: {message}\n"
+
+
+def test_json_is_strict_a_value_no_double_holds_is_refused():
+    result = run("solve", "example1", "--format", "json", "--at",
+                 "theta=0.3,R1=0.01,R2=0.012,R2p=0.001,K=1e400,L1=1,L2=1")
+    assert result.exit_code == 2
+    assert "the value of `K` is too large for a double" in result.stderr
+    assert "Infinity" not in result.stdout
+
+
+def test_json_text_refuses_what_json_cannot_say():
+    from fingerlike_cli.render import json_text
+
+    assert json_text({"a": 1.5}, indent=None) == '{"a": 1.5}'
+    with pytest.raises(ValueError):
+        json_text({"a": float("inf")})

@@ -11,7 +11,7 @@ import yaml
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from _listings_support import (LISTING_NAMES, assert_matrix_equal, dump, listing_path,
+from _listings_support import (LISTING_NAMES, assert_matrix_equal, listing_path,
                                merge_at_reference, paper_GS, real, rename_text, renamed_copy,
                                reorder, reverse_branches, solve_file, user_names)
 
