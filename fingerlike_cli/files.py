@@ -1,4 +1,8 @@
-"""Writing files atomically: a file appears whole or not at all.
+"""Reading input files within bounds, and writing files atomically.
+
+:func:`read_bounded` reads a network or data file: only a regular file (a FIFO,
+device or folder given as one would block or never end), at most a given
+number of bytes.
 
 The content is written to a fresh temporary file in the destination folder,
 which then replaces the destination with :func:`os.replace` (atomic on POSIX
@@ -19,6 +23,43 @@ from .errors import FingerlikeError
 
 class WriteError(FingerlikeError):
     """A file could not be written; the message names it and says why (exit code 1)."""
+
+
+class ReadError(OSError):
+    """An input file cannot be read: ``strerror`` says why in words a user can act on."""
+
+
+def read_bounded(path, limit: int) -> bytes:
+    """At most ``limit + 1`` bytes of the regular file ``path`` (more means: too large).
+
+    Opened without blocking and checked on the open descriptor, so a FIFO or device
+    is refused rather than waited on, whatever the path named when it was looked at.
+    Any failure is a :class:`ReadError` (an ``OSError``) with a readable ``strerror``.
+    """
+    import stat
+
+    try:
+        fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
+    except OSError as exc:
+        raise ReadError(exc.errno, exc.strerror or str(exc)) from None
+    try:
+        mode = os.fstat(fd).st_mode
+        if not stat.S_ISREG(mode):
+            kind = ("a folder" if stat.S_ISDIR(mode) else "a FIFO (named pipe)"
+                    if stat.S_ISFIFO(mode) else "a device or socket")
+            raise ReadError(None, f"it is {kind}, not a regular file")
+        if hasattr(os, "set_blocking"):
+            os.set_blocking(fd, True)
+        with os.fdopen(fd, "rb") as handle:
+            fd = None
+            return handle.read(limit + 1)
+    except ReadError:
+        raise
+    except OSError as exc:
+        raise ReadError(exc.errno, exc.strerror or str(exc)) from None
+    finally:
+        if fd is not None:
+            os.close(fd)
 
 
 def output_folder(directory) -> Path:

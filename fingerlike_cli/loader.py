@@ -139,9 +139,10 @@ def load_text(text: str | bytes, path: str) -> YMap:
 
 def load_file(path: str) -> YMap:
     """Read and load a network file; a missing or unreadable file is a :class:`NetworkError`."""
+    from .files import read_bounded
+
     try:
-        with open(path, "rb") as handle:
-            data = handle.read(MAX_FILE_BYTES + 1)
+        data = read_bounded(path, MAX_FILE_BYTES)
     except OSError as exc:
         raise NetworkError(_diag(SourceLocation(path), f"cannot read the file: {exc.strerror}")) from None
     return load_text(data, path)

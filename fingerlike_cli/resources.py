@@ -25,13 +25,22 @@ def bundled_networks() -> list[Path]:
     return sorted(root.glob("*.yaml")) + sorted((root / "listings").glob("*.yaml"))
 
 
+def is_file(path) -> bool:
+    """Whether ``path`` names a file; False for a name the system refuses (too long, say),
+    which the reader then reports as a located error."""
+    try:
+        return Path(path).is_file()
+    except (OSError, ValueError):
+        return False
+
+
 def find_network(argument: str) -> tuple[str, bool]:
     """(path, is_bundled) for a NETWORK argument: a file, or the name of a bundled network."""
-    if Path(argument).is_file():
+    if is_file(argument):
         return argument, False
     name = argument[:-5] if argument.endswith(".yaml") else argument
     root = bundled_directory("networks")
     for candidate in (root / f"{name}.yaml", root / "listings" / f"{name}.yaml"):
-        if candidate.is_file() and candidate.resolve().is_relative_to(root.resolve()):
+        if is_file(candidate) and candidate.resolve().is_relative_to(root.resolve()):
             return str(candidate), True
     return argument, False

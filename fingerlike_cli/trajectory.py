@@ -20,6 +20,8 @@ from dataclasses import dataclass
 from .errors import DiagnosticSink, NetworkError, SourceLocation, did_you_mean
 
 MIN_ROWS = 5  # data rows of a CSV trajectory
+MAX_ROWS = 100_000  # as many as the analytic trajectory's samples: each is three small QPs
+MAX_CSV_BYTES = 10_000_000  # 100 bytes a row is room for about eight joints
 DEFAULT_DURATION = 1.0  # s, the memo's motion (section 4.4)
 DEFAULT_SAMPLES = 201
 MAX_SAMPLES = 100_000  # of the analytic trajectory (each sample is three small QPs)
@@ -121,9 +123,7 @@ def parse_spec(text: str, names, default_amplitudes) -> Trajectory:
             raise TrajectoryError(str(exc)) from None
         if key == "samples" and not number.is_integer:
             raise TrajectoryError(f"samples must be a whole number, not `{value}`")
-        values[key] = float(number)
-        if not math.isfinite(values[key]):
-            raise TrajectoryError(f"the value of `{key}` must be a finite number, not `{value}`")
+        values[key] = float(number)  # finite: _real_number refuses what no double holds
     amplitudes = []
     for name in names:
         amplitude = values.get(name, default_amplitudes.get(name))
@@ -139,8 +139,9 @@ def load_trajectory(argument: str, names, default_amplitudes) -> Trajectory:
     """``--trajectory``: a CSV file (an existing file, or any name ending in .csv) or a SPEC."""
     from pathlib import Path
 
-    path = Path(argument)
-    if path.suffix.lower() == ".csv" or path.is_file():
+    from .resources import is_file
+
+    if Path(argument).suffix.lower() == ".csv" or is_file(argument):
         return load_csv(argument, names)
     return parse_spec(argument, names, default_amplitudes)
 
@@ -158,12 +159,16 @@ def load_csv(path, names) -> Trajectory:
     import numpy
 
     path, names = str(path), tuple(names)
+    from .files import read_bounded
+
     try:
-        with open(path, "rb") as handle:
-            data = handle.read()
+        data = read_bounded(path, MAX_CSV_BYTES)
     except OSError as exc:
         raise NetworkError(_diagnostic(SourceLocation(path), "cannot read the trajectory file: "
                                        f"{exc.strerror or exc}", "unreadable")) from None
+    if len(data) > MAX_CSV_BYTES:
+        raise NetworkError(_diagnostic(SourceLocation(path), "the trajectory file is larger than "
+                                       f"{MAX_CSV_BYTES // 1_000_000} MB, the limit", "too-large"))
     try:
         text = data.decode("utf-8").removeprefix("\ufeff")
     except UnicodeDecodeError as exc:
@@ -178,6 +183,10 @@ def load_csv(path, names) -> Trajectory:
     if not lines:
         raise NetworkError(_diagnostic(SourceLocation(path, 1, 1), "the trajectory file is empty: "
                                        f"expected a header row `t,{','.join(names)}`", "empty"))
+    if len(lines) - 1 > MAX_ROWS:
+        raise NetworkError(_diagnostic(SourceLocation(path, lines[MAX_ROWS + 1][0], 1),
+                                       f"more than {MAX_ROWS} data rows: resample the motion "
+                                       f"(every row is solved for its forces)", "too-many-rows"))
 
     # the header: the time column and every configuration variable, once, nothing else
     sink = DiagnosticSink()

@@ -1,5 +1,7 @@
 """The located YAML loader: positions, duplicate keys, and hostile documents."""
 
+import os
+
 import pytest
 
 from fingerlike_cli.errors import NetworkError
@@ -82,3 +84,31 @@ def test_a_network_with_too_many_branches_is_refused():
     assert [d.format() for d in info.value.diagnostics] == [
         f"big.yaml:7:3: error: the network has {MAX_BRANCHES + 1} branches; this fingerlike "
         f"solves networks of at most {MAX_BRANCHES}"]
+
+
+@pytest.mark.parametrize("make, message", [
+    (lambda p: os.mkfifo(p), "it is a FIFO (named pipe), not a regular file"),
+    (lambda p: p.mkdir(), "it is a folder, not a regular file"),
+])
+def test_only_a_regular_file_is_read(tmp_path, make, message):
+    from fingerlike_cli.loader import load_file
+
+    path = tmp_path / "net.yaml"
+    make(path)
+    with pytest.raises(NetworkError) as info:
+        load_file(str(path))  # a FIFO would block a plain open() for ever
+    assert [d.format() for d in info.value.diagnostics] == [
+        f"{path}: error: cannot read the file: {message}"]
+
+
+def test_a_name_too_long_for_the_system_is_a_located_error(tmp_path, monkeypatch):
+    from click.testing import CliRunner
+
+    from fingerlike_cli.cli import main
+
+    monkeypatch.chdir(tmp_path)
+    name = "n" * 300
+    for command in (["check", name], ["solve", name], ["solve", name + ".yaml"]):
+        result = CliRunner().invoke(main, command)
+        assert result.exit_code == 1, result.output
+        assert result.output.startswith(f"{name}") and "File name too long" in result.output

@@ -137,7 +137,7 @@ def test_spec_missing_amplitude_must_be_given():
     ("flex-extend:phi1=abc", ["unknown name `abc`"]),
     ("flex-extend:phi1=1+", ["syntax error in the value of `phi1`"]),
     ("flex-extend:phi1=sqrt(-1)", ["`sqrt(-1)` is not a real number"]),
-    ("flex-extend:phi1=1e400", ["the value of `phi1` must be a finite number"]),
+    ("flex-extend:phi1=1e400", ["the value of `phi1` is too large for a double (at most about 1.8e308): `1e400`"]),
     ("flex-extend:samples=2", ["samples must be a whole number from 3", "not 2"]),
     ("flex-extend:samples=50.5", ["samples must be a whole number, not `50.5`"]),
     ("flex-extend:duration=0", ["the duration must be a positive number of seconds, not 0"]),
@@ -460,3 +460,33 @@ def test_the_log_axis_ticks_are_plain_numbers(figures):
     formatter.set_axis(axis.yaxis)
     formatter.set_locs([1e-6, 1e-5])
     assert "10^{-6}" in formatter(1e-6) and formatter(50.0) in ("50", "")
+
+
+def test_rows_and_bytes_are_bounded_by_the_reader(tmp_path, monkeypatch):
+    from fingerlike_cli import trajectory as module
+
+    t = numpy.linspace(0, 1, 12)
+    path = write_csv(tmp_path, ["t", "phi1"], t, numpy.zeros((12, 1)))
+    monkeypatch.setattr(module, "MAX_ROWS", 10)
+    with pytest.raises(NetworkError) as info:
+        load_csv(path, ("phi1",))
+    assert info.value.diagnostics[0].format() == (
+        f"{path}:12:1: error: more than 10 data rows: resample the motion (every row is "
+        "solved for its forces)")
+    monkeypatch.setattr(module, "MAX_ROWS", 100)
+    monkeypatch.setattr(module, "MAX_CSV_BYTES", 2_000_000 if path.stat().st_size > 2_000_000
+                        else path.stat().st_size - 1)
+    with pytest.raises(NetworkError, match="larger than 0 MB, the limit"):
+        load_csv(path, ("phi1",))
+
+
+def test_a_fifo_is_refused_not_waited_on(tmp_path):
+    import os
+
+    fifo = tmp_path / "angles.csv"
+    os.mkfifo(fifo)
+    with pytest.raises(NetworkError) as info:
+        load_csv(fifo, ("phi1",))  # would block for ever on a plain open()
+    assert info.value.diagnostics[0].format() == (
+        f"{fifo}: error: cannot read the trajectory file: it is a FIFO (named pipe), not a "
+        "regular file")
