@@ -182,6 +182,7 @@ def dynamics(network, output_format, at):
 @_report_errors
 def examples():
     """List the bundled networks (usable by name from any folder)."""
+    from .errors import printable
     from .loader import load_file
     from .resources import bundled_directory, bundled_networks
 
@@ -190,7 +191,7 @@ def examples():
         relative = path.relative_to(root).with_suffix("")
         try:
             title = load_file(str(path)).get("title")
-            text = title.text if title is not None else ""
+            text = printable(title.text) if title is not None else ""
         except Exception:  # a broken bundled file must not hide the others
             text = "(unreadable)"
         click.echo(f"{str(relative):<22} {text}")

@@ -45,7 +45,7 @@ class Diagnostic:
         text = f"{where}{self.severity}: {self.message}"
         for note in self.notes:
             text += f"\n    note: {note}"
-        return text
+        return printable(text)  # messages quote the file, which may hold escapes
 
     def to_json(self) -> dict:
         loc = self.location
@@ -58,6 +58,16 @@ class Diagnostic:
             "col": loc.col if loc else None,
             "notes": list(self.notes),
         }
+
+
+_HIDDEN = {c: None for c in [*range(0x00, 0x09), *range(0x0b, 0x20), *range(0x7f, 0xa0),
+                            *range(0x202a, 0x202f), *range(0x2066, 0x206a)]}
+
+
+def printable(text: str) -> str:
+    """``text`` without control characters (terminal escapes, bidi overrides), which a
+    file could use to rewrite what a terminal shows; line breaks and tabs are kept."""
+    return text.translate(_HIDDEN)
 
 
 class FingerlikeError(Exception):

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from .errors import DiagnosticSink, SourceLocation, closest, did_you_mean
+from .errors import DiagnosticSink, SourceLocation, closest, did_you_mean, printable
 from .expr import (RESERVED_NAMES, ExpressionError, is_identifier, parse_equation,
                    parse_expression, parse_number, source_of, symbol)
 from .laws import BranchLaw, LawError, affine_law, check_configuration_use, residual_of
@@ -194,7 +194,7 @@ class _Builder(MechanismSection):
 
     def text(self, value, what) -> str | None:
         if isinstance(value, YScalar) and value.kind != "null":
-            return value.text
+            return printable(value.text)  # titles and labels are echoed to terminals
         self.error(value.loc, f"{what} must be a text, not {value.describe()}")
         return None
 

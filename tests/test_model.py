@@ -131,3 +131,25 @@ def test_every_mechanical_node_meets_a_torque_branch():
     assert messages == ["m.yaml:27:3: error: mechanical node `n9` meets no torque branch: in G* each "
                         "mechanical node is tied to the reference by an augmenting displacement "
                         "generator listed in `torque_branches`"]
+
+
+def test_control_characters_never_reach_the_terminal(tmp_path):
+    """A title or a key may hold terminal escapes or bidi overrides: what is echoed has none."""
+    from click.testing import CliRunner
+
+    from fingerlike_cli.cli import main
+    from fingerlike_cli.errors import printable
+
+    assert printable("a\x1b[2Jb\u202ec\td\ne\x9b") == "a[2Jbc\td\ne"
+    path = tmp_path / "esc.yaml"
+    path.write_text('fingerlike: 1\nname: esc\ntitle: "\\e[31mred\\u202e"\nconfiguration: [q]\n'
+                    "inputs: [F]\nnodes: {o: reference, a: mechanical}\nbranches:\n"
+                    "  b: {type: force, value: F, between: [o, a]}\n"
+                    "geometry: {attachments: {a: q}}\n")
+    solved = CliRunner().invoke(main, ["solve", str(path)])
+    assert solved.exit_code == 0 and solved.stdout.startswith("esc: [31mred\n")
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(path.read_text().replace("  b: {", '  "\\e[2Jx": {'))
+    checked = CliRunner().invoke(main, ["check", str(bad)])
+    assert checked.exit_code == 1 and "\x1b" not in checked.output
+    assert "not `[2Jx`" in checked.output
