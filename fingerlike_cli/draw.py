@@ -36,7 +36,7 @@ from collections import deque
 from dataclasses import dataclass
 from pathlib import Path
 
-from .files import WriteError, write_atomic
+from .files import write_atomic
 
 STAGES = ("original", "directed", "augmented")
 STAGE_TITLES = {"original": "G° (as written)", "directed": "G (directed)",
@@ -391,12 +391,12 @@ def render(text: str, path, *, timeout: float = DOT_TIMEOUT) -> Path:
     path = Path(path)
     fmt = output_kind(path)
     if fmt is None:
-        _write_atomic(path, lambda tmp: tmp.write_bytes(text.encode("utf-8")))
+        write_atomic(path, lambda tmp: tmp.write_bytes(text.encode("utf-8")))
         return path
     dot = shutil.which("dot")
     if dot is None:
         fallback = path.with_suffix(".dot")
-        _write_atomic(fallback, lambda tmp: tmp.write_bytes(text.encode("utf-8")))
+        write_atomic(fallback, lambda tmp: tmp.write_bytes(text.encode("utf-8")))
         raise GraphvizMissing(
             f"Graphviz `dot` was not found, so `{path}` was not drawn; the DOT text is in "
             f"`{fallback}`.  Install Graphviz (Debian/Ubuntu: `apt-get install graphviz`; "
@@ -419,13 +419,5 @@ def render(text: str, path, *, timeout: float = DOT_TIMEOUT) -> Path:
         if not tmp.is_file() or tmp.stat().st_size == 0:
             raise DrawError(f"Graphviz `dot` wrote nothing for `{path}`")
 
-    _write_atomic(path, run_dot)
+    write_atomic(path, run_dot)  # a WriteError is located at the path (exit 1)
     return path
-
-
-def _write_atomic(path: Path, write) -> None:
-    """:func:`files.write_atomic`, its failures reported as :class:`DrawError`."""
-    try:
-        write_atomic(path, write)
-    except WriteError as exc:
-        raise DrawError(str(exc)) from None

@@ -870,4 +870,4 @@ def export(torques, fmt: str, directory=".", template_dir=None,
         directory = output_folder(directory)
         return write_all({directory / filename: data for filename, data in files.items()})
     except WriteError as exc:
-        raise ExportError(str(exc)) from None
+        raise ExportError(exc.diagnostics) from None

@@ -22,7 +22,13 @@ from .errors import FingerlikeError
 
 
 class WriteError(FingerlikeError):
-    """A file could not be written; the message names it and says why (exit code 1)."""
+    """A file could not be written: ``path: error: cannot write …: why`` (exit code 1)."""
+
+    def __init__(self, path, reason: str, failed: str = "cannot write the file"):
+        from .errors import Diagnostic, SourceLocation
+
+        super().__init__(Diagnostic(SourceLocation(str(path)), f"{failed}: {reason}",
+                                    code="cannot-write"))
 
 
 class ReadError(OSError):
@@ -68,22 +74,37 @@ def output_folder(directory) -> Path:
     try:
         folder.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
-        raise WriteError(f"cannot create the folder `{folder}`: {exc.strerror or exc}") from None
+        raise WriteError(folder, exc.strerror or str(exc), "cannot create the folder") from None
     return folder
 
 
-def _fresh_temporary(path: Path) -> Path:
-    """A new empty file beside ``path`` (created exclusively, with the usual permissions)."""
+def _staged(path: Path) -> Path:
+    """A new file beside ``path`` to write into, then move onto it.
+
+    Created exclusively, with the usual permissions (umask, unlike mkstemp's 0600), or
+    with the mode of the file it will replace, so overwriting keeps a file's mode.  Its
+    name, ``.NAME.XXXXXXXX.tmp``, is hidden; a process killed while writing leaves it.
+    """
+    import stat
+
+    if path.is_dir():
+        raise WriteError(path, "a folder of that name is in the way")
+    try:
+        mode = stat.S_IMODE(os.stat(path).st_mode)
+    except OSError:
+        mode = None
     for _ in range(100):
         tmp = path.parent / f".{path.name}.{secrets.token_hex(4)}.tmp"
-        try:  # created with the usual permissions (umask), unlike mkstemp's 0600
+        try:
             os.close(os.open(tmp, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o666))
-            return tmp
         except FileExistsError:
             continue
         except OSError as exc:
-            raise WriteError(f"cannot write `{path}`: {exc.strerror or exc}") from None
-    raise WriteError(f"cannot create a temporary file beside `{path}`")  # pragma: no cover
+            raise WriteError(path, exc.strerror or str(exc)) from None
+        if mode is not None:
+            os.chmod(tmp, mode)
+        return tmp
+    raise WriteError(path, "no temporary file could be made beside it")  # pragma: no cover
 
 
 def write_atomic(path: Path, write) -> None:
@@ -93,41 +114,41 @@ def write_atomic(path: Path, write) -> None:
     :class:`WriteError`; other exceptions pass through unchanged.
     """
     path = Path(path)
-    tmp = _fresh_temporary(path)
+    tmp = _staged(path)
     try:
         write(tmp)
         os.replace(tmp, path)
     except OSError as exc:
-        raise WriteError(f"cannot write `{path}`: {exc.strerror or exc}") from None
+        raise WriteError(path, exc.strerror or str(exc)) from None
     finally:
         if tmp.exists():
             tmp.unlink()
 
 
 def write_all(contents: dict) -> list:
-    """Write every ``{path: bytes}``, all or none: the paths written, in order.
+    """Write every ``{path: bytes}``, all or none on any error: the paths written, in order.
 
     Every destination is checked, and every file written in full beside it, before
     any is moved into place; a failure up to then leaves every destination as it
-    was.  (Only the final renames, one per file, could fail part way.)
+    was.  Then one atomic rename per file: each file is always whole, old or new, but
+    a process killed between two renames leaves some files new and some old (the C
+    export makes such a pair fail to compile, see ``NAME_EXPORT_ID``).
     """
     staged = []
     try:
         for path, data in contents.items():
             path = Path(path)
-            if path.is_dir():
-                raise WriteError(f"cannot write `{path}`: a folder of that name is in the way")
-            tmp = _fresh_temporary(path)
+            tmp = _staged(path)
             staged.append((tmp, path))
             try:
                 tmp.write_bytes(data)
             except OSError as exc:
-                raise WriteError(f"cannot write `{path}`: {exc.strerror or exc}") from None
+                raise WriteError(path, exc.strerror or str(exc)) from None
         for tmp, path in staged:
             try:
                 os.replace(tmp, path)
             except OSError as exc:
-                raise WriteError(f"cannot write `{path}`: {exc.strerror or exc}") from None
+                raise WriteError(path, exc.strerror or str(exc)) from None
     finally:
         for tmp, _ in staged:
             if tmp.exists():

@@ -247,9 +247,7 @@ def parse_ranges(text: str | None, network) -> list:
                                   f"`{network.name}`{did_you_mean(name, network.configuration)}")
         bounds = [float(_real_number(v.strip(), "--range", f"a bound of `{name}`",
                                      f"the bounds of `{name}` must be real numbers"))
-                  for v in (low, high)]
-        if not all(math.isfinite(b) for b in bounds):
-            raise AssignmentError(f"the bounds of `{name}` must be finite numbers, not {interval}")
+                  for v in (low, high)]  # finite: _real_number refuses what no double holds
         if not bounds[0] < bounds[1]:
             raise AssignmentError(f"the range of `{name}` must have low < high, not {interval}")
         ranges[name] = tuple(bounds)

@@ -474,7 +474,8 @@ def test_an_output_folder_that_is_a_file_exits_1(tmp_path):
     (tmp_path / "taken").write_text("")
     result = run("export", "example1", "--c", "-o", tmp_path / "taken" / "out")
     assert result.exit_code == 1
-    assert "cannot create the folder" in result.stderr and "Traceback" not in result.stderr
+    assert result.stderr.endswith(f"{tmp_path / 'taken' / 'out'}: error: cannot create the folder: "
+                                  "Not a directory\n") and "Traceback" not in result.stderr
 
 
 REGENERATE = {"c": ("example1.c", " * Do not edit: run `fingerlike export "),
@@ -822,3 +823,28 @@ def test_networks_without_a_mechanism_export_no_dynamics(solved):
     module = export_module.render_python(arm)["planar_arm.py"]
     assert "planar_arm_M" not in source and "theta_dot" not in source
     assert "def M(" not in module and "theta_dot" not in module
+
+
+def test_overwriting_an_export_keeps_the_files_mode(tmp_path):
+    import os
+    import stat
+
+    assert run("export", "example1", "--python", "-o", tmp_path).exit_code == 0
+    path = tmp_path / "example1.py"
+    os.chmod(path, 0o600)
+    path.write_text("old\n")
+    assert run("export", "example1", "--python", "-o", tmp_path).exit_code == 0
+    assert stat.S_IMODE(path.stat().st_mode) == 0o600 and path.read_text() != "old\n"
+
+
+@pytest.mark.parametrize("command", [["export", "example1", "--python"],
+                                     ["draw", "example1"]])
+def test_a_file_that_cannot_be_written_is_one_located_error(tmp_path, command):
+    target = tmp_path / ("example1.py" if command[0] == "export" else "g.dot")
+    target.mkdir()
+    args = [*command, "-o", str(tmp_path if command[0] == "export" else target)]
+    result = run(*args)
+    assert result.exit_code == 1
+    assert result.stderr.splitlines()[-1] == (f"{target}: error: cannot write the file: a "
+                                              "folder of that name is in the way")
+    assert "error: error" not in result.stderr and "Error:" not in result.stderr
