@@ -773,9 +773,14 @@ def c_context(torques, argument: str | None = None) -> dict:
     printer = CPrinter(_argument_names(lay, "theta[{}]", "p[{}]", "theta_dot[{}]"))
     functions = _functions(_blocks(torques, lay, named), lay, printer,
                            lambda kind, k, i, j: f"{kind}[{k}]", "C", skip_zeros=False)
+    import hashlib
+
     context = _common_context(torques, argument)
-    context.update(functions=functions, guard=f"FINGERLIKE_{network.name.upper()}_H",
-                   macro=network.name.upper(), header=f"{network.name}.h")
+    # NAME.h and NAME.c name one export: a pair from two exports fails to compile
+    export_id = hashlib.sha256(repr((context, functions)).encode("utf-8")).hexdigest()[:12]
+    # names keep their case (C does): networks `hand` and `HAND` can share a program
+    context.update(functions=functions, guard=f"FINGERLIKE_{network.name}_H",
+                   macro=network.name, header=f"{network.name}.h", export_id=export_id)
     return context
 
 

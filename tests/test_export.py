@@ -229,7 +229,7 @@ def compile_c(torques, folder: Path) -> Path:
     """Export the C into ``folder``, compile it with a driver; returns the executable."""
     name = torques.network.name
     export_module.export(torques, "c", folder)
-    (folder / "driver.c").write_text(DRIVER.format(name=name, macro=name.upper()))
+    (folder / "driver.c").write_text(DRIVER.format(name=name, macro=name))
     exe = folder / "driver"
     obj = folder / f"{name}.o"
     strict = subprocess.run([GCC, *CFLAGS, *STRICTER, "-c", f"{name}.c", "-o", obj.name],
@@ -324,7 +324,7 @@ def symbolic_buchner(tmp_path) -> Path:
 
 def test_c_header_gives_the_file_values_when_all_are_there(solved, tmp_path):
     header = export_module.render_c(solved(ROOT / "networks" / "planar_arm.yaml"))["planar_arm.h"]
-    assert "#define PLANAR_ARM_P_FILE { 0.012, 0.01, 0.012, 0.006, 0.01, 5000.0, " in header
+    assert "#define planar_arm_P_FILE { 0.012, 0.01, 0.012, 0.006, 0.01, 5000.0, " in header
     assert "P_FILE" not in export_module.render_c(solved(symbolic_buchner(tmp_path)))[
         "buchner.h"]
 
@@ -768,7 +768,7 @@ def test_c_dynamics_match_sympy(which, tmp_path, solved, mechanism_path):
     network = torques.network
     compile_c(torques, tmp_path)  # the strict compile of NAME.c, and the G/S driver
     name = network.name
-    (tmp_path / "dynamics.c").write_text(DYNAMICS_DRIVER.format(name=name, macro=name.upper()))
+    (tmp_path / "dynamics.c").write_text(DYNAMICS_DRIVER.format(name=name, macro=name))
     build = subprocess.run([GCC, *CFLAGS, "-O1", "dynamics.c", f"{name}.c", "-o", "dynamics",
                             "-lm"], cwd=tmp_path, capture_output=True, text=True)
     assert build.returncode == 0, build.stderr
@@ -848,3 +848,31 @@ def test_a_file_that_cannot_be_written_is_one_located_error(tmp_path, command):
     assert result.stderr.splitlines()[-1] == (f"{target}: error: cannot write the file: a "
                                               "folder of that name is in the way")
     assert "error: error" not in result.stderr and "Error:" not in result.stderr
+
+
+@pytest.mark.skipif(GCC is None, reason="no C compiler")
+def test_networks_differing_only_in_case_share_a_program_and_pairs_must_match(tmp_path):
+    """`hand` and `HAND` keep their own macros and guards; an .h from another export of the
+    same network (a kill between the two renames) stops the build with a clear #error."""
+    text = (bundled_directory("networks") / "example1.yaml").read_text()
+    for name in ("hand", "HAND"):
+        path = tmp_path / f"{name}.yaml"
+        path.write_text(text.replace("name: example1", f"name: {name}"))
+        export_module.export(actuator_torques(load_network(str(path))), "c", tmp_path)
+    (tmp_path / "both.c").write_text('#include "hand.h"\n#include "HAND.h"\n'
+                                     "int main(void) { return hand_N_THETA + HAND_N_THETA - 2; }\n")
+    build = subprocess.run([GCC, *CFLAGS, "both.c", "hand.c", "HAND.c", "-o", "both", "-lm"],
+                           cwd=tmp_path, capture_output=True, text=True)
+    assert build.returncode == 0, build.stderr
+    assert subprocess.run([str(tmp_path / "both")]).returncode == 0
+    # a new hand.h beside the old hand.c: another network of the same name, another export
+    other = tmp_path / "other"
+    other.mkdir()
+    path = other / "hand.yaml"
+    path.write_text(text.replace("name: example1", "name: hand").replace("R1*theta", "R1*theta**2"))
+    export_module.export(actuator_torques(load_network(str(path))), "c", other)
+    (tmp_path / "hand.h").write_bytes((other / "hand.h").read_bytes())
+    mixed = subprocess.run([GCC, *CFLAGS, "-c", "hand.c"], cwd=tmp_path, capture_output=True,
+                           text=True)
+    assert mixed.returncode != 0
+    assert "hand.h is not the header exported with this file: export both again" in mixed.stderr

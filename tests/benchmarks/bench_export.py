@@ -55,7 +55,7 @@ DRIVER = r"""
 #include <time.h>
 #include "buchner.h"
 
-#define NG (BUCHNER_N_THETA * BUCHNER_N_INPUTS)
+#define NG (buchner_N_THETA * buchner_N_INPUTS)
 
 /* driver POINTS PASSES REPEAT thetas.bin p.bin out.bin: prints the best seconds of
    PASSES passes of the G+S loop over the points, and of the GS loop; writes G and S
@@ -64,38 +64,38 @@ int main(int argc, char **argv)
 {
     long n, k, pass, passes;
     int r, repeat;
-    double *theta, *out, p[BUCHNER_N_P], best = 1e300, best_gs = 1e300;
+    double *theta, *out, p[buchner_N_P], best = 1e300, best_gs = 1e300;
     FILE *f;
     if (argc != 7) return 2;
     n = atol(argv[1]);
     passes = atol(argv[2]);
     repeat = atoi(argv[3]);
-    theta = malloc(sizeof(double) * (size_t)(n * BUCHNER_N_THETA));
-    out = malloc(sizeof(double) * (size_t)(n * (NG + BUCHNER_N_THETA)));
+    theta = malloc(sizeof(double) * (size_t)(n * buchner_N_THETA));
+    out = malloc(sizeof(double) * (size_t)(n * (NG + buchner_N_THETA)));
     if (!theta || !out) return 3;
     f = fopen(argv[4], "rb");
-    if (!f || fread(theta, sizeof(double), (size_t)(n * BUCHNER_N_THETA), f)
-              != (size_t)(n * BUCHNER_N_THETA)) return 4;
+    if (!f || fread(theta, sizeof(double), (size_t)(n * buchner_N_THETA), f)
+              != (size_t)(n * buchner_N_THETA)) return 4;
     fclose(f);
     f = fopen(argv[5], "rb");
-    if (!f || fread(p, sizeof(double), BUCHNER_N_P, f) != BUCHNER_N_P) return 4;
+    if (!f || fread(p, sizeof(double), buchner_N_P, f) != buchner_N_P) return 4;
     fclose(f);
     for (r = 0; r < repeat; ++r) {
         clock_t start = clock();
         double seconds;
         for (pass = 0; pass < passes; ++pass)
             for (k = 0; k < n; ++k) {
-                double *o = out + k * (NG + BUCHNER_N_THETA);
-                buchner_G(theta + k * BUCHNER_N_THETA, p, o);
-                buchner_S(theta + k * BUCHNER_N_THETA, p, o + NG);
+                double *o = out + k * (NG + buchner_N_THETA);
+                buchner_G(theta + k * buchner_N_THETA, p, o);
+                buchner_S(theta + k * buchner_N_THETA, p, o + NG);
             }
         seconds = (double)(clock() - start) / CLOCKS_PER_SEC;
         if (seconds < best) best = seconds;
         start = clock();
         for (pass = 0; pass < passes; ++pass)
             for (k = 0; k < n; ++k) {
-                double *o = out + k * (NG + BUCHNER_N_THETA);
-                buchner_GS(theta + k * BUCHNER_N_THETA, p, o, o + NG);
+                double *o = out + k * (NG + buchner_N_THETA);
+                buchner_GS(theta + k * buchner_N_THETA, p, o, o + NG);
             }
         seconds = (double)(clock() - start) / CLOCKS_PER_SEC;
         if (seconds < best_gs) best_gs = seconds;
@@ -103,7 +103,7 @@ int main(int argc, char **argv)
     printf("%.9g %.9g\n", best, best_gs);
     f = fopen(argv[6], "wb");
     if (!f) return 5;
-    fwrite(out, sizeof(double), (size_t)(n * (NG + BUCHNER_N_THETA)), f);
+    fwrite(out, sizeof(double), (size_t)(n * (NG + buchner_N_THETA)), f);
     fclose(f);
     free(theta);
     free(out);
