@@ -240,7 +240,8 @@ def draw(network, stage, output):
 @click.option("--json", "to_json", is_flag=True, help="NAME.json (as `solve --format json`).")
 @_folder_option("the exported files")
 @click.option("--template-dir", metavar="DIR", type=click.Path(exists=True, file_okay=False),
-              help="Templates here replace the bundled ones of the same name.")
+              help="Templates here replace the bundled ones of the same name (Jinja2, "
+                   "rendered in its sandbox: they cannot run code).")
 @_report_errors
 def export_command(network, to_c, to_python, to_latex, to_json, directory, template_dir):
     """Write G(θ) and S(θ) of NETWORK as code or a document, named after the network."""

@@ -683,15 +683,19 @@ def environment(template_dir=None):
     """The Jinja2 environment: ``template_dir`` (if given) first, then the bundled
     templates; the bundled ones are also ``bundled/NAME``."""
     import jinja2
+    from jinja2.sandbox import ImmutableSandboxedEnvironment
 
     from .resources import bundled_directory
 
     bundled = jinja2.FileSystemLoader(str(bundled_directory("templates")))
     loaders = [jinja2.FileSystemLoader(str(template_dir))] if template_dir is not None else []
     loaders += [bundled, jinja2.PrefixLoader({BUNDLED_PREFIX: bundled}, delimiter="/")]
-    env = jinja2.Environment(loader=jinja2.ChoiceLoader(loaders), undefined=jinja2.StrictUndefined,
-                             autoescape=False, keep_trailing_newline=True, trim_blocks=True,
-                             lstrip_blocks=True)
+    # the sandbox: a template (the user's too) reads the context, it cannot reach Python's
+    # internals (`cycler.__init__.__globals__.os`) nor change what it is given
+    env = ImmutableSandboxedEnvironment(loader=jinja2.ChoiceLoader(loaders),
+                                        undefined=jinja2.StrictUndefined, autoescape=False,
+                                        keep_trailing_newline=True, trim_blocks=True,
+                                        lstrip_blocks=True)
     env.filters.update(c_comment=c_comment, python_docstring=python_docstring,
                        python_literal=python_literal, latex_text=latex_text,
                        latex_unit=latex_unit, latex_comment=latex_comment)
@@ -746,6 +750,10 @@ def render_template(env, name: str, context: dict) -> str:
         raise ExportError(Diagnostic(
             SourceLocation(filename or template.filename or name, line, 1 if line else 0),
             f"template `{name}`: {exc}", code="template"))
+    except RecursionError:
+        raise ExportError(Diagnostic(SourceLocation(template.filename or name), f"template "
+                                     f"`{name}` recurses without end (a template that includes, "
+                                     "extends or calls itself)", code="template")) from None
     except (ArithmeticError, AttributeError, LookupError, TypeError, ValueError) as exc:
         filename, line = _template_line(exc)
         if filename is None or _is_bundled(filename):

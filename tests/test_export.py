@@ -876,3 +876,23 @@ def test_networks_differing_only_in_case_share_a_program_and_pairs_must_match(tm
                            text=True)
     assert mixed.returncode != 0
     assert "hand.h is not the header exported with this file: export both again" in mixed.stderr
+
+
+@pytest.mark.parametrize("template, message", [
+    # the classic escape from a template to the shell: the sandbox refuses the attribute
+    ("{{ cycler.__init__.__globals__.os.popen('echo pwned > PWNED').read() }}",
+     "access to attribute '__init__' of 'type' object is unsafe"),
+    ("{{ self.__init__.__globals__ }}", "is unsafe"),
+    ("{% set x = parameters.append(1) %}", "is unsafe"),  # and cannot change what it is given
+    ('{% include "python_module.py.j2" %}', "recurses without end"),
+])
+def test_user_templates_run_in_the_sandbox(tmp_path, monkeypatch, template, message):
+    templates = tmp_path / "templates"
+    templates.mkdir()
+    (templates / "python_module.py.j2").write_text(template + "\n")
+    monkeypatch.chdir(tmp_path)
+    result = run("export", "example1", "--python", "-o", tmp_path / "out",
+                 "--template-dir", templates)
+    assert result.exit_code == 1, result.output
+    assert message in result.stderr and "bug in fingerlike" not in result.stderr
+    assert not (tmp_path / "PWNED").exists() and not (tmp_path / "out" / "example1.py").exists()
