@@ -10,6 +10,7 @@ file are collected and raised together as one :class:`NetworkError`.
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass, field
 
 from .errors import DiagnosticSink, SourceLocation, closest, did_you_mean, printable
@@ -27,6 +28,41 @@ _UNUSABLE_NAME = "⊥unusable"
 def article(noun: str) -> str:
     """'an input', 'a parameter'."""
     return ("an " if noun[:1] in "aeiou" else "a ") + noun
+
+
+_LATEX_COMMANDS = frozenset((
+    # Greek letters and their variants
+    "alpha beta gamma delta epsilon varepsilon zeta eta theta vartheta iota kappa lambda mu "
+    "nu xi pi varpi rho varrho sigma varsigma tau upsilon phi varphi chi psi omega Gamma "
+    "Delta Theta Lambda Xi Pi Sigma Upsilon Phi Psi Omega ell partial nabla infty "
+    # accents and fonts
+    "hat bar tilde dot ddot vec check breve acute grave overline underline widehat "
+    "widetilde prime mathrm mathit mathbf mathsf mathtt mathcal mathfrak boldsymbol bm "
+    "text textrm operatorname").split())
+_LATEX_TOKEN = re.compile(r"\\([A-Za-z]+)|\\([,;:! {}])|([A-Za-z0-9_^{}'\s,.+\-()\[\]|/*<>=])|(.)")
+
+
+def latex_symbol_problem(text: str) -> str | None:
+    """Why ``text`` is not LaTeX for a symbol's name (``R'_{2}``, ``\\hat{\\phi}_1``), or None.
+
+    Only the characters and commands a name needs, with balanced braces: anything else
+    (``\\input``, ``\\write18``, ``\\def``, ``$``, ``%``, ``#``) could read files, run
+    a shell or break the document it is pasted into.
+    """
+    depth = 0
+    for match in _LATEX_TOKEN.finditer(text):
+        command, escaped, plain, other = match.groups()
+        if command is not None and command not in _LATEX_COMMANDS:
+            return f"uses `\\{command}`"
+        if other is not None:
+            return f"uses `{other}`"
+        if plain == "{":
+            depth += 1
+        elif plain == "}":
+            depth -= 1
+            if depth < 0:
+                return "closes a brace `}` it did not open"
+    return "leaves a brace `{` open" if depth else None
 
 
 def entries(count: int, noun: str = "entry", plural: str = "entries") -> str:
@@ -370,7 +406,7 @@ class _Builder(MechanismSection):
                 if spec.get("value") is not None and spec.get("value").kind != "null":
                     number = self.parameter_value(spec.get("value"), key.text)
                 unit = self.optional_field_text(spec, "unit")
-                latex = self.optional_field_text(spec, "latex")
+                latex = self.symbol_latex(spec, key.text)
                 description = self.optional_field_text(spec, "description")
             elif isinstance(spec, YScalar):
                 if spec.kind != "null":
@@ -380,6 +416,20 @@ class _Builder(MechanismSection):
                            "with `value`, `unit`, `latex`, `description`")
             result.append(Parameter(key.text, number, unit, latex, description, key.loc))
         return result
+
+    def symbol_latex(self, spec: YMap, name: str):
+        """A parameter's `latex:`, LaTeX for a symbol's name only: it reaches the exported
+        document as it is, so a file, shell or definition primitive is refused."""
+        text = self.optional_field_text(spec, "latex")
+        if text is None:
+            return None
+        problem = latex_symbol_problem(text)
+        if problem:
+            self.error(spec.get("latex").loc, f"the `latex:` of `{name}` {problem}; it may use "
+                       "letters, digits, _ ^ { } ' and commands for Greek letters, accents and "
+                       "fonts (\\alpha, \\hat, \\mathrm, ...)")
+            return None
+        return text
 
     def optional_field_text(self, spec: YMap, key: str):
         value = spec.get(key)

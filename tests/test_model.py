@@ -153,3 +153,16 @@ def test_control_characters_never_reach_the_terminal(tmp_path):
     checked = CliRunner().invoke(main, ["check", str(bad)])
     assert checked.exit_code == 1 and "\x1b" not in checked.output
     assert "not `[2Jx`" in checked.output
+
+
+@pytest.mark.parametrize("text, problem", [
+    ("R'_2", None), (r"K_{\mathrm{s}}", None), (r"\hat{\phi}_{1}", None), (r"\alpha^{2}", None),
+    (r"\input{/etc/passwd}", r"uses `\input`"), (r"\immediate\write18{id}", r"uses `\immediate`"),
+    (r"\def\x{1}", r"uses `\def`"), (r"\catcode", r"uses `\catcode`"), ("x$y", "uses `$`"),
+    ("50%", "uses `%`"), ("a}", "closes a brace `}` it did not open"),
+    ("{a", "leaves a brace `{` open"), ("é", "uses `é`"),
+])
+def test_a_parameters_latex_is_a_symbol_name_only(text, problem):
+    from fingerlike_cli.model import latex_symbol_problem
+
+    assert latex_symbol_problem(text) == problem
