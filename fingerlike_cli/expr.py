@@ -132,6 +132,21 @@ class _Converter:
         self.source, self.names, self.forbidden = source, names, forbidden
         self.branches, self.own, self.what = branches, own_branch, what
         self.line_offsets = _utf8_column_map(source.text)
+        self._encoded_lines = None
+
+    def segment(self, node) -> str:
+        """The source text of ``node`` (as ``ast.get_source_segment``, which re-splits the
+        whole text on every call: quadratic over a long sum of function calls)."""
+        if self._encoded_lines is None:
+            self._encoded_lines = [line.encode("utf-8")
+                                   for line in self.source.text.splitlines(keepends=True)]
+        lines = self._encoded_lines[node.lineno - 1:node.end_lineno]
+        if not lines:
+            return ""
+        if len(lines) == 1:
+            return lines[0][node.col_offset:node.end_col_offset].decode("utf-8", "replace")
+        parts = [lines[0][node.col_offset:], *lines[1:-1], lines[-1][:node.end_col_offset]]
+        return b"".join(parts).decode("utf-8", "replace")
 
     def fail(self, node, message: str, code: str = "invalid"):
         offset = 0
@@ -198,21 +213,22 @@ class _Converter:
         while isinstance(node, ast.BinOp) and _CHAINED.get(type(node.op)) == family:
             steps.append((node, node.right))
             node = node.left
-        value = self.convert(node, depth + 1)
+        import sympy
+
+        # one Add (or Mul) of all the operands: adding them one by one re-sorts the
+        # growing sum at every step, quadratic in its length
+        operands = [self.convert(node, depth + 1)]
         for step, operand in reversed(steps):
             right = self.convert(operand, depth + 1)
             op = type(step.op)
-            if op is ast.Add:
-                value = value + right
-            elif op is ast.Sub:
-                value = value - right
-            elif op is ast.Mult:
-                value = value * right
-            else:
+            if op is ast.Sub:
+                right = -right
+            elif op is ast.Div:
                 if right == 0:
                     self.fail(step, f"division by zero in {self.what}")
-                value = value / right
-        return value
+                right = sympy.Pow(right, -1)
+            operands.append(right)
+        return sympy.Add(*operands) if family == "sum" else sympy.Mul(*operands)
 
     def constant(self, node):
         import sympy
@@ -225,7 +241,7 @@ class _Converter:
             if value.bit_length() > MAX_NUMBER_BITS:
                 self.fail(node, "the number is too large to work with")
             return sympy.Integer(value)
-        text = ast.get_source_segment(self.source.text, node) or repr(value)
+        text = self.segment(node) or repr(value)
         try:
             return parse_number(text, None)
         except ExpressionError as exc:
@@ -272,7 +288,7 @@ class _Converter:
                       f"not {len(node.args)}")
         args = [self.convert(a, depth + 1) for a in node.args]
         result = getattr(sympy, _SYMPY_NAMES.get(func.id, func.id))(*args)
-        shown = ast.get_source_segment(self.source.text, node)
+        shown = self.segment(node)
         if result.has(sympy.zoo, sympy.nan, sympy.oo, -sympy.oo):
             self.fail(node, f"`{shown}` is undefined or infinite")
         self.check_real(node, result, shown)
@@ -313,7 +329,7 @@ class _Converter:
         result = sympy.Pow(base, exponent)
         if result.has(sympy.zoo, sympy.nan):
             self.fail(node, "the power is undefined")
-        self.check_real(node, result, ast.get_source_segment(self.source.text, node))
+        self.check_real(node, result, self.segment(node))
         return result
 
 
