@@ -94,6 +94,9 @@ class EvaluationError(FingerlikeError):
     """A numeric evaluation is impossible: a symbol has no value, a value is not finite."""
 
 
+MAX_REPORTED = 50  # diagnostics of one stage shown in full
+
+
 class DiagnosticSink:
     """Collects diagnostics of one stage, then raises them all at once."""
 
@@ -114,6 +117,13 @@ class DiagnosticSink:
     def raise_if_errors(self, error_type: type[FingerlikeError] = NetworkError) -> None:
         if self.has_errors:
             ordered = sorted(self.diagnostics, key=_diagnostic_order)
+            if len(ordered) > MAX_REPORTED:  # a file of 10⁵ bad cells: the first ones say it
+                rest = len(ordered) - MAX_REPORTED
+                last = ordered[MAX_REPORTED - 1].location
+                ordered = ordered[:MAX_REPORTED] + [Diagnostic(
+                    SourceLocation(last.path) if last else None,
+                    f"and {rest} more problem{'s' if rest != 1 else ''} not shown (the first "
+                    f"{MAX_REPORTED} are above)", code="more")]
             raise error_type(ordered)
 
 

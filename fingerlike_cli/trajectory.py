@@ -22,6 +22,7 @@ from .errors import DiagnosticSink, NetworkError, SourceLocation, did_you_mean
 MIN_ROWS = 5  # data rows of a CSV trajectory
 MAX_ROWS = 100_000  # as many as the analytic trajectory's samples: each is three small QPs
 MAX_CSV_BYTES = 10_000_000  # 100 bytes a row is room for about eight joints
+MAX_CSV_MAGNITUDE = 1e6  # s or rad: beyond it a value is a unit mistake, and ±5 % overflows
 DEFAULT_DURATION = 1.0  # s, the memo's motion (section 4.4)
 DEFAULT_SAMPLES = 201
 MAX_SAMPLES = 100_000  # of the analytic trajectory (each sample is three small QPs)
@@ -239,6 +240,11 @@ def load_csv(path, names) -> Trajectory:
                 if not math.isfinite(value):
                     sink.error(SourceLocation(path, line, col), f"`{cell}` is not a finite number",
                                code="not-finite")
+                    value = None
+                elif abs(value) > MAX_CSV_MAGNITUDE:
+                    sink.error(SourceLocation(path, line, col), f"`{cell}` is larger than "
+                               f"{MAX_CSV_MAGNITUDE:g} in magnitude: times are in s and angles "
+                               "in rad", code="too-large")
                     value = None
             row.append(value)
         t = row[column_of[None]]

@@ -331,7 +331,8 @@ def test_a_joint_named_t_leaves_the_time_column_its_other_name(tmp_path):
 
 def test_angles_too_large_to_differentiate_are_an_error_not_zeros(tmp_path):
     path = tmp_path / "huge.csv"
-    path.write_text("t,q\n" + "".join(f"{k / 10},{k}e300\n" for k in range(8)))
+    # each value is in bounds, but over steps of 1e-300 s the accelerations overflow
+    path.write_text("t,q\n" + "".join(f"{k}e-300,{k}e5\n" for k in range(8)))
     with pytest.raises(NetworkError) as error:
         load_csv(str(path), ("q",))
     (diagnostic,) = error.value.diagnostics
@@ -490,3 +491,18 @@ def test_a_fifo_is_refused_not_waited_on(tmp_path):
     assert info.value.diagnostics[0].format() == (
         f"{fifo}: error: cannot read the trajectory file: it is a FIFO (named pipe), not a "
         "regular file")
+
+
+def test_values_beyond_any_motion_are_located_and_the_report_is_capped(tmp_path):
+    from fingerlike_cli.errors import MAX_REPORTED
+
+    t = numpy.linspace(0, 1, 60)
+    path = write_csv(tmp_path, ["t", "phi1"], t, numpy.full((60, 1), 1e308))
+    with pytest.raises(NetworkError) as info:
+        load_csv(path, ("phi1",))
+    shown = [d.format() for d in info.value.diagnostics]
+    assert len(shown) == MAX_REPORTED + 1
+    assert shown[0].startswith(f"{path}:2:5: error: `1e+308` is larger")  # row 1, column 2
+    assert all("is larger than 1e+06 in magnitude: times are in s and angles in rad" in m
+               for m in shown[:MAX_REPORTED])
+    assert shown[-1] == f"{path}: error: and 10 more problems not shown (the first 50 are above)"
