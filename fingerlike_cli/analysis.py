@@ -244,6 +244,7 @@ def force_distribution(numeric: NumericNetwork, torque, bounds=None, tolerance: 
 
 WORKSPACE_METRICS = ("S_norm", "G_norm", "condition", "margin")
 MAX_GRID_POINTS = 200_000  # bounded work: one small LP per point
+MAX_GRID_AXIS = 101  # grid values per configuration variable
 
 
 @dataclass(frozen=True)
@@ -310,29 +311,43 @@ def grid_axes(ranges, points: int):
     return tuple(numpy.linspace(float(low), float(high), points) for low, high in ranges)
 
 
+def check_grid_size(points: int, dimensions: int) -> int:
+    """The number of grid points, ``points ** dimensions``; a UsageError past the bound."""
+    from .errors import UsageError
+
+    if not 2 <= points <= MAX_GRID_AXIS:
+        raise UsageError(f"{points} grid values per variable: give from 2 to {MAX_GRID_AXIS}",
+                         "--grid")
+    total = points ** dimensions
+    if total > MAX_GRID_POINTS:
+        raise UsageError(f"{points}^{dimensions} grid points is more than {MAX_GRID_POINTS}",
+                         "--grid")
+    return total
+
+
 def workspace_metrics(torques, ranges, points: int = 9, values: dict | None = None,
-                      step=None, tolerance: float = 1e-9) -> WorkspaceMetrics:
+                      progress=None, tolerance: float = 1e-9) -> WorkspaceMetrics:
     """The design metrics of section 4.4 at every point of a grid.
 
     ``ranges`` gives (low, high) per configuration variable, in the file's order;
-    ``points`` grid values per axis; ``step`` is called once per grid point
-    (a progress bar).  Parameters come from ``values`` or the file.
+    ``points`` grid values per axis (a UsageError past the bounds); ``progress(done,
+    total)`` is called after each grid point (a progress bar).  Parameters come from
+    ``values`` or the file.
     """
     import itertools
 
     import numpy
 
     network = torques.network
+    total = check_grid_size(points, len(ranges))
     axes = grid_axes(ranges, points)
     shape = tuple(len(a) for a in axes)
-    if int(numpy.prod(shape)) > MAX_GRID_POINTS:
-        raise ValueError(f"the grid has {int(numpy.prod(shape))} points; at most "
-                         f"{MAX_GRID_POINTS} are allowed")
     grid = numpy.array(list(itertools.product(*axes)))
     arrays = {name: numpy.empty(shape) for name in WORKSPACE_METRICS}
     rank = numpy.empty(shape, dtype=int)
     controllable = numpy.empty(shape, dtype=bool)
-    for index, numeric in zip(numpy.ndindex(*shape), compiled_network(torques, values)(grid)):
+    for done, (index, numeric) in enumerate(zip(numpy.ndindex(*shape),
+                                                compiled_network(torques, values)(grid)), 1):
         singular = numpy.linalg.svd(numeric.G, compute_uv=False)
         rank[index] = int((singular > tolerance * max(1.0, singular.max(initial=0))).sum())
         arrays["S_norm"][index] = numpy.linalg.norm(numeric.S)
@@ -342,8 +357,8 @@ def workspace_metrics(torques, ranges, points: int = 9, values: dict | None = No
         arrays["margin"][index] = controllability_margin(numeric, tolerance)
         controllable[index] = bool(full and (arrays["margin"][index] > tolerance
                                              or numpy.isnan(arrays["margin"][index])))
-        if step:
-            step()
+        if progress:
+            progress(done, total)
     return WorkspaceMetrics(
         configuration=network.configuration, axes=axes, rank=rank, controllable=controllable,
         actuators=len(network.inputs), degrees_of_freedom=len(network.configuration),

@@ -1,39 +1,140 @@
-"""The library's front door: load a network, solve it, evaluate it.
+"""The library's front door: everything the CLI does, as functions for Python users.
 
-Everything the CLI does is available here for Python users::
+::
 
     from fingerlike_cli import api
     network = api.load("buchner")          # a path or a bundled name
     result = api.solve(network)            # G, S (Theorem 2), the solution (Lemma 1)
     result.G, result.S, result.solution.f
     api.evaluate(result, phi1=0.1, phi2=0.2, phi3=0.3)
+    api.forces(result, {"phi1": 0, "phi2": -0.5, "phi3": -0.3}, [0.01, 0.005, 0.002])
     metrics = api.workspace(result)        # section 4.4's design metrics on a grid
     motion = api.follow(result)            # forces along the memo's 1 s motion
     motion.torque, motion.min_norm, motion.nonnegative, motion.sensitivity
     dynamics = api.dynamics("buchner")     # M(θ), C(θ, θ̇), N(θ) of Corollary 1
     dynamics.M, dynamics.C, dynamics.N, dynamics.velocities
+    files = api.export_files(result, "c")  # {"buchner.h": b"...", "buchner.c": b"..."}
+    api.write(files, "out/")
+
+Values may be given as Python, NumPy or SymPy numbers (``phi1=0.1``) or, as on the
+command line, as text (``"phi1=0.1,phi2=pi/4"``, ``"F1=0:100"``, ``"flex-extend"``).
+A value that cannot be used raises :class:`~fingerlike_cli.errors.UsageError`; a
+file that cannot be used, another :class:`~fingerlike_cli.errors.FingerlikeError`.
 """
 
 from __future__ import annotations
 
-from .model import Network, load_network
+from typing import TYPE_CHECKING
+
 from .resources import find_network
+from .trajectory import DEFAULT_DURATION, DEFAULT_SAMPLES  # noqa: F401 (the CLI's defaults)
+
+if TYPE_CHECKING:  # the model (YAML, the parser) loads on first use: `--help` stays quick
+    from .model import Network
+
+
+# -- networks ---------------------------------------------------------------------------
+
+def locate(network: str) -> tuple[str, bool]:
+    """(path, bundled): a network file, or the bundled network of that name."""
+    return find_network(network)
 
 
 def load(network: str) -> Network:
     """Load a network file, or a bundled network by name (``buchner``, ``example1``)."""
+    from .model import load_network
+
     path, _ = find_network(network)
     return load_network(path)
 
+
+def _network(network) -> Network:
+    return load(network) if isinstance(network, str) else network
+
+
+def examples() -> list[tuple[str, str]]:
+    """(name, title) of every bundled network, usable by name from any folder."""
+    from .errors import printable
+    from .loader import load_file
+    from .resources import bundled_directory, bundled_networks
+
+    root = bundled_directory("networks")
+    found = []
+    for path in bundled_networks():
+        try:
+            title = load_file(str(path)).get("title")
+            text = printable(title.text) if title is not None else ""
+        except Exception:  # a broken bundled file must not hide the others
+            text = "(unreadable)"
+        found.append((str(path.relative_to(root).with_suffix("")), text))
+    return found
+
+
+def schema() -> dict:
+    """The JSON Schema of the network file format (for editors)."""
+    from .schema import network_schema
+
+    return network_schema()
+
+
+# -- G and S ----------------------------------------------------------------------------
 
 def solve(network: Network | str):
     """Build the tableau, solve it and return :class:`~fingerlike_cli.torques.Torques`."""
     from .torques import actuator_torques
 
-    if isinstance(network, str):
-        network = load(network)
-    return actuator_torques(network)
+    return actuator_torques(_network(network))
 
+
+def expectation_problems(torques) -> list:
+    """How G and S differ from the file's `expect:` block (an empty list when they agree)."""
+    from .expectations import compare_expectation
+
+    return compare_expectation(torques.network, torques)
+
+
+def values(network: Network, given=None, *, fixed_by: str | None = None,
+           velocities: bool = False) -> dict:
+    """Exact values by name from ``given``: a mapping of numbers, or ``--at`` text.
+
+    Names are checked against the network (velocities ``<joint>_dot`` too when
+    ``velocities``); ``fixed_by`` names what sets the configuration itself (``"the
+    grid"``), so only parameters may be given.  Errors are :class:`UsageError`.
+    """
+    from .numeric import AssignmentError, exact_values, parse_assignments
+
+    extra = ()
+    if velocities:
+        from .dynamics import velocity_names
+
+        extra = velocity_names(network)
+    if given is None or isinstance(given, str):
+        exact = parse_assignments(given, network, extra)
+    else:
+        exact = exact_values(given, network, extra)
+    if fixed_by is not None and set(exact) & set(network.configuration):
+        raise AssignmentError(f"--at gives parameters only: {fixed_by} sets the configuration",
+                              "--at")
+    return exact
+
+
+def evaluate(torques, **given) -> dict:
+    """G and S as floats at ``given`` (names to numbers); missing ones come from the file."""
+    result = evaluate_at(torques, values(torques.network, given))
+    return {"G": result["G"], "S": [row[0] for row in result["S"]]}
+
+
+def evaluate_at(torques, exact: dict) -> dict:
+    """``{"G": rows, "S": rows, "at": {name: float}}`` at exact values (from :func:`values`)."""
+    from .numeric import evaluate as evaluate_matrix
+
+    network = torques.network
+    return {"G": evaluate_matrix(torques.G, network, exact),
+            "S": evaluate_matrix(torques.S, network, exact, "S"),
+            "at": {k: float(v) for k, v in exact.items()}}
+
+
+# -- dynamics ---------------------------------------------------------------------------
 
 def dynamics(network: Network | str):
     """M(θ), C(θ, θ̇), N(θ) of the network's `mechanism:` (:class:`~fingerlike_cli.mechanics.Dynamics`).
@@ -44,75 +145,159 @@ def dynamics(network: Network | str):
     """
     from .dynamics import network_dynamics
 
-    if isinstance(network, str):
-        network = load(network)
-    return network_dynamics(network)
+    return network_dynamics(_network(network))
 
 
-def evaluate(torques, **values) -> dict:
-    """G and S as floats at ``values`` (names to numbers); missing ones come from the file."""
+def named_dynamics(network: Network | str):
+    """:func:`dynamics` with θ̇ as symbols named ``<joint>_dot`` (:class:`~dynamics.NamedDynamics`)."""
+    from .dynamics import named_dynamics as named
 
-    from .numeric import evaluate as evaluate_matrix
+    network = _network(network)
+    return named(network, dynamics(network))
+
+
+def evaluate_dynamics(named, exact: dict) -> dict:
+    """M, C, N as floats at exact values (from :func:`values` with ``velocities=True``)."""
+    from .dynamics import evaluate_dynamics as evaluated
+
+    return evaluated(named, exact)
+
+
+# -- analyses ---------------------------------------------------------------------------
+
+def forces(torques, at, torque, bounds=None):
+    """Inputs making ``torque`` at the configuration ``at`` (section 4.4, equation 8).
+
+    ``at``: values (a mapping or ``--at`` text); ``torque``: one number per joint (or
+    ``"0.1,0,0"``); ``bounds``: (low, high) per input, None for open (or ``"F1=0:100"``).
+    Returns :class:`~fingerlike_cli.analysis.ForceDistribution`.
+    """
+    from .analysis import force_distribution, numeric_network
+    from .numeric import parse_bounds, parse_vector
 
     network = torques.network
-    exact = {name: _exact(value) for name, value in values.items()}
-    return {"G": evaluate_matrix(torques.G, network, exact),
-            "S": [row[0] for row in evaluate_matrix(torques.S, network, exact)]}
+    if isinstance(torque, str):
+        torque = parse_vector(torque, len(network.configuration), "--torque")
+    if isinstance(bounds, str):
+        bounds = parse_bounds(bounds, network.inputs)
+    return force_distribution(numeric_network(torques, values(network, at)), list(torque), bounds)
 
 
-def workspace(torques, ranges=None, points: int = 9, **values):
+def workspace(torques, ranges=None, points: int = 9, at=None, progress=None, **given):
     """Workspace metrics (:class:`~fingerlike_cli.analysis.WorkspaceMetrics`) on a grid.
 
-    ``ranges``: (low, high) per configuration variable; default the links' `range`.
+    ``ranges``: (low, high) per configuration variable, or ``--range`` text; missing ones
+    are the links' `range`.  ``progress(done, total)`` is called as the grid is covered.
     """
     from .analysis import workspace_metrics
     from .numeric import parse_ranges
 
-    if ranges is None:
-        ranges = parse_ranges(None, torques.network)
-    return workspace_metrics(torques, ranges, points, {k: _exact(v) for k, v in values.items()})
+    if ranges is None or isinstance(ranges, str):
+        ranges = parse_ranges(ranges, torques.network)
+    exact = values(torques.network, at if at is not None else given, fixed_by="the grid")
+    return workspace_metrics(torques, ranges, points, exact, progress)
 
 
-def follow(torques, trajectory=None, bounds=None, **values):
+def motion(network: Network | str, spec=None):
+    """A motion for ``network``: a CSV file, a ``--trajectory`` spec, or None for the
+    memo's 1 s flex-then-extend (:class:`~fingerlike_cli.trajectory.Trajectory`)."""
+    from .motion import default_amplitudes, require_mechanism
+    from .trajectory import load_trajectory
+
+    network = _network(network)
+    require_mechanism(network)
+    return load_trajectory(spec or "flex-extend", network.configuration,
+                           default_amplitudes(network))
+
+
+def follow(torques, trajectory=None, bounds=None, at=None, progress=None, **given):
     """Torques and inputs along a motion (:class:`~fingerlike_cli.motion.MotionForces`).
 
     ``trajectory``: a :class:`~fingerlike_cli.trajectory.Trajectory`, a ``--trajectory``
-    text (``"flex-extend:duration=2"``), or None for the memo's 1 s flex-then-extend.
+    text (``"flex-extend:duration=2"``), or None for the memo's 1 s flex-then-extend;
+    ``bounds`` as for :func:`forces`; ``progress(done, total)`` as the motion is solved.
     """
-    from .motion import default_amplitudes, follow as follow_motion
-    from .trajectory import parse_spec
+    from .motion import follow as follow_forces
+    from .numeric import parse_bounds
 
     network = torques.network
     if trajectory is None or isinstance(trajectory, str):
-        trajectory = parse_spec(trajectory or "flex-extend", network.configuration,
-                                default_amplitudes(network))
-    return follow_motion(torques, trajectory, {k: _exact(v) for k, v in values.items()}, bounds)
+        trajectory = motion(network, trajectory)
+    if isinstance(bounds, str):
+        bounds = parse_bounds(bounds, network.inputs)
+    exact = values(network, at if at is not None else given, fixed_by="the trajectory")
+    return follow_forces(torques, trajectory, exact, bounds, progress=progress)
 
 
-def _exact(value):
-    """A real number (Python, NumPy or SymPy) as an exact SymPy number.
+def chain_points(network: Network, trajectory, at=None):
+    """The chain's joint positions along ``trajectory`` (for figure 7), (N, n+1, 2)."""
+    from .motion import chain_points as points
 
-    A float is taken at its shortest decimal repr (0.1 is 1/10), so NumPy's float64
-    and float32 give what they print; a non-finite or non-real value is a ValueError.
+    return points(network, trajectory, values(network, at, fixed_by="the trajectory"))
+
+
+# -- checks, drawings, exports ----------------------------------------------------------
+
+def check(paths) -> list:
+    """A :class:`~fingerlike_cli.check.FileReport` per file: every file gets its report."""
+    from .check import check_file
+
+    return [check_file(path) for path in paths]
+
+
+def check_report(reports, output_format: str = "text", strict: bool = False):
+    """The reports as compiler-style text, GitHub annotations (``github``), or a JSON
+    document (``json``)."""
+    from .check import format_github, format_json, format_text
+
+    formatter = {"text": format_text, "github": format_github, "json": format_json}
+    return formatter[output_format](reports, strict)
+
+
+def drawing(network: Network | str, stage: str = "augmented") -> str:
+    """The actuator graph as Graphviz DOT: ``original`` (G°), ``directed`` or ``augmented``."""
+    from .draw import network_dot
+
+    return network_dot(_network(network), stage)
+
+
+def draw_file(dot_text: str, output) -> str:
+    """Write a drawing to ``output`` (.dot, .svg, .png, .pdf; the latter through Graphviz).
+
+    A usable path is checked first (:func:`check_drawing_path`); without Graphviz the
+    DOT file is written and :class:`~fingerlike_cli.errors.PartialOutputError` raised.
     """
-    import math
-    import numbers
+    from .draw import render
 
-    import sympy
+    return render(dot_text, output)
 
-    if isinstance(value, sympy.Basic):
-        if value.free_symbols or value.is_real is not True or not value.is_finite:
-            raise ValueError(f"expected a finite real number, not {value}")
-        return value
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise TypeError(f"expected a real number, not {value!r}")
-    if isinstance(value, numbers.Integral):
-        return sympy.Integer(int(value))
-    if isinstance(value, numbers.Rational):  # fractions.Fraction
-        return sympy.Rational(int(value.numerator), int(value.denominator))
-    if not math.isfinite(float(value)):
-        raise ValueError(f"expected a finite real number, not {value}")
-    try:  # str, not repr: NumPy 2's repr is `np.float64(0.5)`, its str `0.5`
-        return sympy.Rational(str(value))
-    except (TypeError, ValueError):
-        return sympy.Rational(repr(float(value)))
+
+def check_drawing_path(output) -> None:
+    """A :class:`UsageError` when ``output`` cannot be a drawing (unknown suffix, no folder)."""
+    from .draw import output_kind
+
+    output_kind(output)
+
+
+def export_files(torques, fmt: str, template_dir=None, argument: str | None = None) -> dict:
+    """``{file name: bytes}`` of format ``fmt`` (``c``, ``python``, ``latex``, ``json``).
+
+    ``argument``: the network as the user named it, for the files' regeneration line.
+    """
+    from .export import rendered
+
+    return rendered(torques, fmt, template_dir, argument)
+
+
+def write(files: dict, directory=".") -> list:
+    """Write ``{name or path: bytes}`` under ``directory`` (made as needed), all or none:
+    the paths written."""
+    from pathlib import Path
+
+    from .files import output_folder, write_all
+
+    folder = Path(directory)
+    paths = {folder / name: data for name, data in files.items()}
+    for parent in sorted({path.parent for path in paths}):
+        output_folder(parent)
+    return write_all(paths)

@@ -17,12 +17,12 @@ from pathlib import Path
 
 import click
 
-from . import __version__
-from .render import json_text
-from .trajectory import DEFAULT_DURATION, DEFAULT_SAMPLES
-
-EXIT_PARTIAL = 4  # some output written, some not: a tool (Graphviz `dot`) is missing
-
+from . import __version__, api
+from .errors import FingerlikeError, IllPosedError, PartialOutputError, UsageError
+from .plots import trajectory_figures, workspace_figures
+from .render import (design_json, design_text, dynamics_json, dynamics_latex, dynamics_text,
+                     forces_json, forces_text, json_text, motion_csv, motion_json, motion_text,
+                     solve_json, solve_latex, solve_text)
 
 def _report_written(paths) -> None:
     """``fingerlike: wrote PATH`` on stderr, one line per file: every command's report."""
@@ -31,21 +31,26 @@ def _report_written(paths) -> None:
 
 
 def _report_errors(command):
-    """Turn the library's errors into exit codes and located messages, never tracebacks."""
+    """The one place errors become exit codes: a usage error 2, any other error the library
+    raises on purpose its own code (1, or 4 for output written in part), a bug 3."""
 
     @functools.wraps(command)
     def wrapper(*args, **kwargs):
-        from .errors import FingerlikeError
-
         try:
             return command(*args, **kwargs)
+        except UsageError as exc:
+            raise click.BadParameter(exc.message, param_hint=exc.option) from None
+        except PartialOutputError as exc:
+            _report_written(exc.written)
+            click.echo(f"fingerlike: {exc.message}", err=True)
+            sys.exit(exc.exit_code)
         except FingerlikeError as exc:
             for diagnostic in exc.diagnostics:
                 click.echo(diagnostic.format(), err=True)
                 if diagnostic.code == "no-value":  # the library's "when calling" is --at here
                     click.echo("    note: on the command line, values are given with "
                                "--at NAME=VALUE,...", err=True)
-            sys.exit(1)
+            sys.exit(exc.exit_code)
         except (click.exceptions.ClickException, click.exceptions.Exit, click.exceptions.Abort):
             raise
         except KeyboardInterrupt:
@@ -62,13 +67,32 @@ def _report_errors(command):
     return wrapper
 
 
-def _resolve(argument: str) -> str:
-    from .resources import find_network
-
-    path, bundled = find_network(argument)
+def _load(argument: str):
+    """The network NETWORK names (saying so when it is a bundled one)."""
+    path, bundled = api.locate(argument)
     if bundled:
         click.echo(f"fingerlike: using the bundled network {path}", err=True)
-    return path
+    return api.load(path)
+
+
+class _Progress:
+    """A progress bar on stderr, started when the library first says how much there is."""
+
+    def __init__(self, label: str):
+        self.label, self.bar = label, None
+
+    def __call__(self, done: int, total: int) -> None:
+        if self.bar is None:
+            self.bar = click.progressbar(length=total, label=self.label, file=sys.stderr)
+            self.bar.__enter__()
+        self.bar.update(done - self.bar.pos)
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        if self.bar is not None:
+            self.bar.__exit__(*exc)
 
 
 def _folder_option(what: str):
@@ -77,20 +101,25 @@ def _folder_option(what: str):
                         help=f"Folder for {what} (created if missing).")
 
 
+def _parameters_option(command):
+    return click.option("--at", "at", metavar="NAME=VALUE,...",
+                        help="Values for parameters the file leaves without one.")(command)
+
+
 def _json_bytes(document) -> bytes:
     return (json_text(document, indent=1) + "\n").encode("utf-8")
 
 
-def _write_then_report(files: dict, text: str = "") -> None:
-    """Write every file (all or none, into folders made as needed), print ``text``, then
-    report the files written."""
-    from .files import output_folder, write_all
-
-    for folder in sorted({path.parent for path in files}):
-        output_folder(folder)
-    written = write_all(files)
+def _write_then_report(files: dict, directory=".", text: str = "") -> None:
+    """Write every file (all or none), print ``text``, then report the files written."""
+    written = api.write(files, directory)
     click.echo(text, nl=False)
     _report_written(written)
+
+
+def _numeric_only_in_text(at, output_format):
+    if at is not None and output_format == "latex":
+        raise click.BadParameter("--at is not available with --format latex", param_hint="--at")
 
 
 @click.group(context_settings={"help_option_names": ["-h", "--help"]})
@@ -112,37 +141,22 @@ def main():
 @_report_errors
 def solve(network, output_format, at):
     """Solve the tableau of NETWORK and print G(θ) and S(θ)."""
-    from .errors import IllPosedError
-    from .expectations import compare_expectation
-    from .model import load_network
-    from .numeric import AssignmentError, evaluate, parse_assignments
-    from .render import solve_json, solve_latex, solve_text
-    from .torques import actuator_torques
-
-    if at is not None and output_format == "latex":
-        raise click.BadParameter("--at is not available with --format latex", param_hint="--at")
-    model = load_network(_resolve(network))
+    _numeric_only_in_text(at, output_format)
+    model = _load(network)
+    values = api.values(model, at)
     try:
-        assignments = parse_assignments(at, model)
-    except AssignmentError as exc:
-        raise click.BadParameter(str(exc), param_hint="--at") from None
-    try:
-        torques = actuator_torques(model)
+        torques = api.solve(model)
     except IllPosedError as exc:
         if output_format == "json":
             click.echo(json_text(solve_json(model, None, exc.diagnostics)))
         raise
-    numeric = None
-    if at is not None:
-        numeric = {"G": evaluate(torques.G, model, assignments),
-                   "S": evaluate(torques.S, model, assignments, "S"),
-                   "at": {k: float(v) for k, v in assignments.items()}}
+    numeric = api.evaluate_at(torques, values) if at is not None else None
     if output_format == "json":
         click.echo(json_text(solve_json(model, torques, numeric=numeric)))
     elif output_format == "latex":
         click.echo(solve_latex(model, torques), nl=False)
     else:
-        click.echo(solve_text(model, torques, compare_expectation(model, torques), numeric), nl=False)
+        click.echo(solve_text(model, torques, api.expectation_problems(torques), numeric), nl=False)
 
 
 @main.command()
@@ -155,21 +169,11 @@ def solve(network, output_format, at):
 @_report_errors
 def dynamics(network, output_format, at):
     """M(θ), C(θ, θ̇) and N(θ) of NETWORK's `mechanism:` (Corollary 1's left-hand side)."""
-    from . import api
-    from .dynamics import evaluate_dynamics, named_dynamics, velocity_names
-    from .model import load_network
-    from .numeric import AssignmentError, parse_assignments
-    from .render import dynamics_json, dynamics_latex, dynamics_text
-
-    if at is not None and output_format == "latex":
-        raise click.BadParameter("--at is not available with --format latex", param_hint="--at")
-    model = load_network(_resolve(network))
-    try:
-        assignments = parse_assignments(at, model, velocity_names(model))
-    except AssignmentError as exc:
-        raise click.BadParameter(str(exc), param_hint="--at") from None
-    named = named_dynamics(model, api.dynamics(model))
-    numeric = evaluate_dynamics(named, assignments) if at is not None else None
+    _numeric_only_in_text(at, output_format)
+    model = _load(network)
+    values = api.values(model, at, velocities=True)
+    named = api.named_dynamics(model)
+    numeric = api.evaluate_dynamics(named, values) if at is not None else None
     if output_format == "json":
         click.echo(json_text(dynamics_json(named, numeric)))
     elif output_format == "latex":
@@ -182,19 +186,8 @@ def dynamics(network, output_format, at):
 @_report_errors
 def examples():
     """List the bundled networks (usable by name from any folder)."""
-    from .errors import printable
-    from .loader import load_file
-    from .resources import bundled_directory, bundled_networks
-
-    root = bundled_directory("networks")
-    for path in bundled_networks():
-        relative = path.relative_to(root).with_suffix("")
-        try:
-            title = load_file(str(path)).get("title")
-            text = printable(title.text) if title is not None else ""
-        except Exception:  # a broken bundled file must not hide the others
-            text = "(unreadable)"
-        click.echo(f"{str(relative):<22} {text}")
+    for name, title in api.examples():
+        click.echo(f"{name:<22} {title}")
 
 
 @main.command()
@@ -209,27 +202,13 @@ def examples():
 @_report_errors
 def draw(network, stage, output):
     """Draw the actuator graph of NETWORK (Graphviz): tree bold, links thin, augmenting dashed."""
-    from .draw import DrawError, GraphvizMissing, OutputPathError, network_dot, output_kind, render
-    from .model import load_network
-
     if output is not None:
-        try:
-            output_kind(output)
-        except OutputPathError as exc:
-            raise click.BadParameter(str(exc), param_hint="-o/--output") from None
-    text = network_dot(load_network(_resolve(network)), stage)
+        api.check_drawing_path(output)
+    text = api.drawing(_load(network), stage)
     if output is None:
         click.echo(text, nl=False)
-        return
-    try:
-        written = render(text, output)
-    except GraphvizMissing as exc:
-        _report_written([exc.dot_path])
-        click.echo(f"fingerlike: {exc}", err=True)
-        sys.exit(EXIT_PARTIAL)
-    except DrawError as exc:
-        raise click.ClickException(str(exc)) from None
-    _report_written([written])
+    else:
+        _report_written([api.draw_file(text, output)])
 
 
 @main.command("export")
@@ -249,13 +228,9 @@ def export_command(network, to_c, to_python, to_latex, to_json, directory, templ
                                     ("json", to_json)) if flag]
     if len(chosen) != 1:
         raise click.UsageError("give exactly one of --c, --python, --latex, --json")
-    from .export import rendered
-    from .model import load_network
-    from .torques import actuator_torques
-
-    torques = actuator_torques(load_network(_resolve(network)))
-    files = rendered(torques, chosen[0], template_dir, argument=network)
-    _write_then_report({Path(directory) / name: data for name, data in files.items()})
+    torques = api.solve(_load(network))
+    _write_then_report(api.export_files(torques, chosen[0], template_dir, argument=network),
+                       directory)
 
 
 @main.command()
@@ -271,15 +246,17 @@ def check(networks, output_format, strict):
 
     Exit 0 when every file passes, 1 when any fails.
     """
-    from .check import check_file, format_github, format_json, format_text
-
-    reports = [check_file(_resolve(network)) for network in networks]
-    if output_format == "json":
-        click.echo(json_text(format_json(reports, strict)))
-    else:
-        formatter = format_github if output_format == "github" else format_text
-        click.echo(formatter(reports, strict), nl=False)
-    sys.exit(0 if all(report.passed(strict) for report in reports) else 1)
+    paths = []
+    for network in networks:
+        path, bundled = api.locate(network)
+        if bundled:
+            click.echo(f"fingerlike: using the bundled network {path}", err=True)
+        paths.append(path)
+    reports = api.check(paths)
+    report = api.check_report(reports, output_format, strict)
+    click.echo(json_text(report) if output_format == "json" else report,
+               nl=output_format == "json")
+    sys.exit(0 if all(r.passed(strict) for r in reports) else 1)
 
 
 @main.command()
@@ -295,44 +272,17 @@ def check(networks, output_format, strict):
 @_report_errors
 def forces(network, at, torque, bounds, output_format):
     """Inputs that produce a torque: minimum-norm (equation 8) and with every cable taut."""
-    from .analysis import force_distribution, numeric_network
-    from .model import load_network
-    from .numeric import AssignmentError, parse_assignments, parse_bounds, parse_vector
-    from .render import forces_json, forces_text
-    from .torques import actuator_torques
-
-    model = load_network(_resolve(network))
-    try:
-        values = parse_assignments(at, model)
-        wanted = parse_vector(torque, len(model.configuration), "--torque")
-        box = parse_bounds(bounds, model.inputs)
-    except AssignmentError as exc:
-        raise click.BadParameter(str(exc)) from None
-    result = force_distribution(numeric_network(actuator_torques(model), values), wanted, box)
+    model = _load(network)
+    result = api.forces(api.solve(model), at, torque, bounds)
     if output_format == "json":
         click.echo(json_text(forces_json(model, result)))
     else:
         click.echo(forces_text(model, result), nl=False)
 
 
-def _parameters_option(command):
-    return click.option("--at", "at", metavar="NAME=VALUE,...",
-                        help="Values for parameters the file leaves without one.")(command)
-
-
-def _parameters_only(at, model, setter: str) -> dict:
-    """``--at`` values for a command whose ``setter`` sets the configuration itself."""
-    from .numeric import AssignmentError, parse_assignments
-
-    values = parse_assignments(at, model)
-    if set(values) & set(model.configuration):
-        raise AssignmentError(f"--at gives parameters only: {setter} sets the configuration")
-    return values
-
-
 @main.command()
 @click.argument("network")
-@click.option("--grid", "points", type=click.IntRange(2, 101), default=9, show_default=True,
+@click.option("--grid", "points", type=int, default=9, show_default=True,
               help="Grid values per configuration variable.")
 @click.option("--range", "ranges", metavar="NAME=LOW:HIGH,...",
               help="The workspace (default: each link's `range` in `mechanism:`).")
@@ -341,40 +291,23 @@ def _parameters_only(at, model, setter: str) -> dict:
 @_report_errors
 def design(network, points, ranges, at, directory):
     """Workspace metrics of G and S on a grid (section 4.4): JSON and heatmaps."""
-    from .analysis import MAX_GRID_POINTS, workspace_metrics
-    from .model import load_network
-    from .numeric import AssignmentError, parse_ranges
-    from .plots import workspace_figures
-    from .render import design_json, design_text
-    from .torques import actuator_torques
-
-    model = load_network(_resolve(network))
-    try:
-        values = _parameters_only(at, model, "the grid")
-        box = parse_ranges(ranges, model)
-    except AssignmentError as exc:
-        raise click.BadParameter(str(exc)) from None
-    if points ** len(model.configuration) > MAX_GRID_POINTS:
-        raise click.BadParameter(f"{points}^{len(model.configuration)} grid points is more "
-                                 f"than {MAX_GRID_POINTS}", param_hint="--grid")
-    torques = actuator_torques(model)
-    with click.progressbar(length=points ** len(model.configuration), label="workspace",
-                           file=sys.stderr) as bar:
-        metrics = workspace_metrics(torques, box, points, values, step=lambda: bar.update(1))
+    model = _load(network)
+    with _Progress("workspace") as progress:
+        metrics = api.workspace(api.solve(model), ranges, points, at, progress)
     summary = design_json(model, metrics, points)
-    folder = Path(directory)
     angles = model.mechanism.angles if model.mechanism is not None else None
-    _write_then_report({folder / "design.json": _json_bytes(summary),
-                        **workspace_figures(metrics, folder, angles)}, design_text(summary))
+    _write_then_report({"design.json": _json_bytes(summary),
+                        **workspace_figures(metrics, Path(), angles)},
+                       directory, design_text(summary))
 
 
 @main.command()
 @click.argument("network")
 @click.option("--trajectory", "spec", metavar="SPEC|FILE", default="flex-extend",
               show_default=True, help="The memo's motion, flex-extend[:KEY=VALUE,...] with the "
-              f"keys duration (s, default {DEFAULT_DURATION:g}), samples (default "
-              f"{DEFAULT_SAMPLES}) and a joint's name (its amplitude, rad); or a CSV file of t "
-              "and the joint angles (rad).")
+              f"keys duration (s, default {api.DEFAULT_DURATION:g}), samples (default "
+              f"{api.DEFAULT_SAMPLES}) and a joint's name (its amplitude, rad); or a CSV file "
+              "of t and the joint angles (rad).")
 @_parameters_option
 @click.option("--bounds", "bounds", metavar="INPUT=LOW:HIGH,...",
               help="Bounds on inputs for the taut-cable solution.")
@@ -382,42 +315,24 @@ def design(network, points, ranges, at, directory):
 @_report_errors
 def trajectory(network, spec, at, bounds, directory):
     """Inverse dynamics and input forces along a motion (figures 7-9 of the memo)."""
-    from .model import load_network
-    from .motion import chain_points, default_amplitudes, follow, require_mechanism
-    from .numeric import AssignmentError, parse_bounds
-    from .plots import trajectory_figures
-    from .render import motion_csv, motion_json, motion_text
-    from .torques import actuator_torques
-    from .trajectory import TrajectoryError, load_trajectory
-
-    model = load_network(_resolve(network))
-    require_mechanism(model)
-    try:
-        values = _parameters_only(at, model, "the trajectory")
-        box = parse_bounds(bounds, model.inputs)
-        motion_path = load_trajectory(spec, model.configuration, default_amplitudes(model))
-    except (AssignmentError, TrajectoryError) as exc:
-        raise click.BadParameter(str(exc)) from None
-    torques = actuator_torques(model)
-    with click.progressbar(length=3 * len(motion_path.time), label="solving",
-                           file=sys.stderr) as bar:
-        motion = follow(torques, motion_path, values, box, step=lambda: bar.update(1))
-    points = chain_points(model, motion_path, values)
+    model = _load(network)
+    motion_path = api.motion(model, spec)
+    torques = api.solve(model)
+    with _Progress("solving") as progress:
+        motion = api.follow(torques, motion_path, bounds, at, progress)
+    points = api.chain_points(model, motion_path, at)
     summary = motion_json(model, motion)
-    folder = Path(directory)
-    _write_then_report({folder / "trajectory.csv": motion_csv(model, motion).encode("utf-8"),
-                        folder / "trajectory.json": _json_bytes(summary),
-                        **trajectory_figures(motion, model.configuration, points, folder,
-                                            model.mechanism.angles)},
-                       motion_text(summary))
+    _write_then_report({"trajectory.csv": motion_csv(model, motion).encode("utf-8"),
+                        "trajectory.json": _json_bytes(summary),
+                        **trajectory_figures(motion, model.configuration, points, Path(),
+                                             model.mechanism.angles)},
+                       directory, motion_text(summary))
 
 
 @main.command()
 def schema():
     """Print the JSON Schema of the network file format (for editors)."""
-    from .schema import network_schema
-
-    click.echo(json_text(network_schema()))
+    click.echo(json_text(api.schema()))
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -36,6 +36,7 @@ from collections import deque
 from dataclasses import dataclass
 from pathlib import Path
 
+from .errors import FingerlikeError, PartialOutputError, UsageError
 from .files import write_atomic
 
 STAGES = ("original", "directed", "augmented")
@@ -53,19 +54,22 @@ MECHANICAL_FILL = "gray80"
 PENWIDTH = {"twig": "3", "link": "1", "plain": "1.5", "augmenting": "1.5"}
 
 
-class DrawError(Exception):
-    """A diagram could not be written; the message says why and what to do."""
+class DrawError(FingerlikeError):
+    """A diagram could not be written; the message says why and what to do (exit 1)."""
 
 
-class OutputPathError(DrawError):
-    """The output path is unusable (unknown suffix, missing folder): a command-line error."""
+class OutputPathError(UsageError):
+    """The output path is unusable (unknown suffix, missing folder): a usage error."""
+
+    def __init__(self, message: str):
+        super().__init__(message, "-o/--output")
 
 
-class GraphvizMissing(DrawError):
-    """`dot` is not installed; the DOT text was written to ``dot_path`` instead."""
+class GraphvizMissing(PartialOutputError):
+    """`dot` is not installed; the DOT text was written to ``dot_path`` instead (exit 4)."""
 
     def __init__(self, message: str, dot_path: Path):
-        super().__init__(message)
+        super().__init__(message, [dot_path])
         self.dot_path = dot_path
 
 

@@ -3,8 +3,13 @@
 Everything a user can get wrong is reported as a :class:`Diagnostic` with a
 :class:`SourceLocation` (``path:line:col``, both 1-based).  Stages collect
 their diagnostics in a :class:`DiagnosticSink` so that one run reports every
-problem it can find, then raise a single :class:`NetworkError`.  The CLI maps
-:class:`FingerlikeError` to exit code 1 and anything else to exit code 3.
+problem it can find, then raise a single :class:`NetworkError`.
+
+Every error raised on purpose is a :class:`FingerlikeError` and carries its exit
+code: 1 for what is wrong with a file (the default), 2 for a :class:`UsageError`
+(a value given on the command line or to an ``api`` function), 4 for a
+:class:`PartialOutputError` (some files written, a tool missing).  The CLI maps
+them in one place; anything else is a bug, exit code 3.
 """
 
 from __future__ import annotations
@@ -73,6 +78,8 @@ def printable(text: str) -> str:
 class FingerlikeError(Exception):
     """Base of every error fingerlike raises on purpose (exit code 1)."""
 
+    exit_code = 1
+
     def __init__(self, diagnostics: list[Diagnostic] | Diagnostic | str):
         if isinstance(diagnostics, str):
             diagnostics = [Diagnostic(None, diagnostics)]
@@ -84,6 +91,33 @@ class FingerlikeError(Exception):
 
 class NetworkError(FingerlikeError):
     """The network file is invalid: syntax, schema, names, expressions, laws."""
+
+
+class UsageError(FingerlikeError, ValueError):
+    """A value given by the caller is unusable (``--at x=``, a range with low > high): exit 2.
+
+    ``option`` names the command-line option it came in, for the CLI's message; ``str()``
+    is the bare message, as for any ValueError.
+    """
+
+    exit_code = 2
+
+    def __init__(self, message: str, option: str | None = None):
+        super().__init__(message)
+        self.message, self.option = message, option
+
+    def __str__(self) -> str:
+        return self.message
+
+
+class PartialOutputError(FingerlikeError):
+    """Some of the output was written (``written``), the rest could not be: exit 4."""
+
+    exit_code = 4
+
+    def __init__(self, message: str, written=()):
+        super().__init__(message)
+        self.message, self.written = message, list(written)
 
 
 class IllPosedError(FingerlikeError):

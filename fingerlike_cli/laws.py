@@ -17,6 +17,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from .errors import NetworkError
 from .expr import branch_variable
 
 
@@ -40,15 +41,15 @@ class BranchLaw:
         return set(self.gamma) | set(self.lam)
 
 
-class LawError(ValueError):
-    """A law is not affine, or θ appears where it may not; ``args[0]`` is the message.
+class LawError(NetworkError):
+    """A law is not affine, or θ appears where it may not; ``message`` says which.
 
     ``key`` names the branch key the problem is in, when it is not the law's main one.
     """
 
     def __init__(self, message: str, key: str | None = None):
         super().__init__(message)
-        self.key = key
+        self.message, self.key = message, key
 
 
 def residual_of(branch_type: str, own: str, exprs: dict):

@@ -730,7 +730,7 @@ class _Builder(MechanismSection):
         except LawError as exc:
             if exc.key is not None and spec.get(exc.key) is not None:
                 loc = spec.get(exc.key).loc
-            self.error(loc, f"branch `{name}`: {exc.args[0]}")
+            self.error(loc, f"branch `{name}`: {exc.message}")
             return None
         return law
 

@@ -177,13 +177,17 @@ def _solver(torques, values, bounds, step):
 
 
 def follow(torques, trajectory, values: dict | None = None, bounds=None,
-           perturbation: float = 0.05, step=None) -> MotionForces:
+           perturbation: float = 0.05, progress=None) -> MotionForces:
     """Torques and inputs along ``trajectory``, and how sensitive the inputs are to θ.
 
-    ``step`` is called once per solve (3 per sample: nominal, +δ and −δ).
+    ``progress(done, total)`` is called after each solve (3 per sample: nominal, +δ, −δ).
     """
+    import itertools
+
     import numpy
 
+    total, count = 3 * len(trajectory.time), itertools.count(1)
+    step = (lambda: progress(next(count), total)) if progress else None
     solve = _solver(torques, values, bounds, step)
     torque, min_norm, nonnegative, pushing, taut, feasible = solve(trajectory)
     nominal = numpy.where(feasible, numpy.linalg.norm(nonnegative, axis=1), numpy.nan)

@@ -10,14 +10,32 @@ from __future__ import annotations
 
 import math
 
-from .errors import Diagnostic, EvaluationError, did_you_mean
+from .errors import Diagnostic, EvaluationError, UsageError, did_you_mean
 from .expr import ExpressionError, Source, parse_expression
 from .printing import file_syntax
 from .errors import SourceLocation
 
 
-class AssignmentError(ValueError):
-    """A malformed ``--at`` (a command-line error, exit code 2)."""
+class AssignmentError(UsageError):
+    """A malformed value list (``--at``, ``--bounds``, ...): a usage error, exit code 2."""
+
+
+def _option(name: str):
+    """Mark the AssignmentErrors of a parser with the command-line option it reads."""
+    import functools
+
+    def decorate(parser):
+        @functools.wraps(parser)
+        def parse(*args, **kwargs):
+            try:
+                return parser(*args, **kwargs)
+            except AssignmentError as exc:
+                exc.option = exc.option or name
+                raise
+
+        return parse
+
+    return decorate
 
 
 def key_values(text: str | None, form: str = "name=value") -> list:
@@ -40,6 +58,7 @@ def key_values(text: str | None, form: str = "name=value") -> list:
     return pairs
 
 
+@_option("--at")
 def parse_assignments(text: str | None, network, velocities=()) -> dict:
     """``"phi1=0.1,phi2=pi/4"`` -> {name: exact SymPy number}, names checked against the network.
 
@@ -47,18 +66,58 @@ def parse_assignments(text: str | None, network, velocities=()) -> dict:
     """
     if not text:
         return {}
+    pairs = key_values(text)
+    _check_names([name for name, _ in pairs], network, velocities)
+    return {name: _real_number(value, "--at", f"the value of `{name}`",
+                               f"the value of `{name}` must be a real number")
+            for name, value in pairs}
+
+
+@_option("--at")
+def exact_values(given: dict, network, velocities=()) -> dict:
+    """{name: number} (Python, NumPy or SymPy numbers) -> exact values, names checked as
+    :func:`parse_assignments` checks them."""
+    _check_names(list(given), network, velocities)
+    return {name: exact_number(value, f"the value of `{name}`") for name, value in given.items()}
+
+
+def _check_names(names, network, velocities) -> None:
     known = set(network.configuration) | {p.name for p in network.parameters} | set(velocities)
     kinds = "a configuration variable, velocity" if velocities else "a configuration variable"
-    values = {}
-    for name, value in key_values(text):
+    for name in names:
         if name in network.inputs:
             raise AssignmentError(f"`{name}` is an input: G and S do not depend on the inputs")
         if name not in known:
             raise AssignmentError(f"`{name}` is not {kinds} or parameter of "
                                   f"`{network.name}`{did_you_mean(name, known)}")
-        values[name] = _real_number(value, "--at", f"the value of `{name}`",
-                                    f"the value of `{name}` must be a real number")
-    return values
+
+
+def exact_number(value, what: str = "the value"):
+    """A real number (Python, NumPy or SymPy) as an exact SymPy number; else AssignmentError.
+
+    A float is taken at its shortest decimal repr (0.1 is 1/10), so NumPy's float64
+    and float32 give what they print.
+    """
+    import numbers
+
+    import sympy
+
+    if isinstance(value, sympy.Basic):
+        if value.free_symbols or value.is_real is not True or not value.is_finite:
+            raise AssignmentError(f"{what} must be a finite real number, not {value}")
+        return value
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise AssignmentError(f"{what} must be a real number, not {value!r}")
+    if isinstance(value, numbers.Integral):
+        return sympy.Integer(int(value))
+    if isinstance(value, numbers.Rational):  # fractions.Fraction
+        return sympy.Rational(int(value.numerator), int(value.denominator))
+    if not math.isfinite(float(value)):
+        raise AssignmentError(f"{what} must be a finite real number, not {value}")
+    try:  # str, not repr: NumPy 2's repr is `np.float64(0.5)`, its str `0.5`
+        return sympy.Rational(str(value))
+    except (TypeError, ValueError):
+        return sympy.Rational(repr(float(value)))
 
 
 def _real_number(text: str, option: str, what: str, not_real: str):
@@ -154,6 +213,7 @@ def _why_not_finite(expr, subs: dict) -> str:
     return f"`{file_syntax(culprit)}` {kind}{at}"
 
 
+@_option("--torque")
 def parse_vector(text: str, length: int, what: str) -> list:
     """``"0.1,-0.2,0"`` -> floats; the count must be ``length`` (a command-line error if not)."""
     items = [item.strip() for item in text.split(",")] if text.strip() else []
@@ -164,6 +224,7 @@ def parse_vector(text: str, length: int, what: str) -> list:
             for item in items]
 
 
+@_option("--bounds")
 def parse_bounds(text: str | None, inputs) -> list | None:
     """``"F1=0:100,F3=:50"`` -> [(low, high) per input], None meaning unbounded."""
     if not text:
@@ -231,6 +292,7 @@ def vectorized(matrix, network, assignments: dict, variables):
     return evaluated
 
 
+@_option("--range")
 def parse_ranges(text: str | None, network) -> list:
     """``"phi1=-1.5:0,phi2=-pi/2:0"`` -> [(low, high) per configuration variable].
 

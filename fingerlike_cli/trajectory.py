@@ -17,7 +17,7 @@ import math
 from collections.abc import Mapping
 from dataclasses import dataclass
 
-from .errors import DiagnosticSink, NetworkError, SourceLocation, did_you_mean
+from .errors import DiagnosticSink, NetworkError, SourceLocation, UsageError, did_you_mean
 
 MIN_ROWS = 5  # data rows of a CSV trajectory
 MAX_ROWS = 100_000  # as many as the analytic trajectory's samples: each is three small QPs
@@ -30,8 +30,11 @@ MAX_SEGMENTS = 200  # knot intervals of the smoothing spline (cost grows as thei
 TIME_COLUMNS = ("t", "time")
 
 
-class TrajectoryError(ValueError):
-    """A malformed ``--trajectory`` (a command-line usage error, exit code 2)."""
+class TrajectoryError(UsageError):
+    """A malformed ``--trajectory`` (a usage error, exit code 2)."""
+
+    def __init__(self, message: str):
+        super().__init__(message, "--trajectory")
 
 
 @dataclass(frozen=True, eq=False)  # eq=False: numpy arrays have no truth value

@@ -7,7 +7,7 @@ import pytest
 import sympy
 
 from fingerlike_cli import api
-from fingerlike_cli.errors import EvaluationError
+from fingerlike_cli.errors import EvaluationError, UsageError
 
 EXAMPLE1 = dict(R1=0.01, R2=0.012, R2p=0.001, K=100, L1=0.2, L2=0.2)
 
@@ -37,18 +37,22 @@ def test_integers_and_fractions_stay_exact(example1):
 
 
 def test_a_float32_is_taken_at_what_it_prints():
-    from fingerlike_cli.api import _exact
+    from fingerlike_cli.numeric import exact_number
 
-    assert _exact(np.float32(0.1)) == sympy.Rational(1, 10) == _exact(np.float64(0.1))
+    assert exact_number(np.float32(0.1)) == sympy.Rational(1, 10) == exact_number(np.float64(0.1))
 
 
-@pytest.mark.parametrize("bad, error", [
-    (float("nan"), ValueError), (np.inf, ValueError), (sympy.oo, ValueError),
-    (1j, TypeError), ("0.5", TypeError), (True, TypeError), (sympy.Symbol("x"), ValueError),
-])
-def test_what_is_not_a_finite_real_number_is_refused(example1, bad, error):
-    with pytest.raises(error):
+@pytest.mark.parametrize("bad", [float("nan"), np.inf, sympy.oo, 1j, "0.5", True,
+                                 sympy.Symbol("x")])
+def test_what_is_not_a_finite_real_number_is_refused(example1, bad):
+    with pytest.raises(UsageError, match="the value of `theta` must be a"):
         api.evaluate(example1, theta=bad, **EXAMPLE1)
+
+
+def test_an_unknown_name_is_refused_as_on_the_command_line(example1):
+    with pytest.raises(UsageError, match="`thta` is not a configuration variable or parameter "
+                                         "of `example1` \\(did you mean `theta`\\?\\)"):
+        api.evaluate(example1, thta=0.5, **EXAMPLE1)
 
 
 def test_a_missing_value_is_told_in_pythons_terms(example1):

@@ -75,9 +75,14 @@ def test_a_joint_no_tendon_crosses_has_infinite_condition_and_no_margin():
     assert (metrics.margin == 0).all() and not metrics.controllable.any()
 
 
-def test_a_grid_too_large_is_refused():
-    with pytest.raises(ValueError, match="at most 200000"):
+def test_a_grid_too_large_is_refused_by_the_library_itself():
+    from fingerlike_cli.errors import UsageError
+
+    with pytest.raises(UsageError, match="100\\^3 grid points is more than 200000") as info:
         workspace_metrics(api.solve("buchner"), BUCHNER_RANGES, 100)
+    assert info.value.option == "--grid"
+    with pytest.raises(UsageError, match="1 grid values per variable: give from 2 to 101"):
+        api.workspace(api.solve("buchner"), points=1)
 
 
 def test_each_panel_is_the_worst_case_over_the_hidden_variable(buchner_metrics):
