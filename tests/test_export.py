@@ -25,6 +25,7 @@ import pytest
 from click.testing import CliRunner
 
 from fingerlike_cli import export as export_module
+from fingerlike_cli import templating
 from fingerlike_cli.model import load_network
 from fingerlike_cli.resources import bundled_directory, bundled_networks
 from fingerlike_cli.torques import actuator_torques
@@ -638,9 +639,9 @@ def test_latex_key_of_a_parameter_wins(solved):
 
 
 def test_text_filters_make_titles_safe():
-    assert export_module.c_comment("a */ b\n c ??/") == "a * / b c ? ?/"
-    assert export_module.python_docstring('say """hi""" \\') == 'say \\"\\"\\"hi\\"\\"\\" \\\\'
-    assert export_module.latex_text("50% of R_1 & θ ≥ 0 ✓") == \
+    assert templating.c_comment("a */ b\n c ??/") == "a * / b c ? ?/"
+    assert templating.python_docstring('say """hi""" \\') == 'say \\"\\"\\"hi\\"\\"\\" \\\\'
+    assert templating.latex_text("50% of R_1 & θ ≥ 0 ✓") == \
         r"50\% of R\_1 \& \ensuremath{\theta} \ensuremath{\geq} 0 ?"
 
 

@@ -16,6 +16,7 @@ from pathlib import Path
 import pytest
 
 from fingerlike_cli import export as export_module
+from fingerlike_cli import latex_layout
 from fingerlike_cli.model import load_network
 from fingerlike_cli.resources import bundled_directory, bundled_networks
 from fingerlike_cli.torques import actuator_torques
@@ -136,7 +137,7 @@ def test_wide_entries_are_broken_into_lines_and_narrow_ones_are_a_matrix():
         assert len(entry.lines) > 3
         assert entry.lines[0].startswith(r"\frac{1}{K_{a} + K_{b}} \biggl(")
         assert entry.lines[-1].endswith(r"\biggr)")
-        assert all(export_module.latex_width(line) <= export_module.LATEX_LINE_WIDTH
+        assert all(latex_layout.latex_width(line) <= latex_layout.LATEX_LINE_WIDTH
                    for line in entry.lines)
     buchner = actuator_torques(load_network(str(bundled_directory("networks") / "buchner.yaml")))
     context = export_module.latex_context(buchner)

@@ -1,0 +1,382 @@
+"""The code of ``fingerlike export --c`` and ``--python``: layout, CSE blocks, printers.
+
+This module owns the maths of the exported functions; the templates in
+``templates/`` decide only their layout (the shape of pydy's ``codegen``).
+
+* **Argument layout** (:class:`Layout`): ``theta`` holds the configuration
+  variables in the file's order, ``p`` *every* parameter of the file in file
+  order (unused ones too, so that ``p`` is the same vector for every function
+  and every network version), G is row-major (one row per configuration
+  variable, one column per input).
+* **Common subexpressions** (:func:`common_subexpressions`): ``sympy.cse`` over
+  a block of entries.  There are three blocks: G alone, S alone, and G and S
+  together (the ``NAME_GS`` function, whose temporaries serve both); with a
+  `mechanism:` section M, C and N too, one block each (:mod:`dynamics`).
+* **Printers**: SymPy's C99 printer (``CPrinter``: small integer powers
+  multiplied out, rationals and number constants as exact doubles, only
+  ``<math.h>``) and its NumPy printer (``NumPyModulePrinter``: the module
+  imports numpy only).  Symbols are printed as array elements (``theta[0]``,
+  ``p[3]``), so a network name can never clash with a C or Python name.
+* **Functions** (:func:`c_functions`, :func:`python_functions`): every block
+  printed, as the :class:`Function` records the C and Python templates lay out.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from fractions import Fraction
+from typing import NamedTuple
+
+from .templating import ExportError
+
+
+class Signature(NamedTuple):
+    """What an exported function reads and writes."""
+
+    reads: tuple  # the arrays it reads, in order
+    writes: tuple  # the arrays it writes
+    description: str  # what it is, for a comment ("" for G and S)
+
+
+VECTORS = ("S", "N")  # exported as vectors, one index per entry
+FUNCTIONS = {
+    "G": Signature(("theta", "p"), ("G",), ""),
+    "S": Signature(("theta", "p"), ("S",), ""),
+    "GS": Signature(("theta", "p"), ("G", "S"), ""),
+    "M": Signature(("theta", "p"), ("M",), "the mass matrix"),
+    "C": Signature(("theta", "theta_dot", "p"), ("C",),
+                   "Coriolis and centrifugal terms, C theta_dot"),
+    "N": Signature(("theta", "p"), ("N",), "gravity, dV/dtheta"),
+}
+SMALL_POWER = 8  # |n| up to this: x**n is printed as x*x*...*x in C
+_EXACT_INTEGER = 2 ** 53  # integers below this are exact doubles
+
+
+# -- argument layout ---------------------------------------------------------------
+
+@dataclass(frozen=True)
+class Layout:
+    """The order of the arguments and outputs of every exported function."""
+
+    configuration: tuple  # names, theta[i]
+    inputs: tuple  # names, the columns of G
+    parameters: tuple  # names, p[k], every parameter of the file in file order
+    symbols: dict  # name -> SymPy symbol
+    velocities: tuple = ()  # SymPy symbols of θ̇, theta_dot[i] (networks with a mechanism)
+
+    @property
+    def theta_symbols(self) -> tuple:
+        return tuple(self.symbols[n] for n in self.configuration)
+
+    @property
+    def parameter_symbols(self) -> tuple:
+        return tuple(self.symbols[n] for n in self.parameters)
+
+    @property
+    def rows(self) -> int:
+        return len(self.configuration)
+
+    @property
+    def columns(self) -> int:
+        return len(self.inputs)
+
+
+def layout(network, named=None) -> Layout:
+    """The argument layout; with ``named`` (:class:`dynamics.NamedDynamics`), θ̇ too."""
+    velocities = tuple(named.symbols[v] for v in named.velocities) if named is not None else ()
+    return Layout(tuple(network.configuration), tuple(network.inputs),
+                  tuple(p.name for p in network.parameters), dict(network.symbols), velocities)
+
+
+def exported_dynamics(network):
+    """The network's :class:`dynamics.NamedDynamics`, or None without a `mechanism:`."""
+    from .dynamics import named_dynamics
+
+    return named_dynamics(network) if network.mechanism is not None else None
+
+
+class Entry(NamedTuple):
+    """One entry of an exported matrix or vector."""
+
+    kind: str  # "G", "S", "M", "C" or "N"
+    index: int  # flat, row-major
+    row: int
+    column: int | None  # None in a column vector (S, N)
+    expr: object  # the SymPy expression
+
+
+def _matrix_entries(kind: str, matrix) -> list:
+    """The :class:`Entry` of every element, row-major; a column vector (S, N) has no
+    column index."""
+    if kind in VECTORS:
+        return [Entry(kind, i, i, None, matrix[i]) for i in range(matrix.rows)]
+    return [Entry(kind, i * matrix.cols + j, i, j, matrix[i, j])
+            for i in range(matrix.rows) for j in range(matrix.cols)]
+
+
+def _checked(entries, allowed, what: str, network_name: str, known: str):
+    stray = set().union(*(e.expr.free_symbols for e in entries)) - set(allowed)
+    if stray:
+        names = ", ".join(f"`{s}`" for s in sorted(stray, key=str))
+        raise ExportError(f"{what} of `{network_name}` depends on {names}, which is {known}")
+    return entries
+
+
+def _entries(torques, lay: Layout):
+    """Every :class:`Entry` of G (row-major), then of S."""
+    entries = _matrix_entries("G", torques.G) + _matrix_entries("S", torques.S)
+    # G and S depend only on θ and the parameters (Theorem 2)
+    return _checked(entries, (*lay.theta_symbols, *lay.parameter_symbols), "G or S",
+                    torques.network.name, "neither a configuration variable nor a parameter")
+
+
+def _dynamics_entries(named, lay: Layout):
+    """The entries of M, C (row-major) and N, θ̇ as ``lay.velocities``."""
+    entries = [e for kind, matrix in named.matrices for e in _matrix_entries(kind, matrix)]
+    return _checked(entries, (*lay.theta_symbols, *lay.velocities, *lay.parameter_symbols),
+                    "M, C or N", named.network.name,
+                    "neither a configuration variable, a velocity nor a parameter")
+
+
+# -- common subexpressions -----------------------------------------------------------
+
+@dataclass(frozen=True)
+class Block:
+    """The entries of one exported function after common-subexpression elimination."""
+
+    temporaries: tuple  # (symbol, expression), in evaluation order
+    entries: tuple  # Entry, with the reduced expression
+
+
+def _temporary_symbols():
+    """t0, t1, ...: their names contain a space, so no file name can be the same symbol."""
+    import sympy
+
+    k = 0
+    while True:
+        yield sympy.Symbol(f"cse t{k}")
+        k += 1
+
+
+def common_subexpressions(entries) -> Block:
+    """``sympy.cse`` over every entry of the block at once (shared temporaries)."""
+    import sympy
+
+    if not entries:
+        return Block((), ())
+    replacements, reduced = sympy.cse([e.expr for e in entries], symbols=_temporary_symbols(),
+                                      order="canonical", list=True)
+    return Block(tuple(replacements),
+                 tuple(e._replace(expr=r) for e, r in zip(entries, reduced)))
+
+
+def _temporary_name(symbol) -> str:
+    return symbol.name.partition(" ")[2]
+
+
+# -- printers ------------------------------------------------------------------------
+
+def _exact_double(p: int, q: int = 1) -> str:
+    """A C or Python double literal for p/q, correctly rounded."""
+    if q == 1 and abs(p) < _EXACT_INTEGER:
+        return f"{p}.0"
+    if abs(p) < _EXACT_INTEGER and q < _EXACT_INTEGER:
+        return f"{p}.0/{q}.0"  # both exact: IEEE division rounds the quotient correctly
+    try:
+        return repr(float(Fraction(p, q)))
+    except OverflowError:
+        raise ExportError(f"the number {p}/{q} is too large for a double") from None
+
+
+def _printer_classes():
+    from sympy.printing.c import C99CodePrinter
+    from sympy.printing.numpy import NumPyPrinter
+
+    class CPrinter(C99CodePrinter):
+        """C99 for the generated functions: symbols as array elements, only <math.h>.
+
+        ``x**n`` for a small integer n is the product ``(x*x*...)`` (a division for
+        n < 0); a rational is the quotient of two exact doubles (``1.0/3.0``), an
+        integer too large for ``int`` an exact double; π and e are their nearest
+        doubles (``M_PI`` is not C99).
+        """
+
+        def __init__(self, names: dict):
+            super().__init__({"math_macros": {}})
+            self.names = names
+
+        def _print_Symbol(self, expr):
+            return self.names[expr]
+
+        def _print_Pow(self, expr):
+            exponent = expr.exp
+            if exponent.is_Integer and 2 <= abs(exponent) <= SMALL_POWER:
+                base = self.parenthesize(expr.base, 60, strict=True)  # PRECEDENCE["Pow"]
+                product = "*".join([base] * abs(int(exponent)))
+                return f"({product})" if exponent > 0 else f"(1.0/({product}))"
+            return super()._print_Pow(expr)
+
+        def _print_Rational(self, expr):
+            return _exact_double(int(expr.p), int(expr.q))
+
+        def _print_Integer(self, expr):
+            return str(expr.p) if abs(expr.p) < 2 ** 31 else _exact_double(int(expr.p))
+
+        def _print_NumberSymbol(self, expr):
+            return repr(float(expr))
+
+        _print_Pi = _print_Exp1 = _print_GoldenRatio = _print_EulerGamma = _print_NumberSymbol
+        _print_Catalan = _print_TribonacciConstant = _print_NumberSymbol
+
+    class NumPyModulePrinter(NumPyPrinter):
+        """NumPy for the generated module: symbols as array columns (``p[..., 3]``)."""
+
+        def __init__(self, names: dict):
+            super().__init__({"fully_qualified_modules": True})
+            self.names = names
+
+        def _print_Symbol(self, expr):
+            return self.names[expr]
+
+        def _print_Rational(self, expr):
+            return f"({_exact_double(int(expr.p), int(expr.q))})"
+
+        def _print_Pow(self, expr, rational=False):
+            if expr.exp == -1:  # not NumPy's x**(-1.0)
+                return f"1/{self.parenthesize(expr.base, 60, strict=True)}"
+            return super()._print_Pow(expr, rational)
+
+    return CPrinter, NumPyModulePrinter
+
+
+def _print_code(printer, expr, where: str) -> str:
+    text = printer.doprint(expr)
+    if getattr(printer, "_not_supported", None):
+        unsupported = ", ".join(sorted(str(e) for e in printer._not_supported))
+        printer._not_supported.clear()
+        raise ExportError(f"cannot print {unsupported} in {where}")
+    return text
+
+
+# -- functions: the data the C and Python templates lay out --------------------------------
+
+@dataclass(frozen=True)
+class Assignment:
+    target: str  # C: G[3]; Python: G[..., 0, 3]
+    code: str
+    kind: str  # "G", "S", "M", "C" or "N"
+    row: str  # the configuration variable of the row
+    column: str | None  # the input (G) or configuration variable (M, C) of the column
+
+
+@dataclass(frozen=True)
+class Function:
+    """One exported function: its name, temporaries and assignments, printed."""
+
+    name: str  # G, S, GS, M, C or N (the C name is NAME_G ...)
+    outputs: tuple  # "G", "S" or both; "M", "C" or "N"
+    temporaries: tuple  # (name, code)
+    assignments: tuple  # Assignment
+    unused: tuple  # argument names the body does not read (C: (void)x;)
+    arguments: tuple = ("theta", "p")  # the arrays it reads, in order (C: theta_dot too)
+    description: str = ""  # what it computes, for a comment ("" for G and S)
+    allocations: tuple = ()  # (output, shape text): Python's numpy.zeros(batch + shape)
+
+
+def _shape(lay: Layout, kind: str) -> str:
+    """The shape of one output array for Python, as text: ``(3, 5)``, ``(3,)``."""
+    if kind in VECTORS:
+        return f"({lay.rows},)"
+    return f"({lay.rows}, {lay.columns if kind == 'G' else lay.rows})"
+
+
+def _functions(blocks: dict, lay: Layout, printer, target, language: str, skip_zeros: bool):
+    """Print the blocks (G, S, GS; M, C, N) with ``printer``; ``target(entry)`` is the
+    array element an entry is assigned to."""
+    functions = []
+    reads = {"theta": set(lay.theta_symbols), "theta_dot": set(lay.velocities),
+             "p": set(lay.parameter_symbols)}
+    columns = {"G": lay.inputs, "M": lay.configuration, "C": lay.configuration}
+    for name, block in blocks.items():
+        names = printer.names
+        temporaries = []
+        for symbol, expr in block.temporaries:
+            names[symbol] = _temporary_name(symbol)
+            temporaries.append((names[symbol], _print_code(printer, expr,
+                                                           f"the {language} of {name}")))
+        assignments = []
+        used = set()
+        for _, expr in block.temporaries:
+            used |= expr.free_symbols
+        for e in block.entries:
+            used |= e.expr.free_symbols
+            if skip_zeros and e.expr == 0:
+                continue
+            assignments.append(Assignment(target(e),
+                                          _print_code(printer, e.expr, f"the {language} of {name}"),
+                                          e.kind, lay.configuration[e.row],
+                                          columns[e.kind][e.column] if e.column is not None
+                                          else None))
+        signature = FUNCTIONS[name]
+        unused = [argument for argument in signature.reads if not used & reads[argument]]
+        unused += [kind for kind in signature.writes
+                   if not any(e.kind == kind for e in block.entries)]  # an empty G (no inputs)
+        functions.append(Function(name, signature.writes, tuple(temporaries), tuple(assignments),
+                                  tuple(unused), signature.reads, signature.description,
+                                  tuple((kind, _shape(lay, kind)) for kind in signature.writes)))
+    return functions
+
+
+def _blocks(torques, lay: Layout, named=None) -> dict:
+    """G, S and GS; with ``named`` (:class:`dynamics.NamedDynamics`), M, C and N too."""
+    entries = _entries(torques, lay)
+    blocks = {"G": common_subexpressions([e for e in entries if e.kind == "G"]),
+              "S": common_subexpressions([e for e in entries if e.kind == "S"]),
+              "GS": common_subexpressions(entries)}
+    if named is not None:
+        dynamics = _dynamics_entries(named, lay)
+        blocks.update({kind: common_subexpressions([e for e in dynamics if e.kind == kind])
+                       for kind, _ in named.matrices})
+    return blocks
+
+
+def _argument_names(lay: Layout, theta: str, p: str, theta_dot: str | None = None) -> dict:
+    names = {lay.symbols[n]: theta.format(i) for i, n in enumerate(lay.configuration)}
+    names.update({lay.symbols[n]: p.format(k) for k, n in enumerate(lay.parameters)})
+    if theta_dot is not None:
+        names.update({s: theta_dot.format(i) for i, s in enumerate(lay.velocities)})
+    return names
+
+
+def c_functions(torques) -> list:
+    """NAME_G, NAME_S, NAME_GS (and NAME_M, NAME_C, NAME_N for a network with a
+    `mechanism:`) printed as C99: :class:`Function` records."""
+    CPrinter, _ = _printer_classes()
+    network = torques.network
+    named = exported_dynamics(network)
+    lay = layout(network, named)
+    printer = CPrinter(_argument_names(lay, "theta[{}]", "p[{}]", "theta_dot[{}]"))
+    return _functions(_blocks(torques, lay, named), lay, printer,
+                      lambda e: f"{e.kind}[{e.index}]", "C", skip_zeros=False)
+
+
+def python_functions(torques) -> list:
+    """G, S, GS (M, C, N) printed for NumPy, zero entries left to ``numpy.zeros``."""
+    _, NumPyModulePrinter = _printer_classes()
+    network = torques.network
+    named = exported_dynamics(network)
+    lay = layout(network, named)
+    printer = NumPyModulePrinter(_argument_names(lay, "theta[..., {}]", "p[..., {}]",
+                                                 "theta_dot[..., {}]"))
+
+    def target(e):
+        return (f"{e.kind}[..., {e.row}]" if e.column is None
+                else f"{e.kind}[..., {e.row}, {e.column}]")
+
+    functions = _functions(_blocks(torques, lay, named), lay, printer, target, "Python",
+                           skip_zeros=True)
+    modules = set(printer.module_imports)
+    if not modules <= {"numpy"}:  # pragma: no cover (the printers of our functions need numpy)
+        raise ExportError(f"the Python of `{network.name}` would import "
+                          f"{', '.join(sorted(modules - {'numpy'}))}")
+    return functions
