@@ -157,9 +157,16 @@ def load_csv(path, names) -> Trajectory:
     from a smoothing spline (:func:`_smoothing_spline`); the angles too, so that
     the three are one consistent motion (they differ from the file's by its noise).
     """
-    import numpy
-
     path, names = str(path), tuple(names)
+    lines = _csv_lines(path, _csv_text(path), names)
+    header_line, header = lines[0]
+    column_of = _header_columns(path, header_line, header, names)
+    rows = _data_rows(path, lines, len(header), column_of[None])
+    return _fitted(path, header_line, names, rows, column_of)
+
+
+def _csv_text(path: str) -> str:
+    """The text of the file: at most MAX_CSV_BYTES, UTF-8 (a BOM is dropped)."""
     from .files import read_bounded
 
     try:
@@ -171,16 +178,21 @@ def load_csv(path, names) -> Trajectory:
         raise NetworkError(_diagnostic(SourceLocation(path), "the trajectory file is larger than "
                                        f"{MAX_CSV_BYTES // 1_000_000} MB, the limit", "too-large"))
     try:
-        text = data.decode("utf-8").removeprefix("\ufeff")
+        return data.decode("utf-8").removeprefix("\ufeff")
     except UnicodeDecodeError as exc:
         line = data.count(b"\n", 0, exc.start) + 1
         col = exc.start - (data.rfind(b"\n", 0, exc.start) + 1) + 1
         raise NetworkError(_diagnostic(SourceLocation(path, line, col), "the file is not valid "
                                        f"UTF-8 (byte 0x{data[exc.start]:02x})", "not-utf8")) from None
-    lines = []  # (line number, cells) of the lines that are not blank or comments
+
+
+def _csv_lines(path: str, text: str, names) -> list:
+    """(line number, cells) of the lines that are not blank or comments: the header
+    first; at least the header and at most MAX_ROWS data rows."""
+    lines = []
     for number, line in enumerate(text.split("\n"), start=1):
         if line.strip() and not line.lstrip().startswith("#"):
-            lines.append((number, _cells(line.rstrip("\r"))))
+            lines.append((number, _cells(path, number, line.rstrip("\r"))))
     if not lines:
         raise NetworkError(_diagnostic(SourceLocation(path, 1, 1), "the trajectory file is empty: "
                                        f"expected a header row `t,{','.join(names)}`", "empty"))
@@ -188,21 +200,49 @@ def load_csv(path, names) -> Trajectory:
         raise NetworkError(_diagnostic(SourceLocation(path, lines[MAX_ROWS + 1][0], 1),
                                        f"more than {MAX_ROWS} data rows: resample the motion "
                                        f"(every row is solved for its forces)", "too-many-rows"))
+    return lines
 
-    # the header: the time column and every configuration variable, once, nothing else
+
+def _cells(path: str, number: int, line: str) -> list:
+    """[(1-based column where the cell's text starts, text without blanks or quotes)] of
+    line ``number``.  The csv module splits it (``"`` is not special to it: a quoted
+    cell is one between two commas, its quotes removed here); the columns are counted
+    on the line, each cell starting one past the comma before it."""
+    import csv
+
+    try:
+        parts = next(csv.reader([line], quoting=csv.QUOTE_NONE))
+    except csv.Error as exc:  # a carriage return inside the line, a cell over 128 KiB
+        cr = line.find("\r")
+        message = ("a carriage return inside the line: lines must end in LF or CRLF"
+                   if cr >= 0 else f"this line is not CSV: {exc}")
+        raise NetworkError(_diagnostic(SourceLocation(path, number, cr + 1 if cr >= 0 else 1),
+                                       message, "not-csv")) from None
+    cells, start = [], 0
+    for part in parts:
+        stripped = part.strip()
+        if len(stripped) >= 2 and stripped[0] == stripped[-1] == '"':  # a spreadsheet's "phi1"
+            stripped = stripped[1:-1].strip()
+        cells.append((start + len(part) - len(part.lstrip()) + 1, stripped))
+        start += len(part) + 1
+    return cells
+
+
+def _header_columns(path: str, line: int, header, names) -> dict:
+    """name (None for the time) -> index of its column: the time column and every
+    configuration variable, once, nothing else."""
     sink = DiagnosticSink()
-    header_line, header = lines[0]
     # a configuration variable named `t` or `time` leaves the time the other name
     time_names = tuple(c for c in TIME_COLUMNS if c not in names)
     if not time_names:
-        raise NetworkError(_diagnostic(SourceLocation(path, header_line, 1), "the configuration "
+        raise NetworkError(_diagnostic(SourceLocation(path, line, 1), "the configuration "
                                        "variables `t` and `time` leave no name for the time "
                                        "column", "missing-column"))
     shown = " (or ".join(time_names) + ")" * (len(time_names) - 1)
-    column_of = {}  # name (None for the time) -> index of its column
+    column_of = {}
     for index, (col, cell) in enumerate(header):
         name = None if cell in time_names else cell
-        where = SourceLocation(path, header_line, col)
+        where = SourceLocation(path, line, col)
         if name in column_of:
             sink.error(where, f"the column `{cell}` is given twice", code="duplicate-column")
         elif name is not None and name not in names:
@@ -215,52 +255,64 @@ def load_csv(path, names) -> Trajectory:
             what = f"no time column `{time_names[0]}`" + (f" (or `{time_names[1]}`)" if
                                                           len(time_names) > 1 else "") \
                 if name is None else f"no column `{name}`"
-            sink.error(SourceLocation(path, header_line, 1), f"the header has {what}",
+            sink.error(SourceLocation(path, line, 1), f"the header has {what}",
                        code="missing-column")
     sink.raise_if_errors()
+    return column_of
 
-    # the rows: numbers, finite, as many as the header, time strictly increasing
+
+def _data_rows(path: str, lines, width: int, time_index: int) -> list:
+    """The values of the data rows: numbers, finite, ``width`` of them a row, the time
+    (cell ``time_index``) strictly increasing; at least MIN_ROWS rows."""
+    sink = DiagnosticSink()
     rows, previous = [], None  # previous: (time, line) of the last row with a valid time
     for line, cells in lines[1:]:
-        if len(cells) != len(header):
-            col = cells[len(header)][0] if len(cells) > len(header) else cells[-1][0] + len(cells[-1][1])
-            sink.error(SourceLocation(path, line, col), f"this row has {len(cells)} cells, the header "
-                       f"{len(header)}", code="cell-count")
-            rows.append(None)
+        if len(cells) != width:
+            col = cells[width][0] if len(cells) > width else cells[-1][0] + len(cells[-1][1])
+            sink.error(SourceLocation(path, line, col), f"this row has {len(cells)} cells, the "
+                       f"header {width}", code="cell-count")
             continue
-        row = []
-        for col, cell in cells:
-            try:
-                value = float(cell)
-            except ValueError:
-                sink.error(SourceLocation(path, line, col), f"`{cell}` is not a number" if cell
-                           else "the cell is empty: expected a number", code="not-a-number")
-                value = None
-            else:
-                if not math.isfinite(value):
-                    sink.error(SourceLocation(path, line, col), f"`{cell}` is not a finite number",
-                               code="not-finite")
-                    value = None
-                elif abs(value) > MAX_CSV_MAGNITUDE:
-                    sink.error(SourceLocation(path, line, col), f"`{cell}` is larger than "
-                               f"{MAX_CSV_MAGNITUDE:g} in magnitude: times are in s and angles "
-                               "in rad", code="too-large")
-                    value = None
-            row.append(value)
-        t = row[column_of[None]]
+        row = [_number(sink, SourceLocation(path, line, col), cell) for col, cell in cells]
+        t = row[time_index]
         if t is not None:
+            col, cell = cells[time_index]
             if previous is not None and t <= previous[0]:
-                sink.error(SourceLocation(path, line, cells[column_of[None]][0]),
-                           f"the time {cells[column_of[None]][1]} is not after "
+                sink.error(SourceLocation(path, line, col), f"the time {cell} is not after "
                            f"{previous[0]:g} (line {previous[1]}): time must increase strictly",
                            code="time-not-increasing")
             previous = (t, line)
         rows.append(row)
-    if len(rows) < MIN_ROWS:
-        sink.error(SourceLocation(path, header_line, 1), f"only {len(rows)} data row"
-                   f"{'s' if len(rows) != 1 else ''}: at least {MIN_ROWS} are needed to estimate "
+    header_line = lines[0][0]
+    count = len(lines) - 1
+    if count < MIN_ROWS:
+        sink.error(SourceLocation(path, header_line, 1), f"only {count} data row"
+                   f"{'s' if count != 1 else ''}: at least {MIN_ROWS} are needed to estimate "
                    "velocities and accelerations", code="too-few-rows")
     sink.raise_if_errors()
+    return rows
+
+
+def _number(sink: DiagnosticSink, where: SourceLocation, cell: str):
+    """The value of one cell, or None after reporting why it has none."""
+    try:
+        value = float(cell)
+    except ValueError:
+        sink.error(where, f"`{cell}` is not a number" if cell
+                   else "the cell is empty: expected a number", code="not-a-number")
+        return None
+    if not math.isfinite(value):
+        sink.error(where, f"`{cell}` is not a finite number", code="not-finite")
+        return None
+    if abs(value) > MAX_CSV_MAGNITUDE:
+        sink.error(where, f"`{cell}` is larger than {MAX_CSV_MAGNITUDE:g} in magnitude: times "
+                   "are in s and angles in rad", code="too-large")
+        return None
+    return value
+
+
+def _fitted(path: str, header_line: int, names, rows, column_of) -> Trajectory:
+    """The trajectory through the rows' samples, θ̇ and θ̈ from the smoothing spline."""
+    import numpy
 
     table = numpy.array(rows, dtype=float)
     time = table[:, column_of[None]]
@@ -275,19 +327,6 @@ def load_csv(path, names) -> Trajectory:
                                        + " are too large to differentiate in floating point",
                                        "not-finite"))
     return Trajectory(names, time, smooth, velocities, accelerations, path)
-
-
-def _cells(line: str) -> list:
-    """[(1-based column where the cell's text starts, text without blanks or quotes)] of one row."""
-    cells, start = [], 0
-    for part in line.split(","):
-        stripped = part.strip()
-        lead = len(part) - len(part.lstrip())
-        if len(stripped) >= 2 and stripped[0] == stripped[-1] == '"':  # a spreadsheet's "phi1"
-            stripped = stripped[1:-1].strip()
-        cells.append((start + lead + 1, stripped))
-        start += len(part) + 1
-    return cells
 
 
 def _diagnostic(location, message, code):

@@ -300,6 +300,13 @@ def test_csv_errors_are_all_reported_at_once(tmp_path):
         (1, 1, "missing-column"), (1, 3, "unknown-column"), (1, 13, "unknown-column")]
 
 
+def test_a_carriage_return_inside_a_line_is_a_located_error(tmp_path):
+    """csv reads a lone CR as a line end: a file of old Mac line ends is said to be one."""
+    found = located(tmp_path, "t,phi1,phi2\n" + GOOD_ROWS + "0.7,0\r,0\n")
+    assert found == [(8, 6, "not-csv", "a carriage return inside the line: lines must end in "
+                                       "LF or CRLF")]
+
+
 def test_missing_file_is_a_located_error(tmp_path):
     path = tmp_path / "nowhere.csv"
     with pytest.raises(NetworkError) as info:
