@@ -171,7 +171,7 @@ def common_subexpressions(entries) -> Block:
 
 
 def _temporary_name(symbol) -> str:
-    return symbol.name.partition(" ")[2]
+    return symbol.name.removeprefix("cse ")
 
 
 # -- printers ------------------------------------------------------------------------
