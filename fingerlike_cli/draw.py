@@ -239,10 +239,13 @@ def law_label(branch, network) -> str:
     a general law; a value equal to a named definition (±) is shown by its name
     (``P₁`` rather than the quadratic it stands for).  Long values are cut.
     """
+    from .branch_types import BRANCH_TYPES
+
     law, own = branch.law, branch.name
-    if branch.type == "law":
+    diagram = BRANCH_TYPES[branch.type].diagram
+    if diagram == "law":
         return "law"
-    if branch.type == "spring":
+    if diagram == "spring":
         gain, lam = law.gamma.get(own), law.lam.get(own)
         if gain is None or lam is None or set(law.references) != {own} or law.phi:
             return "law"
@@ -252,7 +255,7 @@ def law_label(branch, network) -> str:
         return text
     from .expr import branch_variable
 
-    coefficients = law.lam if branch.type == "force" else law.gamma
+    coefficients = law.lam if diagram == "force" else law.gamma
     own_coefficient = coefficients.get(own)
     if own_coefficient is None:
         return "law"

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from .branch_types import BRANCH_TYPES
 from .errors import NetworkError
 from .expr import branch_variable
 
@@ -53,17 +54,9 @@ class LawError(NetworkError):
 
 
 def residual_of(branch_type: str, own: str, exprs: dict):
-    """The expression whose vanishing is the branch law, for each branch type."""
-    x_own, f_own = branch_variable("x", own), branch_variable("f", own)
-    if branch_type == "force":
-        return f_own - exprs["value"]
-    if branch_type == "displacement":
-        return x_own - exprs["value"]
-    if branch_type == "spring":
-        return f_own - exprs["stiffness"] * (x_own - exprs.get("rest_length", 0))
-    if branch_type == "law":
-        return exprs["law"]
-    raise AssertionError(branch_type)
+    """The expression whose vanishing is the branch law (:mod:`branch_types`)."""
+    return BRANCH_TYPES[branch_type].residual(branch_variable("x", own),
+                                              branch_variable("f", own), exprs)
 
 
 def affine_law(own, residual, branch_names, input_symbols) -> BranchLaw:
@@ -104,25 +97,16 @@ def affine_law(own, residual, branch_names, input_symbols) -> BranchLaw:
 
 def check_configuration_use(branch_type: str, own: str, law: BranchLaw, exprs: dict,
                             configuration_symbols) -> None:
-    """Enforce where θ may appear (the design's 'Where θ may appear')."""
+    """Enforce where θ may appear (the design's 'Where θ may appear'), per branch type."""
     theta = set(configuration_symbols)
 
     def depends(expr) -> bool:
         return bool(getattr(expr, "free_symbols", set()) & theta)
 
-    if branch_type == "spring" and depends(exprs.get("rest_length", 0)):
-        raise LawError("a spring's `rest_length` may not depend on the configuration; write the "
-                       "spring in series with a displacement generator of that length instead",
-                       key="rest_length")
-    constant_part = [law.mu, *law.phi.values()]
-    if branch_type == "displacement" and law.references != {own} and depends(exprs["value"]):
-        raise LawError("a controlled displacement generator may not depend on the configuration: "
-                       "only independent displacement generators (torque branches) carry θ")
-    if branch_type == "law" and law.gamma and not law.is_independent_displacement and \
-            any(depends(e) for e in constant_part):
-        raise LawError("the constant part of a law that involves displacements may not depend on "
-                       "the configuration: write that length as an independent displacement "
-                       "generator (a torque branch)")
+    rule = BRANCH_TYPES[branch_type].configuration_rule
+    problem = rule(own, law, exprs, depends) if rule else None
+    if problem:
+        raise LawError(*problem)
 
 
 def _not_affine(expr, variables, what: str) -> str:

@@ -16,6 +16,7 @@ from dataclasses import dataclass, field
 from .errors import DiagnosticSink, SourceLocation, closest, did_you_mean, printable
 from .expr import (RESERVED_NAMES, ExpressionError, is_identifier, parse_equation,
                    parse_expression, parse_number, source_of, symbol)
+from .branch_types import BRANCH_TYPES
 from .laws import BranchLaw, LawError, affine_law, check_configuration_use, residual_of
 from .loader import YMap, YScalar, YSeq
 from .mechanism_section import MechanismSection
@@ -79,12 +80,6 @@ TOP_KEYS = ("fingerlike", "name", "title", "description", "configuration", "inpu
             "torque_branches", "expect", "mechanism")
 REQUIRED_TOP_KEYS = ("fingerlike", "name", "configuration", "inputs", "nodes", "branches")
 NODE_KINDS = ("reference", "mechanical", "actuator")
-BRANCH_TYPES = {  # type -> (required keys, optional keys) beyond the common ones
-    "force": (("value",), ()),
-    "displacement": (("value",), ()),
-    "spring": (("stiffness",), ("rest_length",)),
-    "law": (("law",), ()),
-}
 BRANCH_COMMON_KEYS = ("type", "between", "from", "to", "cable", "label", "description")
 PARAMETER_KEYS = ("value", "unit", "latex", "description")
 MAX_BRANCHES = 5000  # bounded work: the sparse solve's pivot search grows with the square of a part
@@ -658,12 +653,13 @@ class _Builder(MechanismSection):
             branch_type = self.branch_type(name, spec)
             if branch_type is None:
                 continue
-            required, optional = BRANCH_TYPES[branch_type]
-            allowed = BRANCH_COMMON_KEYS + required + optional
+            kind = BRANCH_TYPES[branch_type]
+            required, optional = kind.required, kind.optional
+            allowed = BRANCH_COMMON_KEYS + kind.keys
             for k, _ in spec.entries:
                 if k.text in allowed:
                     continue
-                owner = [t for t, (r, o) in BRANCH_TYPES.items() if k.text in r + o]
+                owner = [t.name for t in BRANCH_TYPES.values() if k.text in t.keys]
                 if owner:
                     self.error(k.loc, f"`{k.text}` is not a key of a `{branch_type}` branch "
                                f"(it belongs to `{owner[0]}`)")
@@ -681,7 +677,7 @@ class _Builder(MechanismSection):
                 if spec.get(k) is None:
                     continue
                 what = f"the {k.replace('_', ' ')} of branch `{name}`"
-                if k == "law":
+                if k in kind.equation_keys:
                     exprs[k] = self.parse_law(spec.get(k), law_names, names, name)
                 else:
                     exprs[k] = self.parse(spec.get(k), law_names, what, branches=names, own_branch=name)
@@ -721,9 +717,7 @@ class _Builder(MechanismSection):
                           branches=branches, own_branch=own)
 
     def branch_law(self, name, branch_type, exprs, spec, names, inputs, configuration):
-        where_key = {"force": "value", "displacement": "value", "spring": "stiffness",
-                     "law": "law"}[branch_type]
-        loc = spec.get(where_key).loc
+        loc = spec.get(BRANCH_TYPES[branch_type].main_key).loc
         try:
             law = affine_law(name, residual_of(branch_type, name, exprs), names, inputs)
             check_configuration_use(branch_type, name, law, exprs, configuration)

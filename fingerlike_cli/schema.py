@@ -9,9 +9,10 @@ and the graph are the loader's business (`fingerlike check`).
 
 from __future__ import annotations
 
+from .branch_types import BRANCH_TYPES
 from .mechanism_section import (ANGLE_CONVENTIONS, LINK_KEYS, LINK_REQUIRED_KEYS,
                                 MECHANISM_KEYS)
-from .model import (BRANCH_COMMON_KEYS, BRANCH_TYPES, NODE_KINDS, PARAMETER_KEYS,
+from .model import (BRANCH_COMMON_KEYS, NODE_KINDS, PARAMETER_KEYS,
                     REQUIRED_TOP_KEYS, TOP_KEYS)
 
 NAME = {"type": "string", "pattern": "^[A-Za-z_][A-Za-z0-9_]*$"}
@@ -21,9 +22,10 @@ NAMES = {"type": "array", "items": NAME}
 
 
 def _branch_schema(branch_type: str) -> dict:
-    required, optional = BRANCH_TYPES[branch_type]
+    kind = BRANCH_TYPES[branch_type]
+    required, optional = kind.required, kind.optional
     properties = {
-        "type": {"const": branch_type},
+        "type": {"const": branch_type, "description": kind.summary},
         "between": {"type": "array", "items": NAME, "minItems": 2, "maxItems": 2},
         "from": NAME, "to": NAME, "cable": {"type": "boolean"},
         "label": {"type": "string"}, "description": {"type": "string"},
@@ -31,7 +33,7 @@ def _branch_schema(branch_type: str) -> dict:
     for key in required + optional:
         properties[key] = {"type": "string", "pattern": "==",
                            "description": "lhs == rhs, affine in x(), f(), x(b), f(b)"} \
-            if key == "law" else EXPRESSION
+            if key in kind.equation_keys else EXPRESSION
     assert set(properties) == set(BRANCH_COMMON_KEYS) | set(required) | set(optional)
     return {
         "type": "object", "properties": properties, "additionalProperties": False,
