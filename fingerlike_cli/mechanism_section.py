@@ -21,7 +21,8 @@ from __future__ import annotations
 import math
 
 from .errors import did_you_mean
-from .mechanics import Link, Mechanism
+from .mechanism import Link, Mechanism
+from .printing import article
 
 MECHANISM_KEYS = ("angles", "gravity", "base_angle", "links", "description")
 LINK_KEYS = ("name", "joint", "length", "mass", "com", "inertia", "range", "description")
@@ -150,8 +151,6 @@ class MechanismSection:
             self.bad_joint = True
             if not self.names_incomplete:
                 known = [n for n, (r, _) in self.declared.items() if r == "configuration variable"]
-                from .model import article
-
                 what = f"is {article(role)}" if role else "is not declared"
                 self.error(value.loc, f"a link's `joint` must be a configuration variable; "
                            f"`{name}` {what}{did_you_mean(name, known)}")

@@ -19,15 +19,11 @@ from .expr import (RESERVED_NAMES, ExpressionError, is_identifier, parse_equatio
 from .laws import BranchLaw, LawError, affine_law, check_configuration_use, residual_of
 from .loader import YMap, YScalar, YSeq
 from .mechanism_section import MechanismSection
+from .printing import article
 
 # Stands for a declared name whose own declaration failed: an expression using it is
 # dropped without a second (false) "unknown name" error.
 _UNUSABLE_NAME = "⊥unusable"
-
-
-def article(noun: str) -> str:
-    """'an input', 'a parameter'."""
-    return ("an " if noun[:1] in "aeiou" else "a ") + noun
 
 
 _LATEX_COMMANDS = frozenset((

@@ -28,6 +28,11 @@ _SUPERSCRIPT = str.maketrans("0123456789-", "⁰¹²³⁴⁵⁶⁷⁸⁹⁻")
 _NAME = re.compile(r"(?P<word>[A-Za-z]+?)(?P<digits>\d+)(?P<primes>p*)\Z|(?P<bare>[A-Za-z]+)\Z")
 
 
+def article(noun: str) -> str:
+    """'an input', 'a parameter'."""
+    return ("an " if noun[:1] in "aeiou" else "a ") + noun
+
+
 def subscript(number: int) -> str:
     """``21`` -> ``₂₁``."""
     return str(number).translate(_SUBSCRIPT)

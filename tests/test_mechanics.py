@@ -10,8 +10,8 @@ from scipy.integrate import solve_ivp
 from sympy.physics import mechanics as me
 
 from fingerlike_cli.errors import SourceLocation
-from fingerlike_cli.mechanics import (Link, Mechanism, derive_dynamics, inverse_dynamics,
-                                      joint_positions, numeric_model)
+from fingerlike_cli.mechanics import derive_dynamics, inverse_dynamics, joint_positions, numeric_model
+from fingerlike_cli.mechanism import Link, Mechanism
 
 LOC = SourceLocation("test.yaml", 1, 1)
 R = sympy.Rational
