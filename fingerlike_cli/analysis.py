@@ -35,9 +35,9 @@ def reciprocity(network) -> list[Asymmetry]:
     import sympy
 
     from .solve import node_compliance, solve_tableau
-    from .tableau import build_tableau
+    from .torques import network_tableau
 
-    solution = solve_tableau(build_tableau(network), injections=True)
+    solution = solve_tableau(network_tableau(network), injections=True)
     compliance = node_compliance(solution)
     nodes = solution.layout.nodes
     found = []

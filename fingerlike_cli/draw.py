@@ -2,7 +2,7 @@
 
 This module owns the drawing of a network, and nothing else: it reads the
 network (:mod:`model`) and what direction assignment and augmentation decided
-(:func:`tableau.build_tableau`, whose ``graph`` is the :class:`graph.GraphReport`),
+(:func:`torques.network_tableau`, whose ``graph`` is the :class:`graph.GraphReport`),
 and writes Graphviz DOT *text* (no Graphviz Python package).  :func:`render`
 turns that text into a file: ``.dot``/``.gv`` as is, ``.svg``/``.png``/``.pdf``
 through the ``dot`` executable; every write is atomic.
@@ -32,11 +32,11 @@ from __future__ import annotations
 
 import shutil
 import subprocess
-from collections import deque
 from dataclasses import dataclass
 from pathlib import Path
 
 from .files import write_atomic
+from .graphs import adjacency, search_tree
 
 STAGES = ("original", "directed", "augmented")
 STAGE_TITLES = {"original": "G° (as written)", "directed": "G (directed)",
@@ -113,9 +113,9 @@ def diagram(network, stage: str = "augmented") -> Diagram:
         raise ValueError(f"unknown stage {stage!r}; use one of {', '.join(STAGES)}")
     if stage == "original":
         return _original(network)
-    from .tableau import build_tableau
+    from .torques import network_tableau
 
-    tableau = build_tableau(network)
+    tableau = network_tableau(network)
     star = tableau.network
     if tableau.graph is not None:  # the tool directed and augmented an undirected file
         augmenting = tuple(tableau.graph.added)
@@ -195,18 +195,8 @@ def _series_merges(star, augmenting, tail, head) -> dict:
 
 def _spanning_tree_roles(reference, branches, tail, head) -> dict:
     """Twig or link for each branch: a breadth-first tree from the reference, in file order."""
-    adjacent: dict = {}
-    for b in branches:
-        adjacent.setdefault(tail[b.name], []).append((head[b.name], b.name))
-        adjacent.setdefault(head[b.name], []).append((tail[b.name], b.name))
-    seen, twigs, queue = {reference}, set(), deque([reference])
-    while queue:
-        n = queue.popleft()
-        for m, b in adjacent.get(n, ()):
-            if m not in seen:
-                seen.add(m)
-                twigs.add(b)
-                queue.append(m)
+    tree = search_tree(adjacency((b.name, tail[b.name], head[b.name]) for b in branches), reference)
+    twigs = {step[1] for step in tree.values() if step is not None}
     return {b.name: "twig" if b.name in twigs else "link" for b in branches}
 
 

@@ -32,13 +32,12 @@ them:
 from __future__ import annotations
 
 import dataclasses
-from collections import deque
 from dataclasses import dataclass, field
 
 from .errors import DiagnosticSink
+from .graphs import UnionFind, adjacency, forest_path, search_tree, tree_path_between, walk
 from .laws import BranchLaw
 from .model import Branch, GeometryEntry, Network, Node
-from .tableau import forest_path
 
 HOOK_SCALE = 2  # x = 2x′ and f = f′/2 on the branches of a cut isolated loop (appendix A)
 
@@ -90,12 +89,8 @@ class _Graph:
             for sign, names in zip((1, -1), node.sides or ()):
                 for name in names:
                     self.side[node.name, name] = sign
-        self.adjacent = {n.name: [] for n in network.nodes}
-        for b in self.order:
-            u, v = self.ends[b]
-            self.adjacent[u].append((v, b))
-            if v != u:
-                self.adjacent[v].append((u, b))
+        self.adjacent = adjacency(((b, *self.ends[b]) for b in self.order),
+                                  (n.name for n in network.nodes))
         self.direction: dict = {}  # branch -> (tail, head)
         self.orientation: dict = {}  # actuator node -> ±1
         self.twigs, self.links, self.unforced = [], [], []
@@ -104,13 +99,13 @@ class _Graph:
 
     # -- 1. connectivity ------------------------------------------------------
     def check_connected(self):
-        seen = self._reachable(self.reference, set(self.order))
+        seen = search_tree(self.adjacent, self.reference)
         floating = [n.name for n in self.network.nodes if n.name not in seen]
         if not floating:
             return
         sink = DiagnosticSink()
         while floating:
-            part = self._reachable(floating[0], set(self.order))
+            part = search_tree(self.adjacent, floating[0])
             names = [n for n in floating if n in part]
             floating = [n for n in floating if n not in part]
             branches = [b for b in self.order if self.ends[b][0] in part]
@@ -122,16 +117,6 @@ class _Graph:
                        f"part hangs from the reference frame, join it there with "
                        f"`hinge: [[{self.reference}, {names[0]}]]`", code="floating")
         sink.raise_if_errors()
-
-    def _reachable(self, start, branches) -> set:
-        seen, queue = {start}, deque([start])
-        while queue:
-            n = queue.popleft()
-            for m, b in self.adjacent[n]:
-                if b in branches and m not in seen:
-                    seen.add(m)
-                    queue.append(m)
-        return seen
 
     # -- 2. the spanning tree -------------------------------------------------
     def spanning_tree(self):
@@ -153,28 +138,20 @@ class _Graph:
                 continue  # a parallel member: a link
             kept_parallel[key] = b
             candidates.append(b)
-        root = {n: n for n in self.adjacent}
-
-        def find(n):
-            while root[n] != n:
-                root[n] = root[root[n]]
-                n = root[n]
-            return n
-
+        forest = UnionFind(self.adjacent)
         tree = []
         for b in candidates:
             u, v = self.ends[b]
-            if find(u) == find(v):
+            if not forest.union(u, v):
                 cycle = self._cycle_with(b, tree)
                 sink.error(self.branch[b].loc, f"the loop {', '.join(cycle)} has no closing branch: "
                            "name one of its branches in `geometry.loops` with the length that "
                            "closes it", code="loop-without-entry")
                 continue
-            root[find(u)] = find(v)
             tree.append(b)
         sink.raise_if_errors()
         tree_set = set(tree)
-        spanned = self._reachable(self.reference, tree_set)
+        spanned = search_tree(self.adjacent, self.reference, lambda m, b: b in tree_set)
         for b in self.order:
             if b in loops and (self.ends[b][0] in spanned) != (self.ends[b][1] in spanned):
                 cut = sorted(set(self.ends[b]) - spanned)
@@ -186,24 +163,16 @@ class _Graph:
         self.links = [b for b in self.order if b not in tree_set]
         self.kept_parallel = kept_parallel
         # parents and depths, breadth first from the reference
-        self.depth[self.reference] = 0
-        queue = deque([self.reference])
-        while queue:
-            n = queue.popleft()
-            for m, b in self.adjacent[n]:
-                if b in tree_set and m not in self.depth:
-                    self.depth[m] = self.depth[n] + 1
-                    self.parent[m] = (n, b)
-                    queue.append(m)
+        for n, step in spanned.items():
+            if step is None:
+                self.depth[n] = 0
+            else:
+                self.parent[n] = step
+                self.depth[n] = self.depth[step[0]] + 1
 
     def _cycle_with(self, branch, tree) -> list:
         u, v = self.ends[branch]
-        adjacency = {}
-        for b in tree:
-            a, c = self.ends[b]
-            adjacency.setdefault(a, []).append((c, b))
-            adjacency.setdefault(c, []).append((a, b))
-        _, branches = forest_path(adjacency, u, v)
+        _, branches = forest_path(adjacency((b, *self.ends[b]) for b in tree), u, v)
         return [branch] + branches[::-1]  # the closing branch, then back from v to u
 
     # -- 3. directions --------------------------------------------------------
@@ -250,21 +219,16 @@ class _Graph:
         """Tentative orientations of one actuator group (s_start = +1), or an odd loop found."""
         self.orientation[start] = 1
         self.constraint_parent = {start: None}
-        queue, component = deque([start]), [start]
-        while queue:
-            n = queue.popleft()
-            for m, b in self.adjacent[n]:
-                if self.kind[m] != "actuator":
-                    continue
-                # incidence σ_n·s_n at n and σ_m·s_m at m are opposite: s_m = −σ_n σ_m s_n
-                expected = -self.side[n, b] * self.side[m, b] * self.orientation[n]
-                if m not in self.orientation:
-                    self.orientation[m] = expected
-                    self.constraint_parent[m] = (n, b)
-                    component.append(m)
-                    queue.append(m)
-                elif self.orientation[m] != expected:
-                    return (b, n, m)
+        component = [start]
+        for n, m, b, first in walk(self.adjacent, start, lambda m, b: self.kind[m] == "actuator"):
+            # incidence σ_n·s_n at n and σ_m·s_m at m are opposite: s_m = −σ_n σ_m s_n
+            expected = -self.side[n, b] * self.side[m, b] * self.orientation[n]
+            if first:
+                self.orientation[m] = expected
+                self.constraint_parent[m] = (n, b)
+                component.append(m)
+            elif self.orientation[m] != expected:
+                return (b, n, m)
         return component
 
     def anchor_component(self, start, component, sink):
@@ -321,13 +285,7 @@ class _Graph:
 
     def _constraint_path(self, n, m):
         """Nodes and branches from n to m along the orientation tree of their group."""
-        walk_n, walk_m = self._constraint_walk(n), self._constraint_walk(m)
-        names_n, names_m = [x for x, _ in walk_n], [y for y, _ in walk_m]
-        common = next(x for x in names_n if x in set(names_m))  # their nearest common ancestor
-        i, j = names_n.index(common), names_m.index(common)
-        nodes = names_n[:i + 1] + names_m[:j][::-1]
-        branches = [b for _, b in walk_n[:i]] + [b for _, b in walk_m[:j]][::-1]
-        return nodes, branches
+        return tree_path_between(self.constraint_parent, n, m)
 
     def decided_direction(self, b, sink):
         if b in self.fixed:
@@ -368,16 +326,6 @@ class _Graph:
                    f"all the way round; {reason}", code="undirectable")
         sink.raise_if_errors()
         return None
-
-    def _constraint_walk(self, n) -> list:
-        """(node, branch to its parent) from n up to the root of its actuator group."""
-        walk = []
-        while True:
-            step = self.constraint_parent[n]
-            walk.append((n, step[1] if step else None))
-            if step is None:
-                return walk
-            n = step[0]
 
     def was_flipped(self, b) -> bool:
         return b not in self.fixed and self.direction[b] != tuple(self.ends[b])

@@ -26,6 +26,7 @@ from dataclasses import dataclass, field
 from functools import cached_property
 
 from .errors import Diagnostic, IllPosedError
+from .graphs import UnionFind
 from .tableau import Tableau, structural_problems
 
 
@@ -446,19 +447,7 @@ def node_compliance(solution: Solution) -> dict:
 
 def independent_parts(tableau: Tableau):
     """Groups (nodes, branches) sharing only the reference and no law reference across them."""
-    parent = {b: b for b in tableau.layout.branches}
-
-    def root(b):
-        while parent[b] != b:
-            parent[b] = parent[parent[b]]
-            b = parent[b]
-        return b
-
-    def join(a, b):
-        ra, rb = root(a), root(b)
-        if ra != rb:
-            parent[ra] = rb
-
+    parts_of = UnionFind(tableau.layout.branches)
     at_node: dict = {}
     reference = tableau.layout.reference
     for b in tableau.layout.branches:
@@ -466,18 +455,15 @@ def independent_parts(tableau: Tableau):
             if n == reference:
                 continue
             if n in at_node:
-                join(b, at_node[n])
+                parts_of.union(b, at_node[n])
             else:
                 at_node[n] = b
         for other in tableau.laws[b].references:
-            join(b, other)
-    groups: dict = {}
-    for b in tableau.layout.branches:
-        groups.setdefault(root(b), []).append(b)
+            parts_of.union(b, other)
     parts = []
-    for branches in groups.values():
+    for branches in parts_of.groups(tableau.layout.branches):
         nodes = [n for n in tableau.layout.nodes if at_node.get(n) is not None
-                 and root(at_node[n]) == root(branches[0])]
+                 and parts_of.connected(at_node[n], branches[0])]
         parts.append((nodes, branches))
     return parts
 

@@ -20,10 +20,10 @@ freely).  Each is an exact null vector of T.
 
 from __future__ import annotations
 
-from collections import defaultdict, deque
 from dataclasses import dataclass
 
 from .errors import Diagnostic
+from .graphs import UnionFind, adjacency, components, forest_path
 
 
 @dataclass(frozen=True)
@@ -81,7 +81,7 @@ class Tableau:
     head: dict  # branch -> node it enters
     laws: dict  # branch -> BranchLaw (Γ, Λ, Φ, μ rows)
     torque_branches: tuple
-    graph: object = None  # GraphReport when the network was directed and augmented here
+    graph: object = None  # GraphReport when graph.augmented_network directed and augmented it
     source: object = None  # the network as written (undirected form), when it differs
 
     @property
@@ -150,14 +150,15 @@ class Tableau:
         return law.mu / gain * self.scales.get(branch, 1)  # in the original variables
 
 
-def build_tableau(network) -> Tableau:
-    """The tableau of a network: directed G* as written, or after direction and augmentation."""
-    source, report = None, None
-    if not network.is_directed:
-        from .graph import augmented_network
+def build_tableau(network, graph=None, source=None) -> Tableau:
+    """The tableau of a directed network G*: as written, or as :func:`graph.augmented_network`
+    made it from ``source`` (the undirected network) with the report ``graph``.
 
-        source = network
-        network, report = augmented_network(network)
+    :func:`torques.network_tableau` does both steps for a network of either form.
+    """
+    if not network.is_directed:
+        raise ValueError(f"network `{network.name}` is undirected: direct and augment it "
+                         "first (graph.augmented_network, or torques.network_tableau)")
     nodes = tuple(n.name for n in network.nodes if n.name != network.reference)
     branches = tuple(b.name for b in network.branches)
     layout = Layout(nodes, network.reference, branches, tuple(network.inputs))
@@ -166,7 +167,7 @@ def build_tableau(network) -> Tableau:
         tail={b.name: b.tail for b in network.branches},
         head={b.name: b.head for b in network.branches},
         laws={b.name: b.law for b in network.branches},
-        torque_branches=tuple(network.torque_branches), graph=report, source=source)
+        torque_branches=tuple(network.torque_branches), graph=graph, source=source)
 
 
 # -- structural well-posedness --------------------------------------------------
@@ -212,43 +213,22 @@ def _ill_posed(network, branch, message, notes=()):
                       notes=tuple(notes))
 
 
-def _adjacency(tableau, branches):
-    adjacency = defaultdict(list)
-    for b in branches:
-        t, h = tableau.tail[b], tableau.head[b]
-        adjacency[t].append((h, b))
-        adjacency[h].append((t, b))
-    return adjacency
-
-
-def _components(nodes, adjacency):
-    seen, components = set(), []
-    for start in nodes:
-        if start in seen:
-            continue
-        component, queue = [], deque([start])
-        seen.add(start)
-        while queue:
-            n = queue.popleft()
-            component.append(n)
-            for m, _ in adjacency[n]:
-                if m not in seen:
-                    seen.add(m)
-                    queue.append(m)
-        components.append(component)
-    return components
+def _adjacency(tableau, branches) -> dict:
+    """The undirected adjacency of ``branches``, with an entry for every node of the tableau."""
+    return adjacency(((b, tableau.tail[b], tableau.head[b]) for b in branches),
+                     (tableau.layout.reference,) + tableau.layout.nodes)
 
 
 def _floating_parts(tableau) -> list[Diagnostic]:
     network = tableau.network
-    adjacency = _adjacency(tableau, tableau.layout.branches)
+    adjacent = _adjacency(tableau, tableau.layout.branches)
     all_nodes = [tableau.layout.reference] + list(tableau.layout.nodes)
     problems = []
-    for component in _components(all_nodes, adjacency):
+    for component in components(adjacent, all_nodes):
         if tableau.layout.reference in component:
             continue
         names = sorted(component, key=all_nodes.index)
-        branches = sorted({b for n in component for _, b in adjacency[n]},
+        branches = sorted({b for n in component for _, b in adjacent[n]},
                           key=tableau.layout.branch_index)
         loc = network.node(names[0]).loc
         if len(names) == 1:
@@ -265,58 +245,29 @@ def _floating_parts(tableau) -> list[Diagnostic]:
 
 
 def _find_loop(tableau, branches):
-    """A cycle among ``branches``: (node walk, branch list), or None."""
-    parent: dict = {}
-    adjacency = defaultdict(list)
+    """A cycle among ``branches``: (node walk, branch list), or None.
 
-    def root(n):
-        while parent.get(n, n) != n:
-            n = parent[n]
-        return n
-
+    The first branch (in the order given) that closes a loop of the earlier ones,
+    and the path of the forest they form back round it.
+    """
+    forest, kept = UnionFind(), []
     for b in branches:
         t, h = tableau.tail[b], tableau.head[b]
         if t == h:
             return [t, t], [b]
-        rt, rh = root(t), root(h)
-        if rt == rh:
-            walk, path = forest_path(adjacency, h, t)
-            return [t] + walk, [b] + path
-        parent[rt] = rh
-        adjacency[t].append((h, b))
-        adjacency[h].append((t, b))
+        if not forest.union(t, h):
+            nodes, path = forest_path(_adjacency(tableau, kept), h, t)
+            return [t] + nodes, [b] + path
+        kept.append(b)
     return None
-
-
-def forest_path(adjacency, start, goal):
-    """Nodes after ``start`` ... ``goal`` and the branches between, in a forest."""
-    previous = {start: None}
-    queue = deque([start])
-    while queue:
-        n = queue.popleft()
-        if n == goal:
-            break
-        for m, b in adjacency[n]:
-            if m not in previous:
-                previous[m] = (n, b)
-                queue.append(m)
-    nodes, branches, n = [], [], goal
-    while previous[n] is not None:
-        p, b = previous[n]
-        nodes.append(n)
-        branches.append(b)
-        n = p
-    nodes.append(start)
-    return nodes[::-1], branches[::-1]  # start ... goal
 
 
 def _find_cutset(tableau, free_branches):
     """A set of branches from ``free_branches`` cutting a part off the reference, or None."""
     free = set(free_branches)
     kept = [b for b in tableau.layout.branches if b not in free]
-    adjacency = _adjacency(tableau, kept)
     all_nodes = [tableau.layout.reference] + list(tableau.layout.nodes)
-    for component in _components(all_nodes, adjacency):
+    for component in components(_adjacency(tableau, kept), all_nodes):
         if tableau.layout.reference in component:
             continue
         inside = set(component)

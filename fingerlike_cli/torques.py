@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from .graph import augmented_network
 from .solve import Solution, needs_symbolic_derivative, solve_tableau
 from .tableau import Tableau, build_tableau
 
@@ -33,11 +34,20 @@ class Torques:
         return self.G * u + self.S if u.shape[0] else self.S
 
 
+def network_tableau(network) -> Tableau:
+    """The tableau of ``network``: of G* as written, or, for a network in the undirected
+    form, of the G* that direction assignment and augmentation make (:mod:`graph`)."""
+    if network.is_directed:
+        return build_tableau(network)
+    star, report = augmented_network(network)
+    return build_tableau(star, graph=report, source=network)
+
+
 def actuator_torques(network, tableau: Tableau | None = None) -> Torques:
     """Build and solve the tableau of ``network``; G and S of Theorem 2."""
     import sympy
 
-    tableau = tableau or build_tableau(network)
+    tableau = tableau or network_tableau(network)
     theta = network.configuration_symbols
     displacement = {a: tableau.torque_displacement(a) for a in tableau.torque_branches}
     extra = list(displacement.values())

@@ -2,7 +2,7 @@
 
 The DOT text is parsed back structurally (one node or edge a line, attributes
 as ``key=value``) and compared with what direction assignment and augmentation
-decided (:func:`tableau.build_tableau`).
+decided (:func:`torques.network_tableau`).
 """
 
 import re
@@ -15,7 +15,7 @@ from click.testing import CliRunner
 
 from fingerlike_cli import draw as draw_module
 from fingerlike_cli.model import load_network
-from fingerlike_cli.tableau import build_tableau
+from fingerlike_cli.torques import network_tableau
 
 ROOT = Path(__file__).resolve().parent.parent
 BUCHNER = ROOT / "networks" / "buchner.yaml"
@@ -66,7 +66,7 @@ def dashed(edges):
 @pytest.fixture(scope="module")
 def buchner():
     network = load_network(str(BUCHNER))
-    return network, build_tableau(network)
+    return network, network_tableau(network)
 
 
 def test_buchner_augmented_tree_bold_links_thin_augmenting_dashed(buchner):

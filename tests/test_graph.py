@@ -8,8 +8,7 @@ import sympy
 from fingerlike_cli.errors import NetworkError
 from fingerlike_cli.loader import load_text
 from fingerlike_cli.model import build_network
-from fingerlike_cli.tableau import build_tableau
-from fingerlike_cli.torques import actuator_torques
+from fingerlike_cli.torques import actuator_torques, network_tableau
 
 
 def network_of(text, path="g.yaml"):
@@ -48,7 +47,7 @@ def test_figure_10_hook_constraint_and_tensions():
     # the pulley carries 2 f2 = F at distance C(θ): τ = −C′(θ) F, as the muscle of example 1
     assert result.G == sympy.Matrix([[-R]])
     assert result.S == sympy.Matrix([0])
-    report = build_tableau(network).graph
+    report = network_tableau(network).graph
     assert report.hooks == (("b3", "h", ("b2", "b3")),)
     assert report.added == ("attach_hook_b3",)
 
@@ -117,7 +116,7 @@ def test_a_tendon_sling_through_the_mechanism_is_directable():
           attachments: {m: R*theta}
           loops: {s2: 0}
         """)
-    tableau = build_tableau(network)
+    tableau = network_tableau(network)
     assert tableau.graph.links == ("s2",)
     assert (tableau.tail["s12"], tableau.head["s12"]) in {("a1", "a2"), ("a2", "a1")}
     actuator_torques(network)  # well-posed
@@ -139,7 +138,7 @@ def test_an_odd_loop_that_is_not_isolated_is_reported_with_its_clash():
 
 def test_fixed_branches_are_never_flipped():
     text = HOOK.replace("b1: {type: force, value: F, between: [o, h],", "b1: {type: force, value: F, from: h, to: o,")
-    tableau = build_tableau(network_of(text))
+    tableau = network_tableau(network_of(text))
     assert (tableau.tail["b1"], tableau.head["b1"]) == ("h", "o")
 
 

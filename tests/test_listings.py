@@ -76,9 +76,9 @@ def test_example2_gives_example1s_actuator_branch_forces():
 
 def test_example1_incidence_matrix_is_the_printed_one():
     """Section 4.1 prints A_a, rows (1)..(5) then (0), columns b1..b7."""
-    from fingerlike_cli.tableau import build_tableau
+    from fingerlike_cli.torques import network_tableau
 
-    tableau = build_tableau(listing_network("example1"))
+    tableau = network_tableau(listing_network("example1"))
     printed = sympy.Matrix([
         [+1, 0, 0, +1, 0, 0, 0],
         [0, 0, 0, 0, 0, +1, +1],

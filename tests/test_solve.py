@@ -79,8 +79,7 @@ _VARIANT_DIR = tempfile.TemporaryDirectory(prefix="fingerlike-test-")  # removed
 @functools.cache
 def _build_case(name):
     from fingerlike_cli.model import load_network
-    from fingerlike_cli.tableau import build_tableau
-    from fingerlike_cli.torques import actuator_torques
+    from fingerlike_cli.torques import actuator_torques, network_tableau
 
     if name in VARIANTS:
         path = Path(_VARIANT_DIR.name) / f"{name}.yaml"
@@ -91,7 +90,7 @@ def _build_case(name):
         path = listing_path(name)
         network, torques = listing_network(name), listing_torques(name)
     return dict(name=name, network=network, torques=torques, solution=torques.solution,
-                tableau=build_tableau(network), independent=IndependentTableau(path))
+                tableau=network_tableau(network), independent=IndependentTableau(path))
 
 
 ALL_CASES = list(LISTING_NAMES) + list(VARIANTS)

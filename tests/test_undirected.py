@@ -35,8 +35,7 @@ from fingerlike_cli.errors import NetworkError
 from fingerlike_cli.expr import RESERVED_NAMES
 from fingerlike_cli.loader import load_text
 from fingerlike_cli.model import build_network
-from fingerlike_cli.tableau import build_tableau
-from fingerlike_cli.torques import actuator_torques
+from fingerlike_cli.torques import actuator_torques, network_tableau
 
 NETWORKS = Path(__file__).resolve().parent.parent / "networks"
 NAMES = LISTING_NAMES  # example1, example2, example3, buchner
@@ -63,7 +62,7 @@ def solve_tree(raw: dict):
     """(G, S, GraphReport) of a network tree, through the text loader."""
     network = network_of(raw)
     torques = actuator_torques(network)
-    report = build_tableau(network).graph
+    report = network_tableau(network).graph
     return sympy.Matrix(torques.G), sympy.Matrix(torques.S), report
 
 
@@ -514,7 +513,7 @@ def test_buchner_between_pairs_are_written_in_the_listings_direction():
         written = [collapse.get(lb[b][end], lb[b][end]) for end in ("from", "to")]
         assert spec["between"] == written, b
     # and the directed G* the tool builds has exactly the listing's directions
-    directed = build_tableau(network_of(undirected)).network
+    directed = network_tableau(network_of(undirected)).network
     ends = {br.name: (br.tail, br.head) for br in directed.branches}
     for b in BUCHNER_BRANCHES:
         expected = tuple(as_tool.get(lb[b][end], lb[b][end]) for end in ("from", "to"))

@@ -166,10 +166,10 @@ def naive_torques(tableau, w):
 
 def dense(network):
     """(LUsolve seconds, total seconds, G, S) of the naive dense baseline."""
-    from fingerlike_cli.tableau import build_tableau
+    from fingerlike_cli.torques import network_tableau
 
     def run():
-        tableau = build_tableau(network)
+        tableau = network_tableau(network)
         T, rhs = tableau.matrix(), tableau.rhs()
         start = perf_counter()
         w = T.LUsolve(rhs)
@@ -212,10 +212,10 @@ def block_diagonal(single, G1, S1, hand, n: int):
 # -- the benchmark ----------------------------------------------------------------
 
 def measure(finger, single_result, n: int, args) -> dict:
-    from fingerlike_cli.tableau import build_tableau
+    from fingerlike_cli.torques import network_tableau
 
     network = hand_network(finger, n)
-    layout = build_tableau(network).layout
+    layout = network_tableau(network).layout
     row = {"fingers": n, "branches": layout.n_branches, "tableau": layout.size,
            "ours_s": None, "dense_lu_s": None, "dense_total_s": None, "problems": []}
     row["ours_s"], G, S = ours(network, args.repeat)
