@@ -151,7 +151,8 @@ class _Graph:
             tree.append(b)
         sink.raise_if_errors()
         tree_set = set(tree)
-        spanned = search_tree(self.adjacent, self.reference, lambda m, b: b in tree_set)
+        reached = search_tree(self.adjacent, self.reference, lambda m, b: b in tree_set)
+        spanned = set(reached)
         for b in self.order:
             if b in loops and (self.ends[b][0] in spanned) != (self.ends[b][1] in spanned):
                 cut = sorted(set(self.ends[b]) - spanned)
@@ -163,7 +164,7 @@ class _Graph:
         self.links = [b for b in self.order if b not in tree_set]
         self.kept_parallel = kept_parallel
         # parents and depths, breadth first from the reference
-        for n, step in spanned.items():
+        for n, step in reached.items():
             if step is None:
                 self.depth[n] = 0
             else:
