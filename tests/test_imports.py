@@ -127,10 +127,23 @@ def test_loading_a_network_imports_no_numerics():
 
 
 CLI_MAY_IMPORT = {PACKAGE, f"{PACKAGE}.api", f"{PACKAGE}.errors", f"{PACKAGE}.printing",
-                  f"{PACKAGE}.render"}
+                  f"{PACKAGE}.render", f"{PACKAGE}.plots"}  # the API, and how results print
+MAX_COMMAND_LINES = 16  # a command: parse, one or two api calls, print
 
 
-@pytest.mark.xfail(strict=False, reason="cli still imports library modules; issue 14 CLI part")
 def test_cli_imports_only_the_api_errors_and_rendering():
     extra = imported_modules(MODULES[f"{PACKAGE}.cli"]) - CLI_MAY_IMPORT
     assert not extra, f"cli.py imports library modules: {sorted(extra)}"
+
+
+def test_every_command_body_is_short():
+    import ast
+
+    tree = ast.parse(MODULES[f"{PACKAGE}.cli"].read_text(encoding="utf-8"))
+    commands = [node for node in tree.body if isinstance(node, ast.FunctionDef)
+                and any("command" in ast.unparse(d) for d in node.decorator_list)]
+    assert len(commands) >= 10
+    for node in commands:
+        body = node.body[1:] if ast.get_docstring(node) else node.body
+        lines = body[-1].end_lineno - body[0].lineno + 1
+        assert lines <= MAX_COMMAND_LINES, f"`{node.name}` is {lines} lines long"
