@@ -8,9 +8,17 @@ references.  Everything else (attributes, subscripts, lambdas, comprehensions,
 strings, comparisons outside a law) is a located error.
 
 Numbers are exact: a literal is converted from its source text, so ``0.1`` is
-the rational 1/10 and ``1e3`` is 1000 (never a binary float).  Work is bounded:
-the text length, the number of AST nodes, the nesting depth, and the size of
-numeric powers are all limited, so ``9**9**9**9`` is an error, not a hang.
+the rational 1/10 and ``1e3`` is 1000 (never a binary float); they are written in
+decimal (no ``0x10``, ``0o17``, ``0b101``, ``1_000``).  Names are ASCII: Python
+would read the fullwidth ``Ｒ1`` as ``R1`` (NFKC), so a non-ASCII letter is refused.
+
+Work is bounded: the text length, the number of AST nodes, the nesting depth,
+the size of numbers (every number, also one that arithmetic on constants makes,
+must print in decimal: ``MAX_NUMBER_BITS``), the exponent of a symbolic power
+(also of nested powers, which SymPy combines) and the size of what an expression
+expands to (:func:`size_problem`: terms of a multinomial expansion, nodes of the
+written-out tree) are all limited, so ``9**9**9**9`` and ``(a+b+c+d+e)**64`` are
+errors, not hangs.
 """
 
 from __future__ import annotations
@@ -27,8 +35,12 @@ MAX_EXPRESSION_CHARS = 10_000
 MAX_AST_NODES = 5_000
 MAX_DEPTH = 100
 MAX_SYMBOLIC_EXPONENT = 64  # |n| in base**n when base is not a number
-MAX_NUMBER_BITS = 20_000  # about 6000 decimal digits
+# about 3900 decimal digits: below Python's 4300-digit limit of int -> str, so every
+# number the parser accepts (literal or made by arithmetic on constants) can be printed
+MAX_NUMBER_BITS = 13_000
 MAX_DECIMAL_EXPONENT = 400  # 1e400 is allowed, 1e401 is not
+MAX_EXPANDED_TERMS = 10_000  # terms an expression may expand to (the solver expands powers)
+MAX_TREE_NODES = 100_000  # nodes of an expression written out (definitions substituted)
 
 FUNCTIONS = {  # name -> number of arguments
     "sin": 1, "cos": 1, "tan": 1, "asin": 1, "acos": 1, "atan": 1, "atan2": 2,
@@ -53,7 +65,8 @@ BRANCH_REFERENCES = ("x", "f")
 RESERVED_NAMES = frozenset(FUNCTIONS) | frozenset(CONSTANTS) | frozenset(BRANCH_REFERENCES) \
     | frozenset(keyword.kwlist)
 IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
-_DECIMAL = re.compile(r"(?P<mant>(\d[\d_]*)?(\.[\d_]*)?)(?:[eE](?P<exp>[+-]?[\d_]+))?\Z")
+_DECIMAL = re.compile(r"(?P<mant>(\d+)?(\.\d*)?)(?:[eE](?P<exp>[+-]?\d+))?\Z")
+_NOT_DECIMAL = re.compile(r"0[xXoObB]|.*_")  # 0x10, 0o17, 0b101, 1_000 (of a number's text)
 
 
 class ExpressionError(NetworkError):
@@ -159,16 +172,8 @@ class _Converter:
             left = self.convert(node.left, depth + 1)
             right = self.convert(node.right, depth + 1)
             op = type(node.op)
-            if op is ast.Add:
-                return left + right
-            if op is ast.Sub:
-                return left - right
-            if op is ast.Mult:
-                return left * right
-            if op is ast.Div:
-                if right == 0:
-                    self.fail(node, f"division by zero in {self.what}")
-                return left / right
+            if op in (ast.Add, ast.Sub, ast.Mult, ast.Div):
+                return self.arithmetic(node, op, left, right)
             if op is ast.Pow:
                 return self.power(node, left, right)
             symbol_of = {ast.FloorDiv: "//", ast.Mod: "%", ast.MatMult: "@", ast.BitXor: "^",
@@ -200,18 +205,24 @@ class _Converter:
             node = node.left
         value = self.convert(node, depth + 1)
         for step, operand in reversed(steps):
-            right = self.convert(operand, depth + 1)
-            op = type(step.op)
-            if op is ast.Add:
-                value = value + right
-            elif op is ast.Sub:
-                value = value - right
-            elif op is ast.Mult:
-                value = value * right
-            else:
-                if right == 0:
-                    self.fail(step, f"division by zero in {self.what}")
-                value = value / right
+            value = self.arithmetic(step, type(step.op), value, self.convert(operand, depth + 1))
+        return value
+
+    def arithmetic(self, node, op, left, right):
+        """``left op right`` for + - * /; the numbers it makes stay printable (MAX_NUMBER_BITS)."""
+        if op is ast.Add:
+            value = left + right
+        elif op is ast.Sub:
+            value = left - right
+        elif op is ast.Mult:
+            value = left * right
+        else:
+            if right == 0:
+                self.fail(node, f"division by zero in {self.what}")
+            value = left / right
+        if _coefficient_bits(value) > MAX_NUMBER_BITS:
+            self.fail(node, f"a number in {self.what} is too large to work with (more than "
+                      f"{MAX_NUMBER_BITS} bits, about {_DIGITS} decimal digits)")
         return value
 
     def constant(self, node):
@@ -221,11 +232,14 @@ class _Converter:
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             kind = "a string" if isinstance(value, str) else f"`{value!r}`"
             self.fail(node, f"{kind} is not allowed in an expression")
+        text = ast.get_source_segment(self.source.text, node) or repr(value)
+        if _NOT_DECIMAL.match(text):
+            self.fail(node, f"write numbers in decimal: `{text}` is not allowed (no `0x`, `0o`, "
+                      "`0b` prefixes or `_` separators)")
         if isinstance(value, int):
             if value.bit_length() > MAX_NUMBER_BITS:
                 self.fail(node, "the number is too large to work with")
             return sympy.Integer(value)
-        text = ast.get_source_segment(self.source.text, node) or repr(value)
         try:
             return parse_number(text, None)
         except ExpressionError as exc:
@@ -271,17 +285,21 @@ class _Converter:
             self.fail(node, f"`{func.id}` takes {arity} argument{'s' if arity > 1 else ''}, "
                       f"not {len(node.args)}")
         args = [self.convert(a, depth + 1) for a in node.args]
-        result = getattr(sympy, _SYMPY_NAMES.get(func.id, func.id))(*args)
         shown = ast.get_source_segment(self.source.text, node)
-        if result.has(sympy.zoo, sympy.nan, sympy.oo, -sympy.oo):
-            self.fail(node, f"`{shown}` is undefined or infinite")
-        self.check_real(node, result, shown)
+        try:  # SymPy evaluates constants (mpmath): exp(exp(exp(1e400))) overflows there
+            result = getattr(sympy, _SYMPY_NAMES.get(func.id, func.id))(*args)
+            if result.has(sympy.zoo, sympy.nan, sympy.oo, -sympy.oo):
+                self.fail(node, f"`{_shortened(shown)}` is undefined or infinite")
+            _evaluable(result)
+            self.check_real(node, result, shown)
+        except (OverflowError, MemoryError, ValueError, RecursionError):
+            self.fail(node, f"`{_shortened(shown)}` is too large to work with")
         return result
 
     def check_real(self, node, value, shown):
         """Symbols are real; a value that is certainly not real (sqrt(-1)) is an error."""
         if value.is_real is False and value.is_finite is not False:
-            self.fail(node, f"`{shown}` is not a real number")
+            self.fail(node, f"`{_shortened(shown)}` is not a real number")
 
     def branch_reference(self, node, kind):
         if self.branches is None:
@@ -302,7 +320,7 @@ class _Converter:
 
         if exponent.is_Number:
             if base.is_Number:
-                size = abs(exponent) * max(_bits(base), 1)
+                size = abs(exponent) * max(_bits(base) - 1, 1)  # at most half the real size
                 if size > MAX_NUMBER_BITS:
                     self.fail(node, "the power is too large to work with")
                 if base == 0 and exponent < 0:
@@ -310,10 +328,19 @@ class _Converter:
             elif exponent.is_Rational and max(abs(exponent.p), exponent.q) > MAX_SYMBOLIC_EXPONENT:
                 self.fail(node, f"the exponent {exponent} is too large (at most "
                           f"{MAX_SYMBOLIC_EXPONENT} in magnitude)")
-        result = sympy.Pow(base, exponent)
-        if result.has(sympy.zoo, sympy.nan):
-            self.fail(node, "the power is undefined")
-        self.check_real(node, result, ast.get_source_segment(self.source.text, node))
+        try:
+            result = sympy.Pow(base, exponent)
+            if result.has(sympy.zoo, sympy.nan):
+                self.fail(node, "the power is undefined")
+            _evaluable(result)
+            self.check_real(node, result, ast.get_source_segment(self.source.text, node))
+        except (OverflowError, MemoryError, ValueError, RecursionError):
+            self.fail(node, "the power is too large to work with")
+        if _coefficient_bits(result) > MAX_NUMBER_BITS:
+            self.fail(node, "the power is too large to work with")
+        exponent_problem = _exponent_problem(result)  # ((a + 1)**64)**64 is (a + 1)**4096
+        if exponent_problem:
+            self.fail(node, exponent_problem)
         return result
 
 
@@ -321,6 +348,112 @@ def _bits(number) -> int:
     if number.is_Rational:
         return max(abs(number.p).bit_length(), number.q.bit_length())
     return 64
+
+
+_DIGITS = int(MAX_NUMBER_BITS * 0.30103)
+
+
+def _evaluable(value) -> None:
+    """Evaluate a constant that is not a rational at 15 digits: OverflowError if it cannot be.
+
+    SymPy would evaluate it anyway, at some later point (``is_real``, a sign, printing
+    a double); doing it here, once, makes ``exp(exp(1e400))`` an error at its column.
+    """
+    if not value.is_Rational and not value.free_symbols:
+        value.evalf(15)
+
+
+def _shortened(text, limit: int = 60) -> str:
+    text = text or ""
+    return text if len(text) <= limit else text[:limit - 3] + "..."
+
+
+def _coefficient_bits(expr) -> int:
+    """The bits of the numbers at the top of ``expr`` (a number, a sum's constant, a coefficient)."""
+    if expr.is_Rational:
+        return _bits(expr)
+    if expr.is_Add or expr.is_Mul:
+        return max((_bits(a) for a in expr.args if a.is_Rational), default=0)
+    return 0
+
+
+def _exponent_problem(expr) -> str | None:
+    """A symbolic power at the top of ``expr`` beyond MAX_SYMBOLIC_EXPONENT, as a message."""
+    for part in (expr, *(expr.args if expr.is_Mul else ())):
+        if part.is_Pow and part.exp.is_Rational and not part.base.is_Number:
+            n = part.exp
+            if max(abs(n.p), n.q) > MAX_SYMBOLIC_EXPONENT:
+                return (f"the exponent {n} is too large (at most {MAX_SYMBOLIC_EXPONENT} in "
+                        "magnitude, also for powers of powers)")
+    return None
+
+
+def _terms_of_power(terms: int, n: int, cap: int) -> int:
+    """C(n + t - 1, t - 1), the terms of (a sum of t terms)**n, or ``cap + 1`` beyond ``cap``."""
+    if terms <= 1 or n == 0:
+        return 1
+    k = min(n, terms - 1)
+    top = n + terms - 1
+    value = 1
+    for i in range(1, k + 1):  # C(top - k + i, i), increasing in i
+        value = value * (top - k + i) // i
+        if value > cap:
+            return cap + 1
+    return value
+
+
+def size_problem(expr, what: str = "the expression") -> str | None:
+    """Why ``expr`` is too large to work with, or None (a bound on the work done with it).
+
+    One pass over SymPy's shared tree (each distinct subexpression once) computes,
+    for every subexpression, the nodes of its written-out tree (what printing and
+    differentiation walk), an upper bound on the terms of its expansion (what the
+    solver's polynomial arithmetic builds: C(n+k-1, k-1) for a sum of k terms to the
+    n-th power), the largest number and the largest symbolic exponent in it.
+    """
+    cap_terms, cap_nodes = MAX_EXPANDED_TERMS, MAX_TREE_NODES
+    sizes: dict = {}  # subexpression -> (nodes, terms)
+    stack = [(expr, False)]
+    while stack:
+        node, ready = stack.pop()
+        if node in sizes:
+            continue
+        if node.is_Rational:
+            if _bits(node) > MAX_NUMBER_BITS:
+                return (f"a number in {what} is too large to work with (more than "
+                        f"{MAX_NUMBER_BITS} bits, about {_DIGITS} decimal digits)")
+            sizes[node] = (1, 1)
+            continue
+        if not node.args:
+            sizes[node] = (1, 1)
+            continue
+        if not ready:
+            stack.append((node, True))
+            stack.extend((a, False) for a in node.args if a not in sizes)
+            continue
+        parts = [sizes[a] for a in node.args]
+        nodes = min(1 + sum(p[0] for p in parts), cap_nodes + 1)
+        if node.is_Add:
+            terms = sum(p[1] for p in parts)
+        elif node.is_Mul:
+            terms = 1
+            for p in parts:
+                terms = min(terms * p[1], cap_terms + 1)
+        elif node.is_Pow and node.exp.is_Integer:
+            terms = _terms_of_power(parts[0][1], abs(int(node.exp)), cap_terms)
+        else:  # a function, a fractional power: one opaque term (its arguments bounded above)
+            terms = 1
+        if node.is_Pow and node.exp.is_Rational and not node.base.is_Number:
+            problem = _exponent_problem(node)
+            if problem:
+                return problem
+        if nodes > cap_nodes:
+            return f"{what} is too large: written out it has more than {cap_nodes} parts"
+        if terms > cap_terms:
+            return (f"{what} is too large to expand: multiplied out it could have more than "
+                    f"{cap_terms} terms")
+        sizes[node] = (nodes, min(terms, cap_terms + 1))
+    return None
 
 
 def _utf8_column_map(text: str):
@@ -340,6 +473,7 @@ def _parse_tree(source: Source, what: str):
     lead = len(text) - len(stripped)
     if not stripped.strip():
         raise ExpressionError(Diagnostic(source.loc, f"{what} is empty"))
+    _check_ascii_names(source, what)
     body = stripped.replace("\n", " ").replace("\r", " ").replace("\t", " ")
     try:
         tree = ast.parse(body, mode="eval")
@@ -368,6 +502,49 @@ def _parse_tree(source: Source, what: str):
     return tree.body, shifted
 
 
+def _check_ascii_names(source: Source, what: str) -> None:
+    """A letter or digit outside ASCII is an error at its column.
+
+    Python's parser normalizes identifiers (NFKC): the fullwidth ``Ｒ1`` would be read
+    as ``R1`` and ``ｔheta`` as ``theta``; declared names are ASCII, so names in
+    expressions must be too (a look-alike is not the name it resembles).
+    """
+    import unicodedata
+
+    text = source.text
+    for offset, char in enumerate(text):
+        if char.isascii() or not ("a" + char).isidentifier():
+            continue
+        end = offset
+        while end < len(text) and (text[end].isalnum() or text[end] == "_"):
+            end += 1
+        start = offset
+        while start > 0 and (text[start - 1].isalnum() or text[start - 1] == "_"):
+            start -= 1
+        word = text[start:end]
+        name = unicodedata.name(char, "a non-ASCII character")
+        hint = ""
+        folded = unicodedata.normalize("NFKC", word)
+        if folded.isascii() and folded != word:
+            hint = f" (it looks like `{folded}` but is not)"
+        else:
+            from .printing import GREEK
+
+            spelled = "".join(next((k for k, v in GREEK.items() if v == c), c) for c in word)
+            hint = f" (write `{spelled}`)" if spelled.isascii() and is_identifier(spelled) else ""
+        raise ExpressionError(Diagnostic(
+            source.at(offset), f"`{_shortened(word)}` in {what} is not an ASCII name: `{char}` "
+            f"is U+{ord(char):04X} {name}{hint}; names are written with ASCII letters, "
+            "digits and `_`", code="non-ascii-name"))
+
+
+def _checked_size(expr, converter: "_Converter"):
+    problem = size_problem(expr, converter.what)
+    if problem:
+        raise ExpressionError(Diagnostic(converter.source.loc, problem))
+    return expr
+
+
 def parse_expression(source: Source, names: Mapping, *, forbidden: Mapping[str, str] | None = None,
                      branches: Mapping | None = None, own_branch: str | None = None,
                      what: str = "the expression"):
@@ -381,7 +558,7 @@ def parse_expression(source: Source, names: Mapping, *, forbidden: Mapping[str, 
     """
     body, shifted = _parse_tree(source, what)
     converter = _Converter(shifted, names, forbidden or {}, branches, own_branch, what)
-    return _converted(converter, body)
+    return _checked_size(_converted(converter, body), converter)
 
 
 def parse_equation(source: Source, names: Mapping, *, forbidden=None, branches=None,
@@ -391,7 +568,8 @@ def parse_equation(source: Source, names: Mapping, *, forbidden=None, branches=N
     converter = _Converter(shifted, names, forbidden or {}, branches, own_branch, what)
     if not (isinstance(body, ast.Compare) and len(body.ops) == 1 and isinstance(body.ops[0], ast.Eq)):
         converter.fail(None, "a law is written `lhs == rhs`, e.g. `f() == K*x()`")
-    return _converted(converter, body.left) - _converted(converter, body.comparators[0])
+    return _checked_size(_converted(converter, body.left)
+                         - _converted(converter, body.comparators[0]), converter)
 
 
 def _converted(converter: _Converter, node):

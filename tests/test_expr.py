@@ -4,8 +4,11 @@ import pytest
 import sympy
 
 from fingerlike_cli.errors import SourceLocation
-from fingerlike_cli.expr import (ExpressionError, Source, branch_variable, parse_equation,
-                                 parse_expression, parse_number, symbol)
+from fingerlike_cli import expr as expr_module
+from fingerlike_cli.expr import (MAX_EXPANDED_TERMS, MAX_NUMBER_BITS, MAX_SYMBOLIC_EXPONENT,
+                                 MAX_TREE_NODES, ExpressionError, Source, branch_variable,
+                                 parse_equation, parse_expression, parse_number, size_problem,
+                                 symbol)
 
 NAMES = {n: symbol(n) for n in ("a", "b", "theta", "K", "R12p")}
 a, b, theta, K = (NAMES[n] for n in ("a", "b", "theta", "K"))
@@ -27,7 +30,7 @@ def error_of(text, **kwargs):
     ("0.1", sympy.Rational(1, 10)),  # the decimal as written, not the binary double
     ("1e3", sympy.Integer(1000)),
     ("-1.5e-3", sympy.Rational(-3, 2000)),
-    ("1_000.5", sympy.Rational(2001, 2)),
+    ("1000.5", sympy.Rational(2001, 2)),
     ("2**-2", sympy.Rational(1, 4)),
     ("a*b + K/2", a * b + K / 2),
     ("-(a - b)**2", -(a - b) ** 2),
@@ -116,3 +119,84 @@ def test_quoted_scalar_columns_point_into_the_text():
     with pytest.raises(ExpressionError) as info:
         parse_expression(source_of(tree.get("v")), NAMES)
     assert info.value.diagnostics[0].format() == "q.yaml:1:9: error: unknown name `nosuch`"
+
+
+@pytest.mark.parametrize("text, message", [
+    ("0x10*a", "f.yaml:3:10: error: write numbers in decimal: `0x10` is not allowed (no `0x`, "
+     "`0o`, `0b` prefixes or `_` separators)"),
+    ("a + 0o17", "f.yaml:3:14: error: write numbers in decimal: `0o17` is not allowed (no `0x`, "
+     "`0o`, `0b` prefixes or `_` separators)"),
+    ("0b101", "f.yaml:3:10: error: write numbers in decimal: `0b101` is not allowed (no `0x`, "
+     "`0o`, `0b` prefixes or `_` separators)"),
+    ("1_000", "f.yaml:3:10: error: write numbers in decimal: `1_000` is not allowed (no `0x`, "
+     "`0o`, `0b` prefixes or `_` separators)"),
+    ("1_000.5", "f.yaml:3:10: error: write numbers in decimal: `1_000.5` is not allowed (no "
+     "`0x`, `0o`, `0b` prefixes or `_` separators)"),
+])
+def test_numbers_are_decimal(text, message):
+    assert error_of(text) == message
+
+
+def test_parse_number_refuses_separators():
+    with pytest.raises(ExpressionError):
+        parse_number("1_000")
+
+
+@pytest.mark.parametrize("text, column, char", [
+    ("\uff32" "1*theta", 10, "U+FF32"),  # fullwidth R: NFKC would make it R1
+    ("2*\uff54heta", 12, "U+FF54"),  # fullwidth t
+    ("K + the\u0442a", 17, "U+0442"),  # Cyrillic te
+])
+def test_look_alike_names_are_not_ascii_names(text, column, char):
+    message = error_of(text)
+    assert message.startswith(f"f.yaml:3:{column}: error: ")
+    assert "is not an ASCII name" in message and char in message
+
+
+def test_every_accepted_number_prints():
+    """MAX_NUMBER_BITS keeps every number below Python's int -> str digit limit."""
+    import sys
+
+    limit = getattr(sys, "get_int_max_str_digits", lambda: 0)()
+    assert limit == 0 or MAX_NUMBER_BITS * 0.30103 < limit
+    for text in ("2**%d" % (MAX_NUMBER_BITS - 1), "9" * 3900, "-(%s)/7" % ("9" * 3900)):
+        assert len(str(parse(text))) < 4300
+    assert "too large" in error_of("2**%d" % MAX_NUMBER_BITS)
+
+
+@pytest.mark.parametrize("text", [
+    "10**4500*theta",  # a literal power beyond the bound
+    "9" * 3000 + "*" + "9" * 3000,  # a product of accepted literals
+    "(" + "9" * 3000 + "*theta)*" + "9" * 3000,  # a coefficient grown by arithmetic
+])
+def test_numbers_made_by_arithmetic_are_bounded(text):
+    assert "too large to work with" in error_of(text)
+
+
+def test_overflow_in_the_real_number_check_is_located():
+    assert error_of("2*exp(exp(exp(exp(1e400))))") == \
+        "f.yaml:3:20: error: `exp(exp(1e400))` is too large to work with"
+
+
+@pytest.mark.parametrize("text, limit", [
+    ("((theta + 1)**64)**64", f"the exponent 4096 is too large (at most {MAX_SYMBOLIC_EXPONENT}"),
+    ("(theta + 1)**64*(theta + 1)**64", "the exponent 128 is too large"),
+    ("(theta + a + b + K + R12p)**64", f"could have more than {MAX_EXPANDED_TERMS} terms"),
+    ("(theta + a)**40*(theta + b)**40*(a + K)**40", f"more than {MAX_EXPANDED_TERMS} terms"),
+])
+def test_expansion_is_bounded(text, limit):
+    assert limit in error_of(text)
+
+
+def test_size_problem_counts_the_written_out_tree():
+    d = theta + 1
+    for _ in range(40):  # a shared tree of 40 levels: 2**40 nodes written out
+        d = sympy.sin(d) * sympy.cos(d)
+    assert f"more than {MAX_TREE_NODES} parts" in size_problem(d)
+    assert size_problem(sympy.sin(theta) * a + 1) is None
+
+
+def test_size_bounds_are_the_documented_ones():
+    assert (MAX_EXPANDED_TERMS, MAX_TREE_NODES, MAX_NUMBER_BITS) == (10_000, 100_000, 13_000)
+    assert expr_module._terms_of_power(5, 64, 10**9) == 814385  # C(68, 4)
+    assert expr_module._terms_of_power(2, 64, 10**9) == 65

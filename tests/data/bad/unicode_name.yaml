@@ -1,4 +1,4 @@
-# expect: {path}:27:35: error: unknown name `θ`
+# expect: {path}:27:35: error: `θ` in the stiffness of branch `b3` is not an ASCII name: `θ` is U+03B8 GREEK SMALL LETTER THETA (write `theta`); names are written with ASCII letters, digits and `_`
 # a non-ASCII unknown name (the column counts characters, not bytes)
 fingerlike: 1
 name: example1
