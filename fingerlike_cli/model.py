@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 
 from .errors import DiagnosticSink, SourceLocation, closest, did_you_mean
 from .expr import (RESERVED_NAMES, ExpressionError, is_identifier, parse_equation,
-                   parse_expression, parse_number, source_of, symbol)
+                   parse_expression, parse_number, size_problem, source_of, symbol)
 from .laws import BranchLaw, LawError, affine_law, check_configuration_use, residual_of
 from .loader import YMap, YScalar, YSeq
 from .mechanism_section import MechanismSection
@@ -338,6 +338,10 @@ class _Builder(MechanismSection):
         if scalar.kind == "bool":
             self.error(scalar.loc, f"{what} must be an expression, not the boolean `{scalar.text}`")
             return None
+        if scalar.kind == "timestamp":  # YAML's implicit typing: 2001-12-14 is a date
+            self.error(scalar.loc, f"{what} must be an expression, but YAML reads "
+                       f"`{scalar.text}` as a date, not a number")
+            return None
         try:
             expr = parser(source_of(scalar), names, what=what, **kwargs)
         except ExpressionError as exc:
@@ -367,8 +371,12 @@ class _Builder(MechanismSection):
             number, unit, latex, description = None, None, None, None
             if isinstance(spec, YMap):
                 self.check_keys(spec, PARAMETER_KEYS, f"parameter `{key.text}`")
-                if spec.get("value") is not None and spec.get("value").kind != "null":
-                    number = self.parameter_value(spec.get("value"), key.text)
+                given = spec.get("value")
+                if given is not None and not isinstance(given, YScalar):
+                    self.error(given.loc, f"the value of `{key.text}` must be a number, not "
+                               f"{given.describe()}")
+                elif given is not None and given.kind != "null":
+                    number = self.parameter_value(given, key.text)
                 unit = self.optional_field_text(spec, "unit")
                 latex = self.optional_field_text(spec, "latex")
                 description = self.optional_field_text(spec, "description")
@@ -389,13 +397,32 @@ class _Builder(MechanismSection):
         """A parameter's value: an exact number, possibly written as `pi/180` or `1e3`."""
         if isinstance(scalar, YScalar) and scalar.kind in ("int", "float"):
             try:
-                return parse_number(scalar.text, source_of(scalar))
+                return self.finite_value(parse_number(scalar.text, source_of(scalar)), scalar, name)
             except ExpressionError:
                 pass
         everything = {n: f"the value of `{name}` must be a number (it may use `pi`, `E` and "
                          f"functions), but `{n}` is {article(role)}"
                       for n, (role, _) in self.declared.items()}
         value = self.parse(scalar, {}, f"the value of `{name}`", forbidden=everything)
+        return self.finite_value(value, scalar, name)
+
+    def finite_value(self, value, scalar, name):
+        """A value is used as a double (exports, --at, numeric analyses): it must be one.
+
+        ``1e400`` and ``exp(1000)`` are exact numbers, but as doubles they are infinite.
+        """
+        import math
+
+        if value is None:
+            return None
+        try:
+            number = float(value)
+        except (OverflowError, ValueError, TypeError, MemoryError, RecursionError):
+            number = math.inf
+        if not math.isfinite(number):
+            self.error(scalar.loc, f"the value of `{name}` is too large: `{scalar.text}` is not a "
+                       "finite double (at most about 1.8e308 in magnitude)")
+            return None
         return value
 
     def definitions(self) -> dict:
@@ -425,9 +452,17 @@ class _Builder(MechanismSection):
         order = self.definition_order(parsed, placeholders, where)
         self.unusable |= set(parsed) - set(order)
         for name in order:
-            self.resolved[name] = parsed[name].xreplace(
-                {placeholders[d]: self.resolved[d] for d in self.uses(parsed[name], placeholders)
-                 if d in self.resolved})
+            uses = self.uses(parsed[name], placeholders)
+            if any(d in self.unusable for d in uses):  # an error was reported at that one
+                self.unusable.add(name)
+                continue
+            resolved = parsed[name].xreplace({placeholders[d]: self.resolved[d] for d in uses})
+            problem = size_problem(resolved, f"the definition of `{name}`")
+            if problem:  # D2: D1*D1 + theta, D3: D2*D2 + theta, ...: each doubles the last
+                self.error(where[name], problem)
+                self.unusable.add(name)
+                continue
+            self.resolved[name] = resolved
         return dict(self.resolved)
 
     @staticmethod
