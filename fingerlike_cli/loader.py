@@ -139,9 +139,15 @@ def load_text(text: str | bytes, path: str) -> YMap:
 
 def load_file(path: str) -> YMap:
     """Read and load a network file; a missing or unreadable file is a :class:`NetworkError`."""
+    import os
+
     try:
         with open(path, "rb") as handle:
-            data = handle.read(MAX_FILE_BYTES + 1)
+            data = handle.read(MAX_FILE_BYTES + 1)  # never more: the limit bounds the work
+            if len(data) > MAX_FILE_BYTES:
+                size = os.fstat(handle.fileno()).st_size  # 0 for a pipe: size unknown
+                raise NetworkError(_too_big(SourceLocation(path, 1, 1),
+                                            size if size > MAX_FILE_BYTES else None))
     except OSError as exc:
         raise NetworkError(_diag(SourceLocation(path), f"cannot read the file: {exc.strerror}")) from None
     return load_text(data, path)
@@ -159,7 +165,10 @@ def _diag(loc, message):
 
 
 def _too_big(loc, size):
-    return _diag(loc, f"the file is too large ({size} bytes; the limit is {MAX_FILE_BYTES})")
+    """``size`` is the file's real size in bytes, or None when only "more than the limit" is known."""
+    limit = f"{MAX_FILE_BYTES} bytes ({MAX_FILE_BYTES / 1e6:g} MB)"
+    shown = f"{size} bytes" if size is not None else f"more than {MAX_FILE_BYTES} bytes"
+    return _diag(loc, f"the file is too large ({shown}; the limit is {limit})")
 
 
 class _Converter:
