@@ -176,7 +176,7 @@ class RationalField:
 
         expr = sympy.sympify(expr)
         if needs_symbolic_derivative(expr, (symbol,)):
-            return self.element(sympy.diff(expr, symbol))
+            return self.element(derivative(expr, symbol))
         if symbol not in expr.free_symbols:
             return self.ring.zero
         element = self.element(expr)
@@ -234,6 +234,21 @@ class RationalField:
 
 class _NotPolynomial(Exception):
     pass
+
+
+def derivative(expr, symbol):
+    """d expr / d symbol by SymPy, for the parts the ring cannot differentiate itself.
+
+    The non-smooth functions differentiate away from their kink: d|x|/dx = sign(x)
+    (SymPy's rule) and d sign(x)/dx = 0, not SymPy's ``2*DiracDelta(x)``; at x = 0
+    neither derivative exists, as for any function with a kink.  So G and S hold only
+    functions the parser reads back and the exports can print.
+    """
+    import sympy
+
+    result = sympy.diff(expr, symbol)
+    deltas = result.atoms(sympy.DiracDelta)
+    return result.xreplace({d: sympy.S.Zero for d in deltas}) if deltas else result
 
 
 def needs_symbolic_derivative(expr, symbols) -> bool:

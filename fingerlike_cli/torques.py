@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .solve import Solution, needs_symbolic_derivative, solve_tableau
+from .solve import Solution, derivative, needs_symbolic_derivative, solve_tableau
 from .tableau import Tableau, build_tableau
 
 
@@ -43,7 +43,7 @@ def actuator_torques(network, tableau: Tableau | None = None) -> Torques:
     extra = list(displacement.values())
     for P in displacement.values():  # derivatives the ring cannot take itself
         if needs_symbolic_derivative(P, theta):
-            extra += [sympy.diff(P, t) for t in theta]
+            extra += [derivative(P, t) for t in theta]
     solution = solve_tableau(tableau, extra)
     domain = solution.domain
     # τ = (D_θ P_a)ᵀ f_a: only the nonzero entries of the Jacobian and of Q_f are visited,
@@ -66,7 +66,32 @@ def actuator_torques(network, tableau: Tableau | None = None) -> Torques:
     S = sympy.zeros(len(theta), 1)
     for i, s in S_elements.items():
         S[i] = domain.expression(s)
+    _check_printable(tableau, displacement, G, S)
     return Torques(network, solution, G, S, tableau.torque_branches)
+
+
+def _check_printable(tableau, displacement, G, S) -> None:
+    """Every number of G and S must print (the parser bounds the file's numbers, but the
+    solution multiplies them: a 3000-digit stiffness times a 3000-digit moment arm)."""
+    from .errors import Diagnostic, NetworkError, SourceLocation
+    from .expr import MAX_NUMBER_BITS, _bits
+
+    network = tableau.network
+    theta = network.configuration_symbols
+    for name, matrix in (("G", G), ("S", S)):
+        for (i, j), entry in sorted(matrix.todok().items()):
+            big = [a for a in entry.atoms() if a.is_Rational and _bits(a) > MAX_NUMBER_BITS]
+            if not big:
+                continue
+            where = next((b for b, P in displacement.items() if theta[i] in P.free_symbols),
+                         None)
+            loc = network.branch(where).loc if where is not None else \
+                SourceLocation(network.path, 1, 1)
+            index = f"{i + 1},{j + 1}" if name == "G" else f"{i + 1}"
+            raise NetworkError(Diagnostic(loc, f"{name}[{index}] holds a number too large to "
+                                          f"print (more than {MAX_NUMBER_BITS} bits): the "
+                                          "solution multiplies the file's numbers; choose "
+                                          "smaller units"))
 
 
 def fingerlike_extensions(solution: Solution, branches) -> list:
@@ -80,7 +105,7 @@ def fingerlike_torques(solution: Solution, branches, configuration) -> list:
 
     x = sympy.Matrix([solution.x[b] for b in branches])
     f = sympy.Matrix([solution.f[b] for b in branches])
-    jacobian = x.jacobian(list(configuration))
+    jacobian = sympy.Matrix([[derivative(e, t) for t in configuration] for e in x])
     return list(jacobian.T * f)
 
 
