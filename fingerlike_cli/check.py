@@ -35,9 +35,35 @@ class FileReport:
     def passed(self, strict: bool = False) -> bool:
         return not self.errors and not (strict and self.warnings)
 
+    @property
+    def internal_error(self) -> bool:
+        """Whether checking the file met a bug of fingerlike's (not a problem of the file)."""
+        return any(d.code == INTERNAL_ERROR for d in self.diagnostics)
+
+
+INTERNAL_ERROR = "internal-error"
+
 
 def check_file(path: str) -> FileReport:
-    """Run every check on one network file."""
+    """Run every check on one network file.
+
+    Whatever happens while checking one file ends in its report: an unexpected
+    exception (a bug) is an ``internal-error`` diagnostic of that file, so the other
+    files of ``fingerlike check a.yaml b.yaml`` are still checked and reported.
+    """
+    from . import __version__
+
+    try:
+        return _check_file(path)
+    except Exception as exc:  # noqa: BLE001 - contained per file, reported as a bug
+        message = str(exc).splitlines()[0] if str(exc) else ""
+        message = message if len(message) <= 200 else message[:197] + "..."
+        return FileReport(path, (Diagnostic(
+            SourceLocation(path), f"internal error (a bug in fingerlike {__version__}, please "
+            f"report it): {type(exc).__name__}: {message}", code=INTERNAL_ERROR),))
+
+
+def _check_file(path: str) -> FileReport:
     from .expectations import compare_expectation
     from .model import load_network
     from .torques import actuator_torques

@@ -208,7 +208,8 @@ def check(networks, output_format, strict):
     else:
         formatter = format_github if output_format == "github" else format_text
         click.echo(formatter(reports, strict), nl=False)
-    sys.exit(0 if all(report.passed(strict) for report in reports) else 1)
+    sys.exit(3 if any(r.internal_error for r in reports) else
+             0 if all(report.passed(strict) for report in reports) else 1)
 
 
 @main.command()
