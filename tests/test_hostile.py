@@ -1,0 +1,126 @@
+"""Hostile network files from the security review: each ends in a located error or a result
+that our own tools read back, never an internal error (and never unbounded work).
+
+The located messages of most cases are in the bad-file corpus (tests/data/bad/); here are
+the cases that need more than one file, a CLI option, or a look at the output.
+"""
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from fingerlike_cli import check as check_module
+from fingerlike_cli import loader
+from fingerlike_cli.check import check_file
+from fingerlike_cli.errors import NetworkError, SourceLocation
+from fingerlike_cli.expr import Source, parse_expression, symbol
+
+REPO_ROOT = Path(__file__).resolve().parents[1]
+EXAMPLE1 = (REPO_ROOT / "networks" / "listings" / "example1.yaml").read_text(encoding="utf-8")
+
+
+def cli(*args, cwd=REPO_ROOT):
+    env = dict(os.environ, PYTHONPATH=str(REPO_ROOT), PYTHONIOENCODING="utf-8")
+    return subprocess.run([sys.executable, "-m", "fingerlike_cli.cli", *args], cwd=cwd, env=env,
+                          capture_output=True, text=True, encoding="utf-8", timeout=300)
+
+
+def network(tmp_path, old, new, name="net.yaml") -> Path:
+    assert old in EXAMPLE1
+    path = tmp_path / name
+    path.write_text(EXAMPLE1.replace(old, new, 1), encoding="utf-8")
+    return path
+
+
+# -- case 1: every file of `check a.yaml b.yaml` gets its report --------------------------
+
+def test_an_internal_error_is_contained_in_its_file(tmp_path, monkeypatch):
+    good = network(tmp_path, "R1: {", "R1: {", "good.yaml")
+    bad = network(tmp_path, "R1: {", "R1: {", "bad.yaml")
+    real = check_module._check_file
+
+    def flaky(path):
+        if path.endswith("bad.yaml"):
+            raise ZeroDivisionError("a bug")
+        return real(path)
+
+    monkeypatch.setattr(check_module, "_check_file", flaky)
+    reports = [check_file(str(p)) for p in (bad, good)]
+    (internal,) = reports[0].diagnostics
+    assert internal.code == "internal-error" and reports[0].internal_error
+    assert internal.format().startswith(f"{bad}: error: internal error (a bug in fingerlike")
+    assert "ZeroDivisionError: a bug" in internal.message
+    assert reports[1].passed() and not reports[1].internal_error
+
+
+def test_check_reports_every_file_after_a_bad_parameter_value(tmp_path):
+    bad = network(tmp_path, "  R1: {description: moment arm of the upper tendon}",
+                  "  R1: {value: [1, 2]}", "bad.yaml")
+    good = network(tmp_path, "R1: {", "R1: {", "good.yaml")
+    run = cli("check", str(bad), str(good))
+    assert run.returncode == 1, run.stdout + run.stderr
+    assert f"{bad}:10:15: error: the value of `R1` must be a number, not a list" in run.stdout
+    assert "checked 2 files: 1 passed, 1 failed" in run.stdout
+
+
+# -- case 3: sign and abs differentiate away from their kink ------------------------------
+
+@pytest.mark.parametrize("length, entry", [
+    ("R1*sign(theta) + L1", "0"),  # d sign/dθ = 0, not 2*DiracDelta(θ)
+    ("R1*abs(theta) + L1", "-R1*sign(theta)"),  # d|θ|/dθ = sign(θ)
+])
+def test_non_smooth_path_lengths_round_trip(tmp_path, length, entry):
+    path = network(tmp_path, "  P1: R1*theta + L1", f"  P1: {length}")
+    run = cli("solve", "--format", "json", str(path))
+    assert run.returncode == 0, run.stderr
+    data = json.loads(run.stdout)
+    assert data["G"][0][0] == entry
+    names = {n: symbol(n) for n in data["configuration"] + data["parameters"]}
+    for text in [e for row in data["G"] for e in row] + data["S"]:  # our parser reads it back
+        parse_expression(Source(text, SourceLocation("out.json", 1, 1)), names)
+    out = tmp_path / "out"
+    out.mkdir()
+    run = cli("export", "--c", "-o", str(out), str(path))
+    assert run.returncode == 0, run.stderr
+    assert "DiracDelta" not in (out / "example1.c").read_text()
+
+
+# -- case 2: numbers the solution multiplies stay printable -------------------------------
+
+def test_a_result_number_too_large_to_print_is_an_error(tmp_path):
+    big = "9" * 3000
+    path = network(tmp_path, "  P1: R1*theta + L1", f"  P1: {big}*theta + L1")
+    text = path.read_text().replace(
+        "# FingerlikeTorques", f"  b8: {{type: spring, stiffness: {big}, from: base, to: n1}}\n"
+                               "# FingerlikeTorques")
+    path.write_text(text)
+    for command in (("solve", "--format", "json"), ("check",)):
+        run = cli(*command, str(path))
+        assert run.returncode == 1, run.stdout + run.stderr
+        assert "S[1] holds a number too large to print" in run.stdout + run.stderr
+        assert "internal error" not in run.stdout + run.stderr
+
+
+# -- case 7: the file-size message gives the limit, not the bytes read --------------------
+
+def test_too_large_file_gives_its_size_and_the_limit(tmp_path, monkeypatch):
+    monkeypatch.setattr(loader, "MAX_FILE_BYTES", 100)
+    path = tmp_path / "big.yaml"
+    path.write_text("#" * 250)
+    with pytest.raises(NetworkError) as info:
+        loader.load_file(str(path))
+    assert info.value.diagnostics[0].format() == (
+        f"{path}:1:1: error: the file is too large (250 bytes; the limit is 100 bytes (0.0001 MB))")
+    with pytest.raises(NetworkError) as info:
+        loader.load_text("#" * 250, "t.yaml")
+    assert "(250 bytes; the limit is 100 bytes" in info.value.diagnostics[0].message
+
+
+def test_default_file_size_limit_reads_in_megabytes():
+    message = loader._too_big(SourceLocation("f.yaml", 1, 1), None).message
+    assert message == ("the file is too large (more than 5000000 bytes; the limit is 5000000 "
+                       "bytes (5 MB))")
