@@ -86,3 +86,87 @@ def test_random_bytes_never_crash_check(tmp_path, data):
     path = tmp_path / "fuzz.yaml"
     path.write_bytes(data)
     check_file(str(path))
+
+
+# -- hostile files of the security review, grown from a small bundled network --------------
+
+EXAMPLE1 = SOURCES["example1"]
+PARAMETER_LINE = "  R1: {description: moment arm of the upper tendon}"
+LENGTH_LINE = "  P1: R1*theta + L1"
+assert PARAMETER_LINE in EXAMPLE1 and LENGTH_LINE in EXAMPLE1
+SUMMANDS = ["theta", "R1", "L1", "R2", "K", "1"]
+LOOK_ALIKES = {"R": ["\uff32", "\u0280"], "t": ["\uff54", "\u0442"], "e": ["\u0435", "\uff45"],
+               "1": ["\uff11", "\u0661"], "L": ["\uff2c"], "h": ["\u04bb"]}
+
+
+@st.composite
+def nested_power(draw) -> str:
+    base = " + ".join(draw(st.lists(st.sampled_from(SUMMANDS), min_size=1, max_size=6)))
+    text = f"({base})"
+    for _ in range(draw(st.integers(1, 3))):
+        # negative powers only to -16: a fraction with (3 terms)**-63 is within the limits
+        # but costs the solver's fraction field ~25 s (see the hostile-files report)
+        text = f"({text}**{draw(st.integers(-16, 70))})"
+    return text
+
+
+@st.composite
+def doubling_definitions(draw) -> tuple:
+    """D1: theta + 1, then each D_i uses D_(i-1) twice: the written-out size doubles."""
+    step = draw(st.sampled_from(["{d}*{d} + theta", "sin({d})*cos({d})", "{d}*({d} + 1)",
+                                 "({d} + R1)**2 - {d}"]))
+    count = draw(st.integers(2, 60))
+    if step.startswith("sin") and 7 <= count <= 15:  # within the limits, but its derivative
+        count = draw(st.sampled_from([6, 16]))  # grows 3x a level: D11 takes minutes
+    lines = ["  D1: theta + 1"] + [f"  D{i}: " + step.format(d=f"D{i - 1}")
+                                   for i in range(2, count + 1)]
+    return "\n".join(lines), f"D{count}"
+
+
+ODD_VALUES = st.one_of(
+    st.sampled_from(["[1, 2]", "{a: 1}", "[]", "2001-12-14", "2001-12-14T21:59:43Z",
+                     "0x10", "0o17", "0b101", "1_000", "1e400", "-1e400", "exp(1000)",
+                     "exp(exp(exp(exp(1e400))))", "sinh(exp(1e3))", ".nan", ".inf", "-.inf",
+                     "nan", "inf", "'nan'", "\"inf\"", "NaN", "1:30", "=",
+                     "10**4000", "10**4500", "2**13001"]),
+    st.tuples(st.sampled_from(["", "-"]), st.integers(309, 6000)).map(lambda t: t[0] + "7" * t[1]),
+    st.integers(1, 12).map(lambda n: "exp(" * n + "1e400" + ")" * n),
+)
+
+
+@st.composite
+def look_alike(draw) -> str:
+    """The length P1 with one character of a name replaced by a look-alike."""
+    expression = "R1*theta + L1"
+    spots = [i for i, c in enumerate(expression) if c in LOOK_ALIKES]
+    i = draw(st.sampled_from(spots))
+    return expression[:i] + draw(st.sampled_from(LOOK_ALIKES[expression[i]])) + expression[i + 1:]
+
+
+@st.composite
+def hostile_network(draw) -> tuple:
+    """(the text of a hostile variant of example1, whether it must have an error)."""
+    kind = draw(st.sampled_from(["power", "definitions", "value", "look-alike"]))
+    if kind == "power":
+        return EXAMPLE1.replace(LENGTH_LINE, f"  P1: {draw(nested_power())}*theta + L1"), False
+    if kind == "definitions":
+        lines, last = draw(doubling_definitions())
+        text = EXAMPLE1.replace(LENGTH_LINE, f"{lines}\n  P1: R1*{last} + L1")
+        return text, False
+    if kind == "value":
+        value = draw(ODD_VALUES)
+        flow = draw(st.booleans())
+        line = f"  R1: {{value: {value}}}" if flow and not value.startswith("!!") else \
+            f"  R1: {value}"
+        return EXAMPLE1.replace(PARAMETER_LINE, line), True
+    return EXAMPLE1.replace(LENGTH_LINE, f"  P1: {draw(look_alike())}"), True
+
+
+@cases(1)
+@given(case=hostile_network())
+def test_hostile_networks_end_in_located_errors(tmp_path, case):
+    text, must_fail = case
+    report = checked(tmp_path, text)
+    if must_fail:
+        assert report.errors, text
+        assert all(d.location is not None and d.location.line > 0 for d in report.errors)
