@@ -256,7 +256,8 @@ def check(networks, output_format, strict):
     report = api.check_report(reports, output_format, strict)
     click.echo(json_text(report) if output_format == "json" else report,
                nl=output_format == "json")
-    sys.exit(0 if all(r.passed(strict) for r in reports) else 1)
+    sys.exit(3 if any(r.internal_error for r in reports) else
+             0 if all(r.passed(strict) for r in reports) else 1)
 
 
 @main.command()
