@@ -861,8 +861,9 @@ class _Builder(MechanismSection):
         if value is None:
             return {}, {}
         if directed:
-            self.error(self.tree.key_node("geometry").loc, "`geometry` belongs to the undirected form; a file with "
-                       "`torque_branches` is a directed G* with its augmenting branches written out")
+            self.error(self.tree.key_node("geometry").loc, "`geometry` belongs to the undirected "
+                       "form; a file with `torque_branches` is a directed G* with its augmenting "
+                       "branches written out")
             return {}, {}
         mapping = self.mapping(value, "`geometry`")
         if mapping is None:

@@ -68,15 +68,19 @@ def network_summary(network, tableau=None) -> dict:
     return summary
 
 
+def _json_head(network, **after_configuration) -> dict:
+    """The keys every JSON result opens with: the network, its configuration, (inputs or
+    velocities,) its parameters and their values, in the file's order."""
+    return {"name": network.name, "title": network.title,
+            "configuration": list(network.configuration), **after_configuration,
+            "parameters": [p.name for p in network.parameters],
+            "parameter_values": {p.name: json_number(p.value) for p in network.parameters}}
+
+
 def solve_json(network, torques=None, diagnostics=(), numeric=None) -> dict:
     """The design's JSON object for one solved (or ill-posed) network."""
     result = {
-        "name": network.name,
-        "title": network.title,
-        "configuration": list(network.configuration),
-        "inputs": list(network.inputs),
-        "parameters": [p.name for p in network.parameters],
-        "parameter_values": {p.name: json_number(p.value) for p in network.parameters},
+        **_json_head(network, inputs=list(network.inputs)),
         "torque_branches": list(torques.torque_branches if torques is not None
                                 else network.torque_branches or ()),
         "well_posed": torques is not None,
@@ -207,14 +211,7 @@ def dynamics_json(named, numeric=None) -> dict:
     print in C), ``parameters``, ``parameter_values``, and M, C (rows) and N (a list) of
     expression strings in the file's syntax; with ``numeric``, numbers and ``at``."""
     network = named.network
-    result = {
-        "name": network.name,
-        "title": network.title,
-        "configuration": list(network.configuration),
-        "velocities": list(named.velocities),
-        "parameters": [p.name for p in network.parameters],
-        "parameter_values": {p.name: json_number(p.value) for p in network.parameters},
-    }
+    result = _json_head(network, velocities=list(named.velocities))
     for kind, matrix in named.matrices:
         if numeric is not None:
             result[kind] = [row[0] for row in numeric[kind]] if kind in COLUMNS else numeric[kind]

@@ -64,7 +64,8 @@ class Trajectory:
             object.__setattr__(self, field, array)
 
 
-def flex_extend(names, amplitudes, duration=DEFAULT_DURATION, samples=DEFAULT_SAMPLES, start=None) -> Trajectory:
+def flex_extend(names, amplitudes, duration=DEFAULT_DURATION, samples=DEFAULT_SAMPLES,
+                start=None) -> Trajectory:
     """θ(t) = start + A·(1 − cos 2πt/T)/2 per joint, sampled at linspace(0, T, samples).
 
     θ̇ = A·π/T·sin(2πt/T) and θ̈ = A·2π²/T²·cos(2πt/T) are exact: the motion

@@ -149,3 +149,10 @@ def test_ci_runs_the_readme_test_command_and_the_long_fuzz_run():
     assert "--hypothesis-profile=long tests/test_fuzz.py" in ci
     assert "pytest --hypothesis-profile=long tests/test_fuzz.py" in README.read_text()
 
+
+
+def test_the_layout_names_every_module():
+    layout = (ROOT / "docs" / "development.md").read_text(encoding="utf-8")
+    modules = [p.stem for p in (ROOT / "fingerlike_cli").glob("*.py") if not p.stem.startswith("_")]
+    missing = [m for m in modules if not re.search(rf"\b{m}\b", layout)]
+    assert not missing, f"docs/development.md's layout does not name {missing}"
