@@ -41,6 +41,8 @@ MAX_NUMBER_BITS = 13_000
 MAX_DECIMAL_EXPONENT = 400  # 1e400 is allowed, 1e401 is not
 MAX_EXPANDED_TERMS = 10_000  # terms an expression may expand to (the solver expands powers)
 MAX_TREE_NODES = 100_000  # nodes of an expression written out (definitions substituted)
+MAX_DENOMINATOR_TERMS = 200  # a negative power of a sum, multiplied out: the solver's fractions
+MAX_FUNCTION_DEPTH = 8  # functions of functions: each level multiplies a derivative's size
 
 FUNCTIONS = {  # name -> number of arguments
     "sin": 1, "cos": 1, "tan": 1, "asin": 1, "acos": 1, "atan": 1, "atan2": 2,
@@ -441,7 +443,7 @@ def size_problem(expr, what: str = "the expression") -> str | None:
     n-th power), the largest number and the largest symbolic exponent in it.
     """
     cap_terms, cap_nodes = MAX_EXPANDED_TERMS, MAX_TREE_NODES
-    sizes: dict = {}  # subexpression -> (nodes, terms)
+    sizes: dict = {}  # subexpression -> (nodes, terms, depth of nested functions)
     stack = [(expr, False)]
     while stack:
         node, ready = stack.pop()
@@ -451,10 +453,10 @@ def size_problem(expr, what: str = "the expression") -> str | None:
             if _bits(node) > MAX_NUMBER_BITS:
                 return (f"a number in {what} is too large to work with (more than "
                         f"{MAX_NUMBER_BITS} bits, about {_DIGITS} decimal digits)")
-            sizes[node] = (1, 1)
+            sizes[node] = (1, 1, 0)
             continue
         if not node.args:
-            sizes[node] = (1, 1)
+            sizes[node] = (1, 1, 0)
             continue
         if not ready:
             stack.append((node, True))
@@ -462,6 +464,17 @@ def size_problem(expr, what: str = "the expression") -> str | None:
             continue
         parts = [sizes[a] for a in node.args]
         nodes = min(1 + sum(p[0] for p in parts), cap_nodes + 1)
+        opaque = not (node.is_Add or node.is_Mul or (node.is_Pow and node.exp.is_Integer))
+        depth = max(p[2] for p in parts) + (1 if opaque and not node.is_Number else 0)
+        if depth > MAX_FUNCTION_DEPTH:
+            return (f"{what} nests functions more than {MAX_FUNCTION_DEPTH} deep (like "
+                    "sin(cos(...))): each level multiplies the size of its derivative")
+        if node.is_Pow and node.exp.is_Integer and node.exp < 0 and parts[0][1] > 1 and \
+                _terms_of_power(parts[0][1], -int(node.exp), MAX_DENOMINATOR_TERMS) \
+                > MAX_DENOMINATOR_TERMS:
+            return (f"{what} divides by a sum to the power {int(node.exp)}: multiplied out "
+                    f"that denominator could have more than {MAX_DENOMINATOR_TERMS} terms, "
+                    "which the solver's exact fractions carry; use a smaller power")
         if node.is_Add:
             terms = sum(p[1] for p in parts)
         elif node.is_Mul:
@@ -481,7 +494,7 @@ def size_problem(expr, what: str = "the expression") -> str | None:
         if terms > cap_terms:
             return (f"{what} is too large to expand: multiplied out it could have more than "
                     f"{cap_terms} terms")
-        sizes[node] = (nodes, min(terms, cap_terms + 1))
+        sizes[node] = (nodes, min(terms, cap_terms + 1), depth)
     return None
 
 
