@@ -4,7 +4,7 @@ Whatever the input, checking a file must end in a report (passed, or located
 errors), never in an internal error.  The work is bounded by the limits the code
 enforces (tested one by one in test_loader, test_expr and test_bad_files), not by
 a clock.  The case counts scale with the Hypothesis profile (``conftest.py``):
-about 600 fixed cases by default, twenty times as many fresh ones with
+about 700 fixed cases by default, five times as many fresh ones with
 ``pytest --hypothesis-profile=long tests/test_fuzz.py``.
 """
 
@@ -64,7 +64,7 @@ def checked(tmp_path, text: str):
 
 
 def cases(share: float) -> settings:
-    """``share`` times the profile's budget of examples (100 by default, 2000 long)."""
+    """``share`` times the profile's budget of examples (100 by default, 500 long)."""
     return settings(max_examples=max(1, round(share * settings.default.max_examples)))
 
 
