@@ -78,6 +78,7 @@ REQUIRED_TOP_KEYS = ("fingerlike", "name", "configuration", "inputs", "nodes", "
 NODE_KINDS = ("reference", "mechanical", "actuator")
 BRANCH_COMMON_KEYS = ("type", "between", "from", "to", "cable", "label", "description")
 PARAMETER_KEYS = ("value", "unit", "latex", "description")
+MAX_DISTINCT_FUNCTIONS = 1000  # sin(θ), sqrt(...), ...: generators of the solver's ring
 MAX_BRANCHES = 5000  # bounded work: the sparse solve's pivot search grows with the square of a part
 
 
@@ -288,6 +289,7 @@ class _Builder(MechanismSection):
         self.check_incidence_lists(nodes, branches, directed)
         expect = self.expectation(len(configuration), len(inputs))
         mechanism = self.mechanism(configuration, parameters)
+        self.check_function_count(branches, attachments, loops)
         self.sink.raise_if_errors()
         return Network(
             path=self.path, name=name, title=title, description=description,
@@ -297,6 +299,29 @@ class _Builder(MechanismSection):
             reference=reference, torque_branches=torque, attachments=attachments,
             loops=loops, hinge=hinge, expect=expect, symbols=dict(self.symbols),
             mechanism=mechanism)
+
+    def check_function_count(self, branches, attachments, loops):
+        """At most MAX_DISTINCT_FUNCTIONS distinct sin(…), sqrt(…), … in the laws and the
+        geometry: each is a generator of the solver's exact arithmetic (and its derivative
+        another), whose cost grows with the square of their number."""
+        import sympy
+
+        exprs = [*(e.value for e in attachments.values()), *(e.value for e in loops.values())]
+        for branch in branches.values():
+            law = branch.law
+            exprs += [law.mu, *law.phi.values(), *law.gamma.values(), *law.lam.values()]
+        found = set()
+        for expr in exprs:
+            found |= {a for a in sympy.sympify(expr).atoms(sympy.Function, sympy.Pow)
+                      if not (a.is_Pow and a.exp.is_Integer)}
+            if len(found) > MAX_DISTINCT_FUNCTIONS:
+                where = self.tree.key_node("geometry") or self.tree.key_node("branches")
+                shown = ", ".join(sorted(str(a) for a in found)[:3])
+                self.error(where.loc if where else SourceLocation(self.path, 1, 1),
+                           f"the network's expressions hold more than {MAX_DISTINCT_FUNCTIONS} "
+                           f"distinct functions ({shown}, …): each is a generator of the "
+                           "solver's exact arithmetic, whose work grows as their square")
+                return
 
     def check_version(self):
         value = self.tree.get("fingerlike")

@@ -188,12 +188,30 @@ def test_expansion_is_bounded(text, limit):
     assert limit in error_of(text)
 
 
-def test_size_problem_counts_the_written_out_tree():
+def test_size_problem_counts_the_written_out_tree(monkeypatch):
+    from fingerlike_cli import expr as module
+
+    monkeypatch.setattr(module, "MAX_FUNCTION_DEPTH", 1000)  # the node count alone, here
     d = theta + 1
     for _ in range(40):  # a shared tree of 40 levels: 2**40 nodes written out
         d = sympy.sin(d) * sympy.cos(d)
-    assert f"more than {MAX_TREE_NODES} parts" in size_problem(d)
+    problem = size_problem(d)  # a string: a failing assert must not print the tree
+    assert f"more than {MAX_TREE_NODES} parts" in problem
     assert size_problem(sympy.sin(theta) * a + 1) is None
+
+
+def test_size_problem_bounds_nested_functions_and_denominators():
+    from fingerlike_cli.expr import MAX_DENOMINATOR_TERMS, MAX_FUNCTION_DEPTH
+
+    d = theta
+    for _ in range(MAX_FUNCTION_DEPTH):
+        d = sympy.sin(d)
+    assert size_problem(d) is None
+    problem = size_problem(sympy.cos(d))
+    assert f"nests functions more than {MAX_FUNCTION_DEPTH} deep" in problem
+    assert size_problem((theta + a)**-60) is None  # 61 terms multiplied out
+    problem = size_problem((theta + a + b)**-24)  # C(26, 2) = 325 terms
+    assert f"could have more than {MAX_DENOMINATOR_TERMS} terms" in problem
 
 
 def test_size_bounds_are_the_documented_ones():

@@ -166,3 +166,23 @@ def test_a_parameters_latex_is_a_symbol_name_only(text, problem):
     from fingerlike_cli.model import latex_symbol_problem
 
     assert latex_symbol_problem(text) == problem
+
+
+def test_the_number_of_distinct_functions_is_bounded(monkeypatch):
+    """Each sin(kθ) is a generator of the solver's ring: 6000 of them took minutes."""
+    from fingerlike_cli import model as module
+    from fingerlike_cli.resources import find_network
+
+    monkeypatch.setattr(module, "MAX_DISTINCT_FUNCTIONS", 5)
+    text = open(find_network("example1")[0], encoding="utf-8").read()
+    text = text[:text.index("expect:")]
+    six = " + ".join(f"sin({k}*theta)" for k in range(1, 7))
+    with pytest.raises(NetworkError) as info:
+        build_network(load_text(text.replace("P1: R1*theta + L1", f"P1: {six}"), "f.yaml"),
+                      "f.yaml")
+    assert [d.format() for d in info.value.diagnostics] == [
+        "f.yaml:37:1: error: the network's expressions hold more than 5 distinct functions "
+        "(sin(2*theta), sin(3*theta), sin(4*theta), …): each is a generator of the solver's "
+        "exact arithmetic, whose work grows as their square"]
+    five = " + ".join(f"sin({k}*theta)" for k in range(1, 6))
+    build_network(load_text(text.replace("P1: R1*theta + L1", f"P1: {five}"), "f.yaml"), "f.yaml")

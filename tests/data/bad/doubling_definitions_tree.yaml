@@ -1,4 +1,4 @@
-# expect: {path}:32:3: error: the definition of `D16` is too large: written out it has more than 100000 parts
+# expect: {path}:26:3: error: the definition of `D10` nests functions more than 8 deep (like sin(cos(...))): each level multiplies the size of its derivative
 # each definition uses the last twice: written out, 2**40 parts
 fingerlike: 1
 name: example1
