@@ -152,7 +152,9 @@ def test_at_unknown_name_exits_2_and_latex_refuses_at():
 def test_without_a_mechanism_a_located_error_exit_1():
     result = run("dynamics", "example1")
     assert result.exit_code == 1
-    path = ROOT / "networks" / "example1.yaml"
+    from fingerlike_cli.resources import find_network
+
+    path, _ = find_network("example1")  # the installed copy where the package is installed
     assert f"{path}:1:1: error: `example1` has no `mechanism:` section" in result.stderr
     assert "Traceback" not in result.stderr
     assert result.stdout == ""

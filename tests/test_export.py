@@ -27,7 +27,7 @@ from click.testing import CliRunner
 from fingerlike_cli import export as export_module
 from fingerlike_cli import templating
 from fingerlike_cli.model import load_network
-from fingerlike_cli.resources import bundled_directory, bundled_networks
+from fingerlike_cli.resources import bundled_directory, bundled_networks, find_network
 from fingerlike_cli.torques import actuator_torques
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -543,8 +543,8 @@ def test_user_template_replaces_the_bundled_c_source(tmp_path, solved):
     source = (out / "buchner.c").read_text()
     assert source.startswith("/* my lab's C source for buchner */\n")
     header = (out / "buchner.h").read_text()  # not overridden: the bundled one
-    assert header == export_module.render_c(solved(ROOT / "networks" / "buchner.yaml"))[
-        "buchner.h"]
+    bundled_buchner = Path(find_network("buchner")[0])  # installed or in the checkout
+    assert header == export_module.render_c(solved(bundled_buchner))["buchner.h"]
     build = subprocess.run([GCC, *CFLAGS, "-c", "buchner.c"], cwd=out, capture_output=True,
                            text=True)
     assert build.returncode == 0, build.stderr
