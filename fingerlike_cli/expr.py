@@ -185,12 +185,10 @@ class _Converter:
             return -value if isinstance(node.op, ast.USub) else value
         if isinstance(node, ast.BinOp) and type(node.op) in _CHAINED:
             return self.chain(node, depth)
-        if isinstance(node, ast.BinOp):
+        if isinstance(node, ast.BinOp):  # + - * / are chains, above
             left = self.convert(node.left, depth + 1)
             right = self.convert(node.right, depth + 1)
             op = type(node.op)
-            if op in (ast.Add, ast.Sub, ast.Mult, ast.Div):
-                return self.arithmetic(node, op, left, right)
             if op is ast.Pow:
                 return self.power(node, left, right)
             symbol_of = {ast.FloorDiv: "//", ast.Mod: "%", ast.MatMult: "@", ast.BitXor: "^",
@@ -222,38 +220,32 @@ class _Converter:
             node = node.left
         import sympy
 
+        first = self.convert(node, depth + 1)
+        if family == "product":  # numbers multiply up: each step is checked
+            value = first
+            for step, operand in reversed(steps):
+                value = self.multiply(step, value, self.convert(operand, depth + 1))
+            return value
         # a sum is one Add of all its terms: adding them one by one re-sorts the growing
         # sum at every step, quadratic in its length
-        operands = [self.convert(node, depth + 1)]
+        terms = [first]
         for step, operand in reversed(steps):
-            right = self.convert(operand, depth + 1)
-            if family == "product":  # numbers multiply up: each step checked (MAX_NUMBER_BITS)
-                operands[0] = self.arithmetic(step, type(step.op), operands[0], right)
-            else:
-                operands.append(-right if type(step.op) is ast.Sub else right)
-        if family == "product":
-            return operands[0]
-        total = sympy.Add(*operands)
-        if _coefficient_bits(total) > MAX_NUMBER_BITS:
-            self.fail(whole, f"a number in {self.what} is too large to work with (more than "
-                      f"{MAX_NUMBER_BITS} bits, about {_DIGITS} decimal digits)")
-        return total
+            term = self.convert(operand, depth + 1)
+            terms.append(-term if isinstance(step.op, ast.Sub) else term)
+        return self.printable_numbers(whole, sympy.Add(*terms))
 
-    def arithmetic(self, node, op, left, right):
-        """``left op right`` for + - * /; the numbers it makes stay printable (MAX_NUMBER_BITS)."""
-        if op is ast.Add:
-            value = left + right
-        elif op is ast.Sub:
-            value = left - right
-        elif op is ast.Mult:
-            value = left * right
-        else:
+    def multiply(self, node, left, right):
+        """``left * right`` or ``left / right`` (the operator of ``node``)."""
+        if isinstance(node.op, ast.Div):
             if right == 0:
                 self.fail(node, f"division by zero in {self.what}")
-            value = left / right
+            return self.printable_numbers(node, left / right)
+        return self.printable_numbers(node, left * right)
+
+    def printable_numbers(self, node, value):
+        """``value``, whose numbers arithmetic may have grown: an error past MAX_NUMBER_BITS."""
         if _coefficient_bits(value) > MAX_NUMBER_BITS:
-            self.fail(node, f"a number in {self.what} is too large to work with (more than "
-                      f"{MAX_NUMBER_BITS} bits, about {_DIGITS} decimal digits)")
+            self.fail(node, _number_too_large(self.what))
         return value
 
     def constant(self, node):
@@ -384,6 +376,11 @@ def _bits(number) -> int:
 _DIGITS = int(MAX_NUMBER_BITS * 0.30103)
 
 
+def _number_too_large(what: str) -> str:
+    return (f"a number in {what} is too large to work with (more than {MAX_NUMBER_BITS} "
+            f"bits, about {_DIGITS} decimal digits)")
+
+
 def _evaluable(value) -> None:
     """Evaluate a constant that is not a rational at 15 digits: OverflowError if it cannot be.
 
@@ -451,8 +448,7 @@ def size_problem(expr, what: str = "the expression") -> str | None:
             continue
         if node.is_Rational:
             if _bits(node) > MAX_NUMBER_BITS:
-                return (f"a number in {what} is too large to work with (more than "
-                        f"{MAX_NUMBER_BITS} bits, about {_DIGITS} decimal digits)")
+                return _number_too_large(what)
             sizes[node] = (1, 1, 0)
             continue
         if not node.args:
