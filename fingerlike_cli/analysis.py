@@ -90,13 +90,14 @@ def numeric_network(torques, values: dict) -> NumericNetwork:
     cables, P, Q = cable_matrices(torques)
     n_theta, n_inputs = torques.G.shape
 
-    def at(matrix, shape):
-        return numpy.array(evaluate(matrix, network, values) if len(matrix) else [],
+    def at(matrix, shape, name):
+        return numpy.array(evaluate(matrix, network, values, name) if len(matrix) else [],
                            dtype=float).reshape(shape)
 
-    return NumericNetwork(G=at(torques.G, (n_theta, n_inputs)), S=at(torques.S, (n_theta,)),
-                          cables=cables, P_c=at(P, (len(cables),)),
-                          Q_c=at(Q, (len(cables), n_inputs)))
+    return NumericNetwork(G=at(torques.G, (n_theta, n_inputs), "G"),
+                          S=at(torques.S, (n_theta,), "S"), cables=cables,
+                          P_c=at(P, (len(cables),), "the cable tensions' P_c"),
+                          Q_c=at(Q, (len(cables), n_inputs), "the cable tensions' Q_c"))
 
 
 def compiled_network(torques, values: dict | None = None):

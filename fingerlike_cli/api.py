@@ -129,7 +129,7 @@ def evaluate_at(torques, exact: dict) -> dict:
     from .numeric import evaluate as evaluate_matrix
 
     network = torques.network
-    return {"G": evaluate_matrix(torques.G, network, exact),
+    return {"G": evaluate_matrix(torques.G, network, exact, "G"),
             "S": evaluate_matrix(torques.S, network, exact, "S"),
             "at": {k: float(v) for k, v in exact.items()}}
 

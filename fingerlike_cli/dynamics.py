@@ -95,6 +95,6 @@ def evaluate_dynamics(named: NamedDynamics, assignments: dict) -> dict:
     network = named.network
     needed = set().union(*(m.free_symbols for _, m in named.matrices))
     substitution(network, assignments, needed)  # all missing values at once
-    numeric = {kind: evaluate(matrix, network, assignments) for kind, matrix in named.matrices}
+    numeric = {kind: evaluate(matrix, network, assignments, kind) for kind, matrix in named.matrices}
     numeric["at"] = {k: float(v) for k, v in assignments.items()}
     return numeric

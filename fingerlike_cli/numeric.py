@@ -158,7 +158,7 @@ def substitution(network, assignments: dict, needed) -> dict:
     return result
 
 
-def evaluate(matrix, network, assignments: dict, name: str = "G"):
+def evaluate(matrix, network, assignments: dict, name: str):
     """A SymPy matrix (``name``: G, S, ...) as nested lists of floats at the given values."""
 
     needed = set().union(*(entry.free_symbols for entry in matrix)) if len(matrix) else set()

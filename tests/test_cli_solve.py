@@ -386,3 +386,20 @@ def test_json_text_refuses_what_json_cannot_say():
     assert json_text({"a": 1.5}, indent=None) == '{"a": 1.5}'
     with pytest.raises(ValueError):
         json_text({"a": float("inf")})
+
+
+def test_a_pole_is_named_with_the_matrix_it_is_in():
+    import sympy
+
+    from fingerlike_cli import api
+    from fingerlike_cli.errors import EvaluationError
+    from fingerlike_cli.numeric import evaluate
+
+    network = api.load("example1")
+    theta = network.symbols["theta"]
+    for name, matrix, where in (("M", sympy.Matrix([[1, 1 / theta]]), "M[1,2]"),
+                                ("S", sympy.Matrix([1 / theta]), "S[1]")):
+        with pytest.raises(EvaluationError) as info:
+            evaluate(matrix, network, {"theta": sympy.S.Zero}, name)
+        assert info.value.diagnostics[0].message.startswith(
+            f"{where} is not a finite real number at these values: it divides by `theta`")
