@@ -24,6 +24,7 @@ from .render import (design_json, design_text, dynamics_json, dynamics_latex, dy
                      forces_json, forces_text, json_text, motion_csv, motion_json, motion_text,
                      solve_json, solve_latex, solve_text)
 
+
 def _report_written(paths) -> None:
     """``fingerlike: wrote PATH`` on stderr, one line per file: every command's report."""
     for path in paths:
@@ -67,12 +68,16 @@ def _report_errors(command):
     return wrapper
 
 
-def _load(argument: str):
-    """The network NETWORK names (saying so when it is a bundled one)."""
+def _locate(argument: str) -> str:
+    """The file NETWORK names (saying so when it is a bundled one)."""
     path, bundled = api.locate(argument)
     if bundled:
         click.echo(f"fingerlike: using the bundled network {path}", err=True)
-    return api.load(path)
+    return path
+
+
+def _load(argument: str):
+    return api.load(_locate(argument))
 
 
 class _Progress:
@@ -244,15 +249,9 @@ def check(networks, output_format, strict):
     """Check network files for CI: schema, names, expressions, graph, well-posedness
     (also at the file's parameter values), Tellegen, and the `expect:` block.
 
-    Exit 0 when every file passes, 1 when any fails.
+    Exit 0 when every file passes, 1 when any fails, 3 when one met a bug in fingerlike.
     """
-    paths = []
-    for network in networks:
-        path, bundled = api.locate(network)
-        if bundled:
-            click.echo(f"fingerlike: using the bundled network {path}", err=True)
-        paths.append(path)
-    reports = api.check(paths)
+    reports = api.check([_locate(network) for network in networks])
     report = api.check_report(reports, output_format, strict)
     click.echo(json_text(report) if output_format == "json" else report,
                nl=output_format == "json")
