@@ -119,9 +119,7 @@ def dotted_name(name: str) -> str:
 
 def unicode_text(expr, names: dict | None = None) -> str:
     """One line of Unicode maths for ``expr``; ``names`` (Symbol -> text) overrides names."""
-    if names:
-        return _printer("unicode", names).doprint(expr)
-    return _printer("unicode").doprint(expr)
+    return _printer("unicode", names).doprint(expr)
 
 
 def file_syntax(expr) -> str:
