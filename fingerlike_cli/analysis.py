@@ -208,13 +208,13 @@ def force_distribution(numeric: NumericNetwork, torque, bounds=None, tolerance: 
     """The minimum-norm inputs and the smallest inputs keeping every cable taut.
 
     The second is the convex QP  min ½‖u‖²  s.t.  G u = τ − S,  P_c + Q_c u ≥ 0,
-    optional bounds on each u.  Feasibility is decided first by a linear program
-    (HiGHS), whose point also starts SLSQP on the QP; the QP's answer is checked
+    optional bounds on each u, solved by HiGHS and made exact on its active set
+    (:meth:`LinearPrograms.least_norm`); should the QP solver give no answer, a linear
+    program decides feasibility and its point is the answer.  The answer is checked
     against every constraint, so an infeasible problem is reported as such
     (``nonnegative`` None), never as a NaN.
     """
     import numpy
-    from scipy.optimize import minimize
 
     G, S, P, Q = numeric.G, numeric.S, numeric.P_c, numeric.Q_c
     target = numpy.asarray(torque, dtype=float) - S
@@ -230,17 +230,14 @@ def force_distribution(numeric: NumericNetwork, torque, bounds=None, tolerance: 
     box = bounds or [(None, None)] * n_inputs
     lower = numpy.array([-numpy.inf if low is None else low for low, _ in box], dtype=float)
     upper = numpy.array([numpy.inf if high is None else high for _, high in box], dtype=float)
-    feasible = linear_programs().solve(numpy.zeros(n_inputs), -Q.reshape(len(Q), n_inputs),
-                                       P, G, target, lower, upper)
+    taut = (-Q.reshape(len(Q), n_inputs), P)  # P_c + Q_c u ≥ 0 as A_ub u ≤ b_ub
+    smallest = linear_programs().least_norm(*taut, G, target, lower, upper)
+    if smallest.status != 0:
+        smallest = linear_programs().solve(numpy.zeros(n_inputs), *taut, G, target, lower,
+                                           upper)
     nonnegative = None
-    if feasible.status == 0:
-        constraints = [{"type": "eq", "fun": lambda u: G @ u - target, "jac": lambda u: G}]
-        if len(Q):
-            constraints.append({"type": "ineq", "fun": lambda u: P + Q @ u, "jac": lambda u: Q})
-        result = minimize(lambda u: 0.5 * u @ u, feasible.x, jac=lambda u: u,
-                          constraints=constraints, bounds=box if bounds else None,
-                          method="SLSQP", options={"maxiter": 500, "ftol": 1e-12})
-        u = result.x if result.success else feasible.x
+    if smallest.status == 0:
+        u = smallest.x
         if numpy.abs(G @ u - target).max(initial=0) <= tolerance * scale and \
                 (not len(Q) or (P + Q @ u).min() >= -tolerance * scale):
             nonnegative = [float(v) for v in _snapped(u)]

@@ -305,3 +305,58 @@ def test_the_reused_highs_model_answers_as_scipy_linprog():
         if same_highs:
             assert numpy.array_equal(ours.x, theirs.x) and ours.fun == theirs.fun
     assert solved > 100  # enough of them feasible and bounded to mean something
+
+
+def least_norm_by_enumeration(A_ub, b_ub, A_eq, b_eq, lower, upper):
+    """min ½‖x‖² by trying every set of inequalities as equalities: the optimum is the
+    least-norm point of its active set, so it is the smallest feasible one of those points
+    (None when none is feasible).  Exponential, independent of HiGHS and of any KKT test."""
+    import itertools
+
+    n = A_ub.shape[1] if A_ub.size else len(lower)
+    finite_lower, finite_upper = numpy.isfinite(lower), numpy.isfinite(upper)
+    C = numpy.vstack([A_ub.reshape(-1, n), -numpy.eye(n)[finite_lower], numpy.eye(n)[finite_upper]])
+    d = numpy.concatenate([b_ub, -lower[finite_lower], upper[finite_upper]])
+    best = None  # random rows: more than n − len(A_eq) active ones have no common point
+    for size in range(min(len(C), n - len(b_eq)) + 1):
+        for rows in itertools.combinations(range(len(C)), size):
+            E = numpy.vstack([A_eq.reshape(-1, n), C[list(rows)]])
+            e = numpy.concatenate([b_eq, d[list(rows)]])
+            x = numpy.linalg.pinv(E) @ e if len(E) else numpy.zeros(n)
+            if len(E) and numpy.abs(E @ x - e).max() > 1e-9:
+                continue  # dependent rows with no common point
+            if (C @ x <= d + 1e-9).all() and (best is None or x @ x < best @ best - 1e-15):
+                best = x
+    return best
+
+
+def test_least_norm_is_the_enumerated_optimum_and_a_wrong_guess_is_not_taken():
+    """LinearPrograms.least_norm (HiGHS's QP, made exact on its active set; or the previous
+    problem's active set when its KKT test passes) against every active set tried, on
+    random problems shaped like the force distribution's.  Consecutive problems share a
+    shape, so the remembered active set is tried on problems it does not fit: only the
+    KKT test stands between it and a wrong answer."""
+    from fingerlike_cli.linear_programs import LinearPrograms
+
+    solver, rng = LinearPrograms(), numpy.random.default_rng(16)
+    feasible = warm_wrong = 0
+    for _ in range(300):
+        n = 5
+        A_ub, A_eq = rng.normal(size=(5, n)), rng.normal(size=(3, n))
+        b_ub, b_eq = rng.normal(size=5), rng.normal(size=3)
+        lower, upper = [(numpy.full(n, -numpy.inf), numpy.full(n, numpy.inf)),
+                        (numpy.full(n, -2.0), numpy.full(n, 2.0))][int(rng.integers(0, 2))]
+        guess = solver._active.get((n, 5, 3, (*numpy.isfinite(lower), *numpy.isfinite(upper))))
+        ours = solver.least_norm(A_ub, b_ub, A_eq, b_eq, lower, upper)
+        expected = least_norm_by_enumeration(A_ub, b_ub, A_eq, b_eq, lower, upper)
+        assert (ours.status == 0) == (expected is not None)
+        if expected is None:
+            continue
+        feasible += 1
+        assert ours.x == pytest.approx(expected, rel=1e-7, abs=1e-9)
+        assert ours.fun == pytest.approx(0.5 * expected @ expected, rel=1e-7, abs=1e-12)
+        slack = A_ub @ expected - b_ub
+        if guess is not None and not numpy.array_equal(
+                numpy.sort(guess[guess < 5]), numpy.flatnonzero(slack > -1e-9)):
+            warm_wrong += 1  # the remembered set was not this problem's: it had to be refused
+    assert feasible > 50 and warm_wrong > 20

@@ -10,8 +10,12 @@ each, so that the load of a shared machine falls on both alike; the medians and
 their ratio new/old are printed.
 
 The same run checks that both write the same results: design.json, trajectory.json
-and trajectory.csv byte for byte (the figures are compared too and reported, not
-required).  The exit status is 1 if a result differs.
+and trajectory.csv byte for byte, or else the same text with every number within
+``AGREEMENT`` (relative, 1 + |value|): the taut-cable inputs along the motion are a QP's
+optimum, found by SLSQP in the old code and exactly on its active set in the new, so
+they may differ in the last digits (the largest difference is printed).  The figures
+are compared too and reported, not required.  The exit status is 1 if a result
+differs beyond that.
 
 Usage::
 
@@ -24,6 +28,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import re
 import resource
 import statistics
 import subprocess
@@ -33,6 +38,8 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
 COMMANDS = {"design": ("design.json",), "trajectory": ("trajectory.json", "trajectory.csv")}
+AGREEMENT = 1e-9  # |old − new| ≤ AGREEMENT · (1 + max(|old|, |new|)) for every number
+NUMBER = re.compile(r"-?\d+(?:\.\d+)?(?:[eE][-+]?\d+)?")
 
 
 def cpu_seconds(argv, env, cwd) -> float:
@@ -60,6 +67,16 @@ def differences(old: Path, new: Path, results) -> tuple[list, list]:
     return differ, figures
 
 
+def largest_difference(old: bytes, new: bytes) -> float | None:
+    """The largest |old − new| / (1 + max(|old|, |new|)) over the numbers of two texts
+    that are the same apart from their numbers; None if the rest differs."""
+    old_text, new_text = old.decode(), new.decode()
+    if NUMBER.split(old_text) != NUMBER.split(new_text):
+        return None
+    pairs = zip(map(float, NUMBER.findall(old_text)), map(float, NUMBER.findall(new_text)))
+    return max((abs(a - b) / (1 + max(abs(a), abs(b))) for a, b in pairs), default=0.0)
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--old", type=Path, required=True, help="the old checkout")
@@ -85,11 +102,17 @@ def main(argv=None) -> int:
                   f"(medians of {args.rounds} interleaved runs), new/old {new / old:.2f}; "
                   f"old runs {' '.join(f'{t:.2f}' for t in times['old'])}, "
                   f"new runs {' '.join(f'{t:.2f}' for t in times['new'])}")
+            agreement = {name: largest_difference(
+                (scratch / f"{command}-old-0" / name).read_bytes(),
+                (scratch / f"{command}-new-0" / name).read_bytes()) for name in differ}
+            beyond = [name for name, d in agreement.items() if d is None or d > AGREEMENT]
             print(f"  {', '.join(results)}: "
-                  + (f"DIFFER: {', '.join(differ)}" if differ else "identical")
+                  + ("identical" if not differ else ", ".join(
+                      f"{name} {'DIFFERS' if d is None else f'numbers within {d:.1e}'}"
+                      for name, d in agreement.items()))
                   + f"; figures: {len(figures)} differ" + (f" ({', '.join(figures)})"
                                                             if figures else ""))
-            failed |= bool(differ)
+            failed |= bool(beyond)
     return 1 if failed else 0
 
 
