@@ -284,7 +284,8 @@ def controllability_margin(numeric: NumericNetwork, tolerance: float = 1e-9) -> 
     −1 ≤ u_i ≤ 1,  with q̂_k the k-th row of Q_c scaled to unit length: the tension
     per unit moment arm that inputs in ker G, none above 1 in magnitude, can put on
     every cable at once without producing any torque.  It is positive exactly when
-    :func:`controllability` finds a certificate.  Without full row rank of G some
+    :func:`controllability` finds a certificate.  Solved warm from the previous margin's
+    basis (neighbouring grid points share it).  Without full row rank of G some
     torques cannot be made at all, and the margin is 0.
     """
     import numpy
@@ -306,7 +307,7 @@ def controllability_margin(numeric: NumericNetwork, tolerance: float = 1e-9) -> 
     A_eq = numpy.hstack([G, numpy.zeros((n_theta, 1))])
     upper = numpy.append(numpy.ones(n_inputs), numpy.inf)
     result = linear_programs().solve(objective, A_ub, numpy.zeros(len(Q)), A_eq,
-                                     numpy.zeros(n_theta), -upper, upper)
+                                     numpy.zeros(n_theta), -upper, upper, warm=True)
     return max(0.0, float(-result.fun)) if result.status == 0 else 0.0
 
 

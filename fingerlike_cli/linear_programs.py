@@ -51,14 +51,27 @@ class LinearPrograms:
         # highspy.Highs prints a banner on stdout when it is made; its base class does not
         self._highs = highspy._Highs()
         self._active = {}  # least_norm: a problem shape -> the last optimal active set
+        self._bases = {}  # solve(warm=True): a problem shape -> the last final basis
         for name, value in (("output_flag", False), ("log_to_console", False),
                             ("presolve", "on"), ("simplex_strategy", 1),  # dual simplex
                             ("highs_debug_level", 0)):
             self._highs.setOptionValue(name, value)
 
-    def solve(self, c, A_ub, b_ub, A_eq, b_eq, lower, upper) -> LinearProgramResult:
+    def solve(self, c, A_ub, b_ub, A_eq, b_eq, lower, upper,
+              warm: bool = False) -> LinearProgramResult:
+        """``warm``: start the dual simplex from the optimal basis of the previous warm
+        problem of the same shape, without presolve (the workspace's margins, one LP per
+        neighbouring grid point).  The optimum is the same; of several optimal points
+        another may be found, so only callers that use the optimal value ask for it."""
         lp, checked = self._program(c, A_ub, b_ub, A_eq, b_eq, lower, upper)
-        return self._run(lp, checked)
+        if not warm:
+            return self._run(lp, checked)
+        shape = (lp.num_col_, len(b_ub), len(b_eq))
+        self._highs.setOptionValue("presolve", "off")
+        try:
+            return self._run(lp, checked, self._bases, shape)
+        finally:
+            self._highs.setOptionValue("presolve", "on")
 
     def least_norm(self, A_ub, b_ub, A_eq, b_eq, lower, upper) -> LinearProgramResult:
         """min ½‖x‖² subject to A_ub x ≤ b_ub, A_eq x = b_eq and lower ≤ x ≤ upper.
@@ -134,15 +147,22 @@ class LinearPrograms:
 
         return lp, checked
 
-    def _run(self, model, checked) -> LinearProgramResult:
-        """Pass ``model`` (an LP or a QP) to HiGHS, run it, and check its answer."""
+    def _run(self, model, checked, bases=None, shape=None) -> LinearProgramResult:
+        """Pass ``model`` (an LP or a QP) to HiGHS, run it, and check its answer; with
+        ``bases``, start from ``bases[shape]`` if there is one and keep the final basis
+        there."""
         import numpy
 
         highspy, highs = self._highspy, self._highs
-        if highs.passModel(model) == highspy.HighsStatus.kError or \
-                highs.run() == highspy.HighsStatus.kError:
+        if highs.passModel(model) == highspy.HighsStatus.kError:
+            return LinearProgramResult(4, None, None)
+        if bases is not None and shape in bases:
+            highs.setBasis(bases[shape])
+        if highs.run() == highspy.HighsStatus.kError:
             return LinearProgramResult(4, None, None)
         status = highs.getModelStatus()
+        if bases is not None:
+            bases[shape] = highs.getBasis()
         if status != highspy.HighsModelStatus.kOptimal:
             return LinearProgramResult(_STATUS.get(status.name, 4), None, None)
         x = numpy.array(highs.getSolution().col_value)
