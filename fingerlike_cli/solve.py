@@ -592,33 +592,52 @@ def _solve_part(tableau, domain, nodes, branches, pivots, injections=False) -> d
 
 
 def _sparse_solve(rows, rhs, unknowns, K, tableau, pivot_values) -> dict:
-    """Gaussian elimination with Markowitz pivoting (constant pivots preferred), then back substitution."""
+    """Gaussian elimination with Markowitz pivoting (constant pivots preferred), then back substitution.
+
+    The pivot is the entry (r, u) of a remaining row with the smallest key
+    ((entries of r − 1)·(remaining rows with u − 1), not constant, u's place), the
+    lowest row r on a tie.  Each row's best entry is kept in a heap and recomputed only
+    when the row or the count of one of its columns changes, which only a pivot's rows
+    and columns do, so that a long chain is eliminated in linear time, not quadratic.
+    """
+    import heapq
+
     order = {u: i for i, u in enumerate(unknowns)}
     one = K.one
-    column_count = {u: 0 for u in unknowns}
-    for row in rows:
+    rows_with = {u: set() for u in unknowns}  # column -> the remaining rows holding it
+    for r, row in enumerate(rows):
         for u in row:
-            column_count[u] += 1
+            rows_with[u].add(r)
     remaining = set(range(len(rows)))
+    version = [0] * len(rows)  # a heap entry of row r counts only with r's latest version
+    heap: list = []
+
+    def rank(r):
+        version[r] += 1
+        row = rows[r]
+        if row:
+            others = len(row) - 1
+            key, u = min(((others * (len(rows_with[u]) - 1),
+                           0 if RationalField.is_constant(v) else 1, order[u]), u)
+                         for u, v in row.items())
+            heapq.heappush(heap, (key, r, version[r], u))
+
+    for r in range(len(rows)):
+        rank(r)
     pivots = []
     while remaining:
-        best, best_key = None, None
-        for r in sorted(remaining):
-            row = rows[r]
-            for u, v in row.items():
-                key = ((len(row) - 1) * (column_count[u] - 1),
-                       0 if RationalField.is_constant(v) else 1, order[u])
-                if best_key is None or key < best_key:
-                    best, best_key = (r, u), key
-        if best is None:  # every remaining row is zero: dependent equations
+        while heap and (heap[0][1] not in remaining or heap[0][2] != version[heap[0][1]]):
+            heapq.heappop(heap)
+        if not heap:  # every remaining row is zero: dependent equations
             break
-        r, u = best
+        _, r, _, u = heapq.heappop(heap)
         remaining.discard(r)
         pivot_row, pivot_value = rows[r], rows[r][u]
-        for other in sorted(remaining):
+        for v in pivot_row:
+            rows_with[v].discard(r)
+        targets = sorted(rows_with[u])
+        for other in targets:
             target = rows[other]
-            if u not in target:
-                continue
             factor = _divide(target[u], pivot_value, one)
             for v, a in pivot_row.items():
                 updated = target.get(v, K.zero) - _multiply(factor, a, one)
@@ -626,18 +645,19 @@ def _sparse_solve(rows, rhs, unknowns, K, tableau, pivot_values) -> dict:
                 if updated:
                     target[v] = updated
                     if not had:
-                        column_count[v] += 1
+                        rows_with[v].add(other)
                 elif had:
                     del target[v]
-                    column_count[v] -= 1
+                    rows_with[v].discard(other)
             for col, a in rhs[r].items():
                 updated = rhs[other].get(col, K.zero) - _multiply(factor, a, one)
                 if updated:
                     rhs[other][col] = updated
                 else:
                     rhs[other].pop(col, None)
-        for v in pivot_row:
-            column_count[v] -= 1
+        # the rows whose entries or whose columns' counts just changed
+        for other in sorted(set(targets).union(*(rows_with[v] for v in pivot_row))):
+            rank(other)
         pivots.append((r, u))
         pivot_values.append(pivot_value)
     solved = {u for _, u in pivots}

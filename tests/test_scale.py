@@ -130,3 +130,24 @@ def test_a_chain_of_springs_passes_the_motors_force_to_the_joint():
     torques = actuator_torques(network)
     r = network.symbols["r"]
     assert torques.G == sympy.Matrix([[r]]) and torques.S == sympy.Matrix([[0]])
+
+
+def test_eliminating_a_chain_is_linear_work(monkeypatch):
+    """The pivot search looks at an entry again only when its row or column changed: the
+    entries examined grow as the chain does (they grew as its square when every remaining
+    row was scanned for every pivot: 4× for twice the springs)."""
+    from fingerlike_cli import solve
+
+    examined = []
+    original = solve.RationalField.is_constant
+
+    def counted(value):
+        examined[-1] += 1
+        return original(value)
+
+    monkeypatch.setattr(solve.RationalField, "is_constant", staticmethod(counted))
+    for n in (50, 100, 200):
+        network = network_of(text_of(chain_document(n)), "<chain>")
+        examined.append(0)
+        actuator_torques(network)
+    assert examined[1] / examined[0] < 2.3 and examined[2] / examined[1] < 2.3, examined
