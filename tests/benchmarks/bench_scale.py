@@ -22,10 +22,16 @@ time ~ N^k, fitted by least squares on log-log (over all sizes, and over N >= 5)
 Every solver's G and S must equal ours (``cancel(a - b) == 0``); the exit status is 1
 if one differs.
 
+``--chains`` (default 250,500,1000,2000,4000 springs) adds the other shape: one cable
+through n springs in series, a single independent part of about n branches, whose
+elimination is one long sweep; load and solve per chain, their growth exponent in n,
+and G = r, S = 0 checked on each.
+
 Usage::
 
     cd /work/wt-scale && PYTHONPATH=. python tests/benchmarks/bench_scale.py \\
-        [--fingers 1,5,20,40,100] [--repeat 3] [--max-dense 5] [--max-linsolve 5] [--json]
+        [--fingers 1,5,20,40,100] [--chains 250,500,1000,2000,4000] [--repeat 3]
+        [--max-dense 5] [--max-linsolve 5] [--json]
 """
 
 from __future__ import annotations
@@ -40,7 +46,8 @@ from time import process_time
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from bench_solver import dense, differences, hand_arguments, naive_torques  # noqa: E402
-from scale_networks import FINGER, hand_document, load_finger, network_of, text_of  # noqa: E402
+from scale_networks import (FINGER, chain_document, hand_document, load_finger,  # noqa: E402
+                            network_of, text_of)
 
 
 def cpu_timed(function, *args):
@@ -94,10 +101,40 @@ def measure(finger, n: int, args) -> dict:
     return row
 
 
-def slope(rows: list, key: str, smallest: int = 1):
+def measure_chain(n: int, repeat: int) -> dict:
+    import sympy
+
+    from fingerlike_cli.torques import actuator_torques
+
+    text = text_of(chain_document(n))
+    row = {"springs": n}
+    row["load_s"], network = best(repeat, network_of, text, f"<chain{n}>")
+    row["branches"] = len(network.branches)
+    row["solve_s"], torques = best(repeat, actuator_torques, network)
+    row["total_s"] = row["load_s"] + row["solve_s"]
+    expected = sympy.Matrix([[network.symbols["r"]]]), sympy.Matrix([[0]])
+    row["problems"] = [] if (torques.G, torques.S) == expected else [f"chain {n}: G, S wrong"]
+    return row
+
+
+def chain_table(rows: list) -> str:
+    lines = [("springs", "branches", "load (s)", "solve (s)", "load+solve (s)", "check")]
+    for r in rows:
+        lines.append((str(r["springs"]), str(r["branches"]), f"{r['load_s']:.3f}",
+                      f"{r['solve_s']:.3f}", f"{r['total_s']:.3f}",
+                      "ok" if not r["problems"] else "DIFFERS"))
+    widths = [max(len(line[i]) for line in lines) for i in range(len(lines[0]))]
+    text = "\n".join("  ".join(c.rjust(w) for c, w in zip(line, widths)) for line in lines)
+    k = {key: slope(rows, key, size="springs") for key in ("load_s", "solve_s", "total_s")}
+    return text + (f"\ngrowth exponent in n: load {cell(k['load_s'], '.2f')}, solve "
+                   f"{cell(k['solve_s'], '.2f')}, load+solve {cell(k['total_s'], '.2f')}"
+                   " (1.00 is linear)")
+
+
+def slope(rows: list, key: str, smallest: int = 1, size: str = "fingers"):
     """k of time ~ N^k by least squares on (log N, log time); None for fewer than 2 sizes."""
-    points = [(math.log(r["fingers"]), math.log(r[key])) for r in rows
-              if r["fingers"] >= smallest and r[key]]
+    points = [(math.log(r[size]), math.log(r[key])) for r in rows
+              if r[size] >= smallest and r[key]]
     if len(points) < 2:
         return None
     mx = sum(x for x, _ in points) / len(points)
@@ -149,6 +186,10 @@ def parse_args(argv):
     hand_arguments(parser, "1,5,20,40,100", "load and of solve")
     parser.add_argument("--max-linsolve", type=int, default=5,
                         help="skip sympy.linsolve above this many fingers (default 5)")
+    parser.add_argument("--chains", default="250,500,1000,2000,4000",
+                        type=lambda text: [int(v) for v in text.split(",") if v],
+                        help="springs in series, one chain each (default "
+                             "250,500,1000,2000,4000; '' for none)")
     return parser.parse_args(argv)
 
 
@@ -162,14 +203,20 @@ def main(argv=None) -> int:
         print(f"[bench] {n} finger(s) ...", file=sys.stderr, flush=True)
         rows.append(measure(finger, n, args))
     fit = add_ratios(rows)
-    problems = [p for r in rows for p in r["problems"]]
+    chains = []
+    for n in args.chains:
+        print(f"[bench] a chain of {n} springs ...", file=sys.stderr, flush=True)
+        chains.append(measure_chain(n, args.repeat))
+    problems = [p for r in rows + chains for p in r["problems"]]
     if args.json:
         meta = {"python": platform.python_version(), "sympy": sympy.__version__,
                 "repeat": args.repeat, "max_dense": args.max_dense,
                 "max_linsolve": args.max_linsolve, "ok": not problems}
-        print(json.dumps({"meta": meta, "fit": fit, "rows": rows}, indent=2))
+        print(json.dumps({"meta": meta, "fit": fit, "rows": rows, "chains": chains}, indent=2))
     else:
         print(table(rows, fit))
+        if chains:
+            print(chain_table(chains))
     for p in problems:
         print(f"MISMATCH {p}", file=sys.stderr)
     return 1 if problems else 0
