@@ -172,7 +172,8 @@ def finished(figure):
             scale = width / text.get_window_extent(renderer).width
             columns = max(10, int(len(max(words.split("\n"), key=len)) * scale * 0.92))
             text.set_text(textwrap.fill(words, columns))
-    figure.set_layout_engine("none")
+    figure.set_layout_engine(None)  # no engine: saving draws once (a placeholder engine makes
+    # every savefig run a dry-run draw first)
     figure._fingerlike_finished = True
     return figure
 
