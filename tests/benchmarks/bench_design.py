@@ -5,7 +5,9 @@ What is measured
 The CPU time (user + system, from ``getrusage`` of the finished child) of each
 command from the command line, as a user runs it, with ``PYTHONPATH`` pointing at an
 old checkout (``--old``, e.g. a ``git worktree add /tmp/design-base <commit>``) and
-at this one (``--new``, the default).  Old and new runs alternate, ``--rounds`` of
+at this one (``--new``, the default), each byte-compiled first (``compileall``), as pip
+leaves an installed package: without that, a machine with ``PYTHONDONTWRITEBYTECODE``
+set compiles every module of the package from source on every run.  Old and new runs alternate, ``--rounds`` of
 each, so that the load of a shared machine falls on both alike; the medians and
 their ratio new/old are printed.
 
@@ -86,6 +88,9 @@ def main(argv=None) -> int:
     args = parser.parse_args(argv)
 
     failed = False
+    for checkout in (args.old, args.new):  # as pip leaves an installed package: byte-compiled
+        subprocess.run([sys.executable, "-m", "compileall", "-q",
+                        str(checkout.resolve() / "fingerlike_cli")], check=True)
     with tempfile.TemporaryDirectory() as scratch:
         scratch = Path(scratch)
         for command, results in COMMANDS.items():
