@@ -275,6 +275,9 @@ class WorkspaceMetrics:
     degrees_of_freedom: int
     cables: int
     augmenting_sources: int  # torque branches: fewer than the joints cannot match a motion
+    unsolved: object = None  # bool array: Newton's method failed there (nonlinear laws);
+    #                          every metric is NaN and controllable False at those points
+    inputs: dict | None = None  # the inputs the local G = ∂τ/∂u is taken at (nonlinear laws)
 
 
 def controllability_margin(numeric: NumericNetwork, tolerance: float = 1e-9) -> float:
@@ -333,13 +336,17 @@ def check_grid_size(points: int, dimensions: int) -> int:
 
 
 def workspace_metrics(torques, ranges, points: int = 9, values: dict | None = None,
-                      progress=None, tolerance: float = 1e-9) -> WorkspaceMetrics:
+                      progress=None, tolerance: float = 1e-9, networks_at=None,
+                      inputs: dict | None = None) -> WorkspaceMetrics:
     """The design metrics of section 4.4 at every point of a grid.
 
     ``ranges`` gives (low, high) per configuration variable, in the file's order;
     ``points`` grid values per axis (a UsageError past the bounds); ``progress(done,
     total)`` is called after each grid point (a progress bar).  Parameters come from
-    ``values`` or the file.
+    ``values`` or the file.  ``networks_at(points)`` gives the NumericNetwork at each
+    point (None where it could not be found); by default G, S and the cable tensions of
+    ``torques`` compiled (:func:`compiled_network`); for a network with nonlinear laws,
+    :func:`nonlinear.local_networks` at ``inputs``.
     """
     import itertools
 
@@ -353,8 +360,16 @@ def workspace_metrics(torques, ranges, points: int = 9, values: dict | None = No
     arrays = {name: numpy.empty(shape) for name in WORKSPACE_METRICS}
     rank = numpy.empty(shape, dtype=int)
     controllable = numpy.empty(shape, dtype=bool)
-    for done, (index, numeric) in enumerate(zip(numpy.ndindex(*shape),
-                                                compiled_network(torques, values)(grid)), 1):
+    unsolved = numpy.zeros(shape, dtype=bool)
+    networks = (networks_at or compiled_network(torques, values))(grid)
+    for done, (index, numeric) in enumerate(zip(numpy.ndindex(*shape), networks), 1):
+        if numeric is None:
+            unsolved[index], rank[index], controllable[index] = True, 0, False
+            for name in WORKSPACE_METRICS:
+                arrays[name][index] = numpy.nan
+            if progress:
+                progress(done, total)
+            continue
         singular = numpy.linalg.svd(numeric.G, compute_uv=False)
         rank[index] = int((singular > tolerance * max(1.0, singular.max(initial=0))).sum())
         arrays["S_norm"][index] = numpy.linalg.norm(numeric.S)
@@ -370,7 +385,8 @@ def workspace_metrics(torques, ranges, points: int = 9, values: dict | None = No
         configuration=network.configuration, axes=axes, rank=rank, controllable=controllable,
         actuators=len(network.inputs), degrees_of_freedom=len(network.configuration),
         cables=sum(1 for b in network.branches if b.cable),
-        augmenting_sources=len(torques.torque_branches), **arrays)
+        augmenting_sources=len(torques.torque_branches),
+        unsolved=unsolved if networks_at is not None else None, inputs=inputs, **arrays)
 
 
 def linear_programs():

@@ -233,19 +233,42 @@ def forces(torques, at, torque, bounds=None):
     return force_distribution(numeric_network(torques, values(network, at)), list(torque), bounds)
 
 
-def workspace(torques, ranges=None, points: int = 9, at=None, progress=None, **given):
+def workspace(torques, ranges=None, points: int = 9, at=None, progress=None, inputs=None,
+              **given):
     """Workspace metrics (:class:`~fingerlike_cli.analysis.WorkspaceMetrics`) on a grid.
 
-    ``ranges``: (low, high) per configuration variable, or ``--range`` text; missing ones
-    are the links' `range`.  ``progress(done, total)`` is called as the grid is covered.
+    ``torques``: :func:`solve`'s result, or a network (a name or a Network).  ``ranges``:
+    (low, high) per configuration variable, or ``--range`` text; missing ones are the
+    links' `range`.  ``progress(done, total)`` is called as the grid is covered.
+    ``inputs`` (a mapping or ``--inputs`` text): for a network with nonlinear laws, whose
+    G = ∂τ/∂u depends on the load, the inputs at which every point is solved (Newton's
+    method) and linearized; required there, and refused for an affine network, whose G
+    and S do not depend on them.
     """
     from .analysis import workspace_metrics
+    from .errors import UsageError
     from .numeric import parse_ranges
 
+    torques, nonlinear = _torques_of(torques)
+    network = torques.network
+    if nonlinear and inputs is None:
+        raise UsageError("the network has nonlinear laws, so G = ∂τ/∂u depends on the "
+                         "inputs: give the load to take it at, e.g. --inputs "
+                         + ",".join(f"{n}=10" for n in network.inputs[:2]), "--inputs")
+    if not nonlinear and inputs is not None:
+        raise UsageError("the network's laws are affine: G and S do not depend on the "
+                         "inputs, so --inputs changes nothing here", "--inputs")
     if ranges is None or isinstance(ranges, str):
-        ranges = parse_ranges(ranges, torques.network)
-    exact = values(torques.network, at if at is not None else given, fixed_by="the grid")
-    return workspace_metrics(torques, ranges, points, exact, progress)
+        ranges = parse_ranges(ranges, network)
+    exact = values(network, at if at is not None else given, fixed_by="the grid")
+    if not nonlinear:
+        return workspace_metrics(torques, ranges, points, exact, progress)
+    from .nonlinear import local_networks
+
+    load = input_values(network, inputs)
+    return workspace_metrics(torques, ranges, points, exact, progress,
+                             networks_at=local_networks(network, exact, load),
+                             inputs={n: float(load.get(n, 0)) for n in network.inputs})
 
 
 def motion(network: Network | str, spec=None):

@@ -303,13 +303,16 @@ def forces(network, at, torque, bounds, output_format):
 @click.option("--range", "ranges", metavar="NAME=LOW:HIGH,...",
               help="The workspace (default: each link's `range` in `mechanism:`).")
 @_parameters_option
+@click.option("--inputs", "inputs", metavar="INPUT=VALUE,...",
+              help="With nonlinear laws (required there): the load at which each point is "
+                   "solved by Newton's method, G = ∂τ/∂u taken there (missing inputs are 0).")
 @_folder_option("design.json and the figures")
 @_report_errors
-def design(network, points, ranges, at, directory):
+def design(network, points, ranges, at, inputs, directory):
     """Workspace metrics of G and S on a grid (section 4.4): JSON and heatmaps."""
     model = _load(network)
     with _Progress("workspace") as progress:
-        metrics = api.workspace(api.solve(model), ranges, points, at, progress)
+        metrics = api.workspace(model, ranges, points, at, progress, inputs)
     summary = design_json(model, metrics, points)
     angles = model.mechanism.angles if model.mechanism is not None else None
     _write_then_report({"design.json": _json_bytes(summary),

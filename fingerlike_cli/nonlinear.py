@@ -551,6 +551,44 @@ def _exact_at(network, tableau, exact, inputs) -> PointSolution:
                          G, S, "exact")
 
 
+def local_networks(network, exact: dict, inputs: dict):
+    """``points -> [NumericNetwork or None, ...]``: the network linearized at its solution
+    for each configuration in ``points`` (N, n_θ) and the fixed ``inputs`` (name ->
+    number, missing ones 0): the local G = ∂τ/∂u, S = τ − G u, and the cable tensions
+    f_c = P_c + Q_c u with Q_c = ∂f_c/∂u there.  For `design` on a network with
+    nonlinear laws, whose G depends on the load.  None where Newton's method fails (or
+    its answer cannot be trusted); the system is compiled once, parameters from
+    ``exact`` and the file.
+    """
+    import numpy
+
+    from .analysis import NumericNetwork
+
+    system = NewtonSystem(network_tableau(network), exact)
+    cables = tuple(b.name for b in network.branches if b.cable)
+    u = numpy.array([float(inputs.get(name, 0)) for name in network.inputs])
+    shape = (len(network.configuration), len(u))
+
+    def networks(points):
+        found = []
+        for point in numpy.atleast_2d(numpy.asarray(points, dtype=float)):
+            try:
+                solution = system.solve(dict(zip(network.configuration, map(float, point))),
+                                        dict(zip(network.inputs, map(float, u))))
+            except NetworkError:
+                found.append(None)
+                continue
+            Q = numpy.array([solution.f_u[c] for c in cables], dtype=float) \
+                .reshape(len(cables), len(u))
+            tensions = numpy.array([solution.f[c] for c in cables], dtype=float)
+            found.append(NumericNetwork(numpy.array(solution.G, dtype=float).reshape(shape),
+                                        numpy.array(solution.S, dtype=float), cables,
+                                        tensions - Q @ u, Q))
+        return found
+
+    return networks
+
+
 # -- forces: inputs that make a torque, as a nonlinear program -------------------------
 
 LOCAL_NOTE = ("nonlinear laws: these inputs are local minima of ½‖u‖² found by SQP from the "

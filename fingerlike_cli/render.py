@@ -398,8 +398,10 @@ def design_json(network, metrics, points: int) -> dict:
         return {"min": float(numpy.nanmin(finite)), "max": float(numpy.nanmax(finite)),
                 "worst_at": where(index)}
 
-    singular = ~numpy.isfinite(numpy.asarray(metrics.condition, dtype=float))
-    return {
+    unsolved = numpy.zeros(numpy.shape(metrics.condition), dtype=bool) \
+        if metrics.unsolved is None else numpy.asarray(metrics.unsolved)
+    singular = ~numpy.isfinite(numpy.asarray(metrics.condition, dtype=float)) & ~unsolved
+    summary = {
         "network": network.name,
         "configuration": list(metrics.configuration),
         "inputs": list(network.inputs),
@@ -423,6 +425,17 @@ def design_json(network, metrics, points: int) -> dict:
                     "singular_points": int(singular.sum()),
                     "controllable_fraction": float(numpy.mean(metrics.controllable))},
     }
+    if metrics.inputs is not None:  # nonlinear laws: everything is local to this load
+        summary["load"] = {"inputs": dict(metrics.inputs), "note": LOCAL_DESIGN_NOTE,
+                           "unsolved": unsolved.tolist()}
+        summary["summary"]["unsolved_points"] = int(unsolved.sum())
+    return summary
+
+
+LOCAL_DESIGN_NOTE = ("nonlinear laws: at each point the network is solved at these inputs "
+                     "by Newton's method and linearized there; G = ∂τ/∂u, S = τ − G u and the "
+                     "cable tensions' Q_c = ∂f_c/∂u are local to this load, and the metrics "
+                     "are those of that linearization (null where Newton's method failed)")
 
 
 def design_text(summary: dict) -> str:
@@ -454,6 +467,12 @@ def design_text(summary: dict) -> str:
     if s["margin"]:
         lines.append(f"{'controllability margin':<24}{s['margin']['min']:.3g} to "
                      f"{s['margin']['max']:.3g} (smallest at {at(s['margin'])})")
+    if "load" in summary:
+        load = ", ".join(f"{unicode_name(n)}={v:g}" for n, v in summary["load"]["inputs"].items())
+        lines.append(f"local to the load {load}: each point solved by Newton's method and "
+                     "linearized there"
+                     + (f"; Newton's method failed at {s['unsolved_points']} points (null in "
+                        "design.json)" if s["unsolved_points"] else ""))
     return "\n".join(lines) + "\n"
 
 

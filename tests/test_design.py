@@ -296,3 +296,97 @@ def test_measuring_once_changes_no_byte_of_the_workspace_figures(buchner_metrics
                               Path("w") / f"workspace_{metric}"))
     assert kept.keys() == plain.keys()
     assert [p for p in kept if kept[p] != plain[p]] == []
+
+
+# -- networks with nonlinear laws: the metrics of the network linearized at a load --------
+
+TOE_LOAD = {"F1": 5.0, "F2": 10.0, "F3": 5.0, "F4": 2.0, "F5": 2.0}
+
+
+def test_an_affine_network_solved_point_by_point_gives_the_symbolic_metrics(buchner):
+    """local_networks (Newton's method at each point, G = ∂τ/∂u by implicit
+    differentiation, Q_c = ∂f_c/∂u) on the affine finger, at an arbitrary load, against
+    the metrics of its exact symbolic G, S, P_c and Q_c: the same at every point."""
+    from fingerlike_cli.nonlinear import local_networks
+
+    exact = api.values(buchner.network, {}, fixed_by="the grid")
+    symbolic = workspace_metrics(buchner, BUCHNER_RANGES, 3)
+    newton = workspace_metrics(buchner, BUCHNER_RANGES, 3,
+                               networks_at=local_networks(buchner.network, exact, TOE_LOAD))
+    assert not newton.unsolved.any()
+    for name in ("S_norm", "G_norm", "condition", "margin"):
+        assert getattr(newton, name) == pytest.approx(getattr(symbolic, name), rel=1e-9,
+                                                      abs=1e-12), name
+    assert (newton.rank == symbolic.rank).all()
+    assert (newton.controllable == symbolic.controllable).all()
+    # the metrics see Q_c only through its rows' directions (the finger's Q_c is I), so
+    # the linearized networks themselves are compared too, P_c included
+    from fingerlike_cli.analysis import compiled_network
+
+    points = numpy.array([[-0.3, -0.9, -0.2], [-1.2, -0.1, -1.0]])
+    for ours, theirs in zip(local_networks(buchner.network, exact, TOE_LOAD)(points),
+                            compiled_network(buchner)(points)):
+        for field in ("G", "S", "P_c", "Q_c"):
+            assert getattr(ours, field) == pytest.approx(getattr(theirs, field), rel=1e-9,
+                                                         abs=1e-12), field
+
+
+def test_the_toe_fingers_metrics_are_those_of_G_by_finite_differences_at_the_load():
+    """At each point of a small grid, G = ∂τ/∂u by central differences of τ from
+    solve_at (u ± h), S = τ − G u: their norms and condition number are the design's."""
+    metrics = api.workspace("buchner_toe", BUCHNER_RANGES, 2, inputs=TOE_LOAD)
+    network = api.load("buchner_toe")
+    inputs, h = list(network.inputs), 1e-4
+    for index in numpy.ndindex(*metrics.G_norm.shape):
+        theta = {q: float(axis[k]) for q, axis, k in zip(metrics.configuration, metrics.axes,
+                                                          index)}
+        columns = []
+        for name in inputs:
+            up, down = (api.solve_at(network, theta, {**TOE_LOAD, name: TOE_LOAD[name] + d})
+                        for d in (h, -h))
+            columns.append((numpy.array(up.tau) - numpy.array(down.tau)) / (2 * h))
+        G = numpy.array(columns).T
+        tau = numpy.array(api.solve_at(network, theta, TOE_LOAD).tau)
+        S = tau - G @ numpy.array([TOE_LOAD[n] for n in inputs])
+        singular = numpy.linalg.svd(G, compute_uv=False)
+        assert metrics.G_norm[index] == pytest.approx(singular[0], rel=1e-6)
+        assert metrics.condition[index] == pytest.approx(singular[0] / singular[-1], rel=1e-5)
+        assert metrics.S_norm[index] == pytest.approx(numpy.linalg.norm(S), rel=1e-5, abs=1e-9)
+
+
+def test_design_of_a_nonlinear_network_is_local_to_the_load_it_is_given(tmp_path):
+    load = ",".join(f"{k}={v:g}" for k, v in TOE_LOAD.items())
+    code, out, err = run("design", "buchner_toe", "--grid", "2", "--inputs", load,
+                         "-o", str(tmp_path))
+    assert code == 0, err
+    assert "local to the load F₁=5, F₂=10, F₃=5, F₄=2, F₅=2" in out
+    summary = json.loads((tmp_path / "design.json").read_text())
+    assert summary["load"]["inputs"] == TOE_LOAD and "Newton" in summary["load"]["note"]
+    assert summary["summary"]["unsolved_points"] == 0
+    for args, message in ((("buchner_toe",), "the network has nonlinear laws, so G = ∂τ/∂u "
+                                             "depends on the inputs"),
+                          (("buchner", "--inputs", "F1=1"), "the network's laws are affine")):
+        folder = tmp_path / args[0]
+        code, out, err = run("design", *args, "--grid", "2", "-o", str(folder))
+        assert code == 2 and message in err and not folder.exists()
+
+
+def test_points_where_newton_fails_are_null_and_counted(buchner):
+    """A point whose solve fails has no metric (null in design.json), is not
+    controllable, is not counted as singular, and the text says how many there were."""
+    from fingerlike_cli.analysis import compiled_network
+    from fingerlike_cli.render import design_json, design_text
+
+    def networks_at(points):
+        found = compiled_network(buchner)(points)
+        return [None if k % 3 == 0 else numeric for k, numeric in enumerate(found)]
+
+    metrics = workspace_metrics(buchner, BUCHNER_RANGES, 2, networks_at=networks_at,
+                                inputs={"F1": 1.0})
+    summary = json.loads(json.dumps(design_json(buchner.network, metrics, 2)))
+    flat = numpy.array(summary["metrics"]["G_norm"], dtype=object).ravel()
+    assert [v is None for v in flat] == [k % 3 == 0 for k in range(8)]
+    assert summary["summary"]["unsolved_points"] == 3
+    assert summary["summary"]["singular_points"] == 0
+    assert not numpy.array(summary["metrics"]["controllable"]).ravel()[0]
+    assert "Newton's method failed at 3 points" in design_text(summary)
