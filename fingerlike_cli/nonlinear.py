@@ -21,7 +21,9 @@ does not converge within the cap; a law is not finite, or not differentiable whe
 the solution uses it (one-sided derivatives differ: ``abs`` at its kink).  A
 converged solution is *locally* unique: the Jacobian is nonsingular there, so by the
 implicit function theorem the solution is an isolated one depending smoothly on
-(θ, u); nothing here proves there is no other solution elsewhere.
+(θ, u).  It is the only one when every law is an independent source or a
+nondecreasing relation between its own x and f (:mod:`uniqueness`: Tellegen's theorem,
+Duffin's argument); otherwise nothing here excludes another solution elsewhere.
 
 It also holds the linearized network's symbolic G and S (:func:`symbolic_torques`),
 which ``check`` and a nonlinear file's ``expect:`` block use, and the force
@@ -38,6 +40,7 @@ from dataclasses import dataclass
 from .errors import Diagnostic, NetworkError, SourceLocation
 from .laws import NonlinearLaw
 from .torques import actuator_torques, nonlinear_branches, branch_location as _branch_loc, network_tableau
+from .uniqueness import monotone_reason
 
 MAX_ITERATIONS = 50
 SINGULAR_CONDITION = 1e12  # of the row- and column-equilibrated Jacobian
@@ -82,12 +85,15 @@ class PointSolution:
     condition: float | None = None  # of the equilibrated Jacobian at the solution
     nonlinear: tuple = ()  # the branches with nonlinear laws
     f_u: dict = dataclasses.field(default_factory=dict)  # branch -> ∂f/∂u (a list)
+    monotone: str | None = None  # why no other solution exists (:mod:`uniqueness`), if shown
 
     @property
     def uniqueness(self) -> str:
         if self.method == "exact":
             return ("unique: the network is affine and its tableau nonsingular (Lemma 1), "
                     "so this is its only solution")
+        if self.monotone:
+            return self.monotone + f" (condition number {self.condition:.3g})"
         return (f"locally unique: the Jacobian is nonsingular at the solution (condition "
                 f"number {self.condition:.3g}), so by the implicit function theorem it is an "
                 "isolated solution, smooth in (θ, u); another may exist elsewhere")
@@ -131,6 +137,7 @@ class NewtonSystem:
         subs = substitution(network, exact, needed)
         laws = [sympy.sympify(r).xreplace(subs) for r in laws]
         linear = [sympy.sympify(r).xreplace(subs) for r in linear]
+        self.monotone = monotone_reason(tableau, subs)  # None: uniqueness is only local
         self.nonlinear = tuple(b for b in layout.branches
                                if isinstance(tableau.laws[b], NonlinearLaw))
         column = {v: layout.x_column(b) for v, b in zip(xs, layout.branches)}
@@ -413,7 +420,7 @@ class NewtonSystem:
                              "newton", iterations, norm, float(factored.condition),
                              self.nonlinear,
                              {b: [float(v) / scales.get(b, 1) for v in dz[layout.f_column(b)]]
-                              for b in layout.branches})
+                              for b in layout.branches}, self.monotone)
 
 
 def _column_name(layout, column):

@@ -135,7 +135,7 @@ def test_newton_agrees_with_an_independent_root_solve(system, point):
     assert got.f["b4"] == pytest.approx(tb, rel=1e-9, abs=1e-11)
     assert abs(got.f["b7"]) == pytest.approx(to, rel=1e-9, abs=1e-11)
     assert got.method == "newton" and got.iterations <= 20
-    assert got.condition < 1e12 and "locally unique" in got.uniqueness
+    assert got.condition < 1e12 and got.uniqueness.startswith("unique: every law")
 
 
 @pytest.mark.parametrize("point", random_points(10, 61))
@@ -171,7 +171,7 @@ def test_the_cli_prints_the_point_solution_as_text_and_json(hood):
     assert data["method"] == "newton" and data["nonlinear_branches"] == ["b2", "b4", "b7"]
     text = run("solve", str(hood), "--at", "q1=0.1,q2=-0.2", "--inputs", "F1=5,F2=1")
     assert text.exit_code == 0
-    assert "locally unique" in text.output and "τ =" in text.output and "b4" in text.output
+    assert "unique: every law" in text.output and "τ =" in text.output and "b4" in text.output
 
 
 # -- the affine case -------------------------------------------------------------------
