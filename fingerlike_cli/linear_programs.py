@@ -90,10 +90,11 @@ class LinearPrograms:
         n = len(lower)
         inequalities = _Inequalities(A_ub, b_ub, lower, upper)
         shape = (n, len(b_ub), len(b_eq), tuple(inequalities.kept))
-        guess = self._active.get(shape)
+        guess = self._active.pop(shape, None)
         if guess is not None:
             exact = inequalities.kkt_point(A_eq, b_eq, guess)
             if exact is not None:
+                self._active[shape] = guess
                 return LinearProgramResult(0, exact, 0.5 * float(exact @ exact))
         lp, checked = self._program(numpy.zeros(n), A_ub, b_ub, A_eq, b_eq, lower, upper)
         hessian = highspy.HighsHessian()
@@ -106,12 +107,13 @@ class LinearPrograms:
         result = self._run(model, checked)
         if result.status != 0:
             return result
-        active = inequalities.active_at(result.x)
-        exact = inequalities.kkt_point(A_eq, b_eq, active)
-        if exact is None:
-            return result
-        self._active[shape] = active
-        return LinearProgramResult(0, exact, 0.5 * float(exact @ exact))
+        for tolerance in ACTIVE_TOLERANCES:
+            active = inequalities.active_at(result.x, tolerance)
+            exact = inequalities.kkt_point(A_eq, b_eq, active, repairs=REPAIRS)
+            if exact is not None:
+                self._active[shape] = inequalities.active_at(exact, ACTIVE_TOLERANCES[0])
+                return LinearProgramResult(0, exact, 0.5 * float(exact @ exact))
+        return result
 
     def _program(self, c, A_ub, b_ub, A_eq, b_eq, lower, upper):
         """(the HighsLp, a check of a point against every constraint with linprog's
@@ -173,14 +175,19 @@ class LinearPrograms:
         return LinearProgramResult(0, x, fun)
 
 
-ACTIVE_TOLERANCE = 1e-9  # relative: a constraint this close to its bound is taken as active
+ACTIVE_TOLERANCES = (1e-9, 1e-7, 1e-5, 1e-3)  # relative: how close to its bound a row at
+# HiGHS's point must be to be taken as active, tried in turn (its QP may stop a little off)
 KKT_TOLERANCE = 1e-9  # relative: how far a KKT point may miss a constraint or a multiplier's sign
+REPAIRS = 8  # mends of the active set found at HiGHS's point (one row dropped or added each)
+INDEPENDENT = 1e-10  # a unit row closer than this to the span of the rows before it is dependent
 
 
 class _Inequalities:
-    """Every inequality of a least-norm problem as rows of C x ≤ d: A_ub's, then the
-    finite lower bounds (−x_i ≤ −l_i), then the finite upper ones; ``kept`` says which
-    bounds are finite (so that problems of the same shape have the same rows)."""
+    """Every inequality of a least-norm problem as rows of C x ≤ d, each scaled to unit
+    length (so that multipliers compare in one unit): A_ub's, then the finite lower
+    bounds (−x_i ≤ −l_i), then the finite upper ones.  ``kept`` says which bounds are
+    finite (so that problems of the same shape have the same rows); ``empty`` marks rows
+    no variable enters (0 ≤ d), which are checked but never active."""
 
     def __init__(self, A_ub, b_ub, lower, upper):
         import numpy
@@ -189,47 +196,91 @@ class _Inequalities:
         lower, upper = numpy.asarray(lower, dtype=float), numpy.asarray(upper, dtype=float)
         finite_lower, finite_upper = numpy.isfinite(lower), numpy.isfinite(upper)
         identity = numpy.eye(n)
-        self.C = numpy.vstack([numpy.reshape(A_ub, (-1, n)), -identity[finite_lower],
-                               identity[finite_upper]])
-        self.d = numpy.concatenate([numpy.asarray(b_ub, dtype=float), -lower[finite_lower],
-                                    upper[finite_upper]])
+        self.C, self.d, self.empty = _unit_rows(
+            numpy.vstack([numpy.reshape(A_ub, (-1, n)), -identity[finite_lower],
+                          identity[finite_upper]]),
+            numpy.concatenate([numpy.asarray(b_ub, dtype=float), -lower[finite_lower],
+                               upper[finite_upper]]))
         self.kept = (*finite_lower, *finite_upper)
 
-    def active_at(self, x):
-        """The rows within ACTIVE_TOLERANCE of their bound at ``x``."""
+    def active_at(self, x, tolerance: float):
+        """The rows within ``tolerance`` (relative) of their bound at ``x``."""
         import numpy
 
         scale = (1 + numpy.abs(x).max(initial=0)) * (1 + numpy.abs(self.d))
-        return numpy.flatnonzero(self.C @ x >= self.d - ACTIVE_TOLERANCE * scale)
+        return numpy.flatnonzero((self.C @ x >= self.d - tolerance * scale) & ~self.empty)
 
-    def kkt_point(self, A_eq, b_eq, active):
+    def kkt_point(self, A_eq, b_eq, active, repairs: int = 0):
         """The least-norm x with A_eq x = b_eq and the ``active`` rows as equalities, if it
-        is the QP's optimum (feasible, multipliers ≥ 0), else None.
+        is the QP's optimum (finite, feasible, multipliers ≥ 0), else None; with
+        ``repairs``, up to that many times the active set is mended first (the row with the
+        most negative multiplier dropped, or else the most violated row added).
 
-        With E x = e those equalities, x = Eᵀy where E Eᵀ y = e; stationarity of
+        With E x = e the independent ones of those equalities (a row in the span of the
+        rows before it, a bound that repeats a cable's row, say, is dropped: its
+        multiplier is 0), x = Eᵀy where E Eᵀ y = e; stationarity of
         ½‖x‖² + μ·(A_eq x − b_eq) + λ·(C_A x − d_A) gives x = −Eᵀ(μ, λ), so λ = −y on the
-        active rows must be ≥ 0.
+        active rows must be ≥ 0.  Every active row, dropped or not, must hold as an equality.
         """
         import numpy
 
         n = self.C.shape[1]
-        E = numpy.vstack([numpy.reshape(A_eq, (-1, n)), self.C[active]])
-        e = numpy.concatenate([numpy.asarray(b_eq, dtype=float), self.d[active]])
-        if not len(E):
+        A, b, empty = _unit_rows(numpy.reshape(A_eq, (-1, n)), numpy.asarray(b_eq, dtype=float))
+        equalities = numpy.flatnonzero(~empty)
+        active = list(active)
+        for _ in range(repairs + 1):
+            E = numpy.vstack([A[equalities], self.C[active]])
+            e = numpy.concatenate([b[equalities], self.d[active]])
+            keep = _independent(E)
             x, y = numpy.zeros(n), numpy.zeros(0)
-        else:
-            try:
-                y = numpy.linalg.solve(E @ E.T, e)
-            except numpy.linalg.LinAlgError:  # dependent rows: no unique multipliers here
+            if len(keep):
+                try:
+                    y = numpy.linalg.solve(E[keep] @ E[keep].T, e[keep])
+                except numpy.linalg.LinAlgError:
+                    return None
+                x = E[keep].T @ y
+            if not numpy.isfinite(x).all():
                 return None
-            x = E.T @ y
-        scale = 1 + numpy.abs(x).max(initial=0)
-        tol = KKT_TOLERANCE * scale
-        if (y[len(b_eq):] > tol).any() or \
-                (numpy.abs(E @ x - e) > tol * (1 + numpy.abs(e))).any() or \
-                (self.C @ x > self.d + tol * (1 + numpy.abs(self.d))).any():
-            return None
-        return x
+            tol = KKT_TOLERANCE * (1 + numpy.abs(x).max(initial=0))
+            if (numpy.abs(E @ x - e) > tol * (1 + numpy.abs(e))).any() or \
+                    (numpy.abs(A @ x - b) > tol * (1 + numpy.abs(b))).any():
+                return None  # the equalities have no common point
+            wrong = [(y[k], active[row - len(equalities)]) for k, row in enumerate(keep)
+                     if row >= len(equalities) and y[k] > tol]
+            violation = self.C @ x - self.d - tol * (1 + numpy.abs(self.d))
+            if not wrong and not (violation > 0).any():
+                return x
+            if wrong:
+                active.remove(max(wrong)[1])
+            else:
+                active.append(int(numpy.argmax(violation)))
+        return None
+
+
+def _unit_rows(M, v):
+    """(M, v) with every nonzero row of M and its entry of v divided by the row's length,
+    and which rows are zero."""
+    import numpy
+
+    lengths = numpy.linalg.norm(M, axis=1)
+    empty = lengths == 0
+    lengths = numpy.where(empty, 1.0, lengths)
+    return M / lengths[:, None], v / lengths, empty
+
+
+def _independent(E) -> list:
+    """The rows of E (unit rows) not in the span of the rows kept before them, in order
+    (Gram–Schmidt)."""
+    import numpy
+
+    basis, keep = [], []
+    for k, row in enumerate(E):
+        rest = row - sum((q @ row) * q for q in basis) if basis else row
+        size = numpy.linalg.norm(rest)
+        if size > INDEPENDENT:
+            basis.append(rest / size)
+            keep.append(k)
+    return keep
 
 
 # HiGHS's model status -> linprog's status (scipy's _highs_to_scipy_status_message)

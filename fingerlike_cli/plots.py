@@ -48,6 +48,10 @@ def _pyplot():
     # text in the SVG as text, not glyph outlines: editable and searchable, a third
     # smaller, and a fifth quicker to write (the viewer supplies the font)
     matplotlib.rcParams["svg.fonttype"] = "none"
+    # each figure picks its layout and freezes it (finished): a user's matplotlibrc asking
+    # for tight or constrained layout everywhere would put an engine back on every save
+    matplotlib.rcParams["figure.autolayout"] = False
+    matplotlib.rcParams["figure.constrained_layout.use"] = False
     import matplotlib.pyplot as pyplot
 
     return pyplot

@@ -360,3 +360,54 @@ def test_least_norm_is_the_enumerated_optimum_and_a_wrong_guess_is_not_taken():
                 numpy.sort(guess[guess < 5]), numpy.flatnonzero(slack > -1e-9)):
             warm_wrong += 1  # the remembered set was not this problem's: it had to be refused
     assert feasible > 50 and warm_wrong > 20
+
+
+@pytest.mark.parametrize("case", ["a bound repeats a row", "a fixed variable", "large rows",
+                                  "a stray HiGHS point"])
+def test_least_norm_is_exact_where_rows_repeat_scale_or_highs_stops_off(case):
+    """The cases a review found: dependent active rows (a cable row −u ≤ 0 and the bound
+    u ≥ 0; lower = upper) must still give the exact KKT point and a remembered active set;
+    a row of length 1e4 must not pass a wrong-signed multiplier; and where HiGHS's QP
+    stops 1e-4 off its active set the point is mended to the exact optimum."""
+    from fingerlike_cli.linear_programs import LinearPrograms
+
+    inf = numpy.inf
+    problems = {  # A_ub, b_ub, A_eq, b_eq, lower, upper, the optimum
+        "a bound repeats a row": (-numpy.eye(2), numpy.zeros(2), numpy.array([[1.0, -1.0]]),
+                                  numpy.array([-1.0]), numpy.zeros(2), numpy.full(2, inf),
+                                  [0.0, 1.0]),
+        "a fixed variable": (numpy.zeros((0, 2)), numpy.zeros(0), numpy.array([[1.0, 1.0]]),
+                             numpy.array([1.0]), numpy.array([0.5, -inf]),
+                             numpy.array([0.5, inf]), [0.5, 0.5]),
+        "large rows": (numpy.array([[0.0, -1e4]]), numpy.array([-1e4 * -1e-5]),
+                       numpy.array([[1.0, 0.0]]), numpy.array([10.0]), numpy.full(2, -inf),
+                       numpy.full(2, inf), [10.0, 0.0]),
+        "a stray HiGHS point": (
+            numpy.array([[1.98501359, 0.78107817, -0.06496827],
+                         [-0.98800926, 0.35043837, 1.67943642]]),
+            numpy.array([0.79974252, -1.06453262]), numpy.zeros((0, 3)), numpy.zeros(0),
+            numpy.array([-inf, -0.90179944, -inf]), numpy.full(3, inf), None),
+    }
+    *problem, optimum = problems[case]
+    if optimum is None:
+        optimum = least_norm_by_enumeration(*problem)
+    solver = LinearPrograms()
+    for _ in range(2):  # cold, then warm from the remembered active set
+        result = solver.least_norm(*problem)
+        assert result.status == 0
+        assert result.x == pytest.approx(optimum, rel=1e-12, abs=1e-14)
+        assert len(solver._active) == 1
+
+
+def test_least_norm_refuses_a_nan_problem_warm_or_cold():
+    from fingerlike_cli.linear_programs import LinearPrograms
+
+    inf, solver = numpy.inf, LinearPrograms()
+
+    def problem(target):
+        return (numpy.array([[-1.0, 0.0]]), numpy.array([-1.0]), numpy.array([[1.0, 1.0]]),
+                numpy.array([target]), numpy.full(2, -inf), numpy.full(2, inf))
+
+    assert solver.least_norm(*problem(3.0)).x == pytest.approx([1.5, 1.5])
+    assert solver.least_norm(*problem(numpy.nan)).status != 0  # warm
+    assert LinearPrograms().least_norm(*problem(numpy.nan)).status != 0  # cold

@@ -390,3 +390,13 @@ def test_points_where_newton_fails_are_null_and_counted(buchner):
     assert summary["summary"]["singular_points"] == 0
     assert not numpy.array(summary["metrics"]["controllable"]).ravel()[0]
     assert "Newton's method failed at 3 points" in design_text(summary)
+
+
+def test_a_users_layout_settings_do_not_put_an_engine_back_on_a_finished_figure(buchner_metrics):
+    """A matplotlibrc with figure.autolayout (or constrained layout) everywhere must not
+    make every save lay the frozen figure out again."""
+    import matplotlib
+
+    with matplotlib.rc_context({"figure.autolayout": True}):
+        figure = workspace_figure(buchner_metrics, "margin")
+        assert figure.get_layout_engine() is None
