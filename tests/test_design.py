@@ -332,21 +332,22 @@ def test_an_affine_network_solved_point_by_point_gives_the_symbolic_metrics(buch
 
 
 def test_the_toe_fingers_metrics_are_those_of_G_by_finite_differences_at_the_load():
-    """At each point of a small grid, G = ∂τ/∂u by central differences of τ from
-    solve_at (u ± h), S = τ − G u: their norms and condition number are the design's."""
+    """At each point of a small grid, G = ∂τ/∂u by central differences of τ (Newton's
+    method at u ± h), S = τ − G u: their norms and condition number are the design's."""
     metrics = api.workspace("buchner_toe", BUCHNER_RANGES, 2, inputs=TOE_LOAD)
     network = api.load("buchner_toe")
+    system = api.newton_system(network)  # compiled once: solve_at's own path, many points
     inputs, h = list(network.inputs), 1e-4
     for index in numpy.ndindex(*metrics.G_norm.shape):
         theta = {q: float(axis[k]) for q, axis, k in zip(metrics.configuration, metrics.axes,
                                                           index)}
         columns = []
         for name in inputs:
-            up, down = (api.solve_at(network, theta, {**TOE_LOAD, name: TOE_LOAD[name] + d})
+            up, down = (system.solve(theta, {**TOE_LOAD, name: TOE_LOAD[name] + d})
                         for d in (h, -h))
             columns.append((numpy.array(up.tau) - numpy.array(down.tau)) / (2 * h))
         G = numpy.array(columns).T
-        tau = numpy.array(api.solve_at(network, theta, TOE_LOAD).tau)
+        tau = numpy.array(system.solve(theta, TOE_LOAD).tau)
         S = tau - G @ numpy.array([TOE_LOAD[n] for n in inputs])
         singular = numpy.linalg.svd(G, compute_uv=False)
         assert metrics.G_norm[index] == pytest.approx(singular[0], rel=1e-6)
