@@ -107,7 +107,7 @@ def load_text(text: str | bytes, path: str) -> YMap:
     if len(text) > MAX_FILE_BYTES:
         raise NetworkError(_too_big(top, len(text)))
     try:
-        node = yaml.compose(text, Loader=yaml.SafeLoader)
+        node = _composed(text)
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
         loc = SourceLocation(path, mark.line + 1, mark.column + 1) if mark else top
@@ -135,6 +135,47 @@ def load_text(text: str | bytes, path: str) -> YMap:
     if not isinstance(tree, YMap):
         raise NetworkError(_diag(tree.loc, f"the document must be a mapping, not {tree.describe()}"))
     return tree
+
+
+def _composed(text: str):
+    """The YAML node tree of ``text``, every node with its line and column.
+
+    libyaml's parser (PyYAML's CSafeLoader, when PyYAML was built with it) composes a
+    5000-branch file ten times faster than the pure-Python one; a file it refuses is
+    composed again by the pure-Python parser, whose error messages are the ones this
+    tool reports (and tests), so only valid files take the fast path: so is a file with
+    a character the pure-Python reader refuses, or an empty value (which the two
+    parsers place one column apart).
+    """
+    import yaml
+
+    fast = getattr(yaml, "CSafeLoader", None)
+    if fast is not None and not yaml.reader.Reader.NON_PRINTABLE.search(text):
+        try:
+            node = yaml.compose(text, Loader=fast)
+        except (yaml.YAMLError, RecursionError, ValueError):
+            node = None
+        if node is not None and not _has_empty_value(node):
+            return node
+    return yaml.compose(text, Loader=yaml.SafeLoader)
+
+
+def _has_empty_value(node) -> bool:
+    """Whether some value is empty (``key:`` with nothing after it): the two parsers place
+    that null one column apart, and the error for it is the pure-Python parser's."""
+    import yaml
+
+    stack = [node]
+    while stack:
+        node = stack.pop()
+        if isinstance(node, yaml.ScalarNode):
+            if node.value == "" and not node.style:
+                return True
+        elif isinstance(node, yaml.MappingNode):
+            stack.extend(part for pair in node.value for part in pair)
+        elif isinstance(node, yaml.SequenceNode):
+            stack.extend(node.value)
+    return False
 
 
 def load_file(path: str) -> YMap:
@@ -201,7 +242,7 @@ class _Converter:
             self.sink.error(self.loc(node), f"YAML tags are not supported (`{shown}`)")
         if isinstance(node, yaml.ScalarNode):
             kind = node.tag.rsplit(":", 1)[-1]
-            single = node.start_mark.line == node.end_mark.line and node.style in (None, "'", '"')
+            single = node.start_mark.line == node.end_mark.line and node.style in (None, "", "'", '"')
             block = self.literal_block(node) if node.style == "|" else None
             return YScalar(node.value, kind, node.style in ("'", '"'), self.loc(node), single, block)
         if isinstance(node, yaml.SequenceNode):
