@@ -165,9 +165,12 @@ def _has_empty_value(node) -> bool:
     that null one column apart, and the error for it is the pure-Python parser's."""
     import yaml
 
-    stack = [node]
+    stack, seen = [node], set()
     while stack:
         node = stack.pop()
+        if id(node) in seen:  # an alias: the node is shared, and an alias bomb is a DAG
+            continue
+        seen.add(id(node))
         if isinstance(node, yaml.ScalarNode):
             if node.value == "" and not node.style:
                 return True

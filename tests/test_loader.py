@@ -112,3 +112,18 @@ def test_a_name_too_long_for_the_system_is_a_located_error(tmp_path, monkeypatch
         result = CliRunner().invoke(main, command)
         assert result.exit_code == 1, result.output
         assert result.output.startswith(f"{name}") and "File name too long" in result.output
+
+
+def test_the_fast_parsers_empty_value_scan_visits_a_shared_node_once():
+    """libyaml composes aliases as shared nodes: 40 levels of [*a, *a] are 2⁴⁰ paths but
+    41 nodes, and the scan for empty values must walk the nodes, not the paths (it would
+    not finish otherwise)."""
+    import yaml
+
+    from fingerlike_cli.loader import _has_empty_value
+
+    lines = ["l0: &a0 [x, y]"] + [f"l{k}: &a{k} [*a{k - 1}, *a{k - 1}]" for k in range(1, 41)]
+    node = yaml.compose("\n".join(lines) + "\nlast: \n", Loader=yaml.SafeLoader)
+    assert _has_empty_value(node)  # the empty value after every shared level is found
+    node = yaml.compose("\n".join(lines) + "\n", Loader=yaml.SafeLoader)
+    assert not _has_empty_value(node)
