@@ -12,6 +12,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from .collector import paused
 from .errors import DiagnosticSink, NetworkError, SourceLocation
 
 # Bounds that keep hostile input cheap (an alias bomb expands exponentially).
@@ -87,6 +88,7 @@ def describe_type(value) -> str:
     return value.describe()
 
 
+@paused()
 def load_text(text: str | bytes, path: str) -> YMap:
     """Compose ``text`` and convert it; raises :class:`NetworkError` on any problem."""
     import yaml

@@ -17,6 +17,7 @@ its parts, is in :mod:`network_data`; their names are importable from here too.
 from __future__ import annotations
 
 from .branches_section import BRANCH_COMMON_KEYS, MAX_BRANCHES, BranchesSection
+from .collector import paused
 from .errors import SourceLocation
 from .geometry_section import GeometrySection, entries
 from .loader import YMap, YScalar
@@ -39,6 +40,7 @@ REQUIRED_TOP_KEYS = ("fingerlike", "name", "configuration", "inputs", "nodes", "
 MAX_DISTINCT_FUNCTIONS = 1000  # sin(θ), sqrt(...), ...: generators of the solver's ring
 
 
+@paused()
 def build_network(tree: YMap, path: str) -> Network:
     """Validate ``tree`` and build the :class:`Network`; raises :class:`NetworkError`."""
     return _Builder(tree, path).build()

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from .collector import paused
 from .graph import augmented_network
 from .laws import NonlinearLaw
 from .solve import Solution, derivative, needs_symbolic_derivative, solve_tableau
@@ -44,6 +45,7 @@ def network_tableau(network) -> Tableau:
     return build_tableau(star, graph=report, source=network)
 
 
+@paused()
 def actuator_torques(network, tableau: Tableau | None = None) -> Torques:
     """Build and solve the tableau of ``network``; G and S of Theorem 2."""
     import sympy
