@@ -223,13 +223,12 @@ def forces(torques, at, torque, bounds=None):
         torque = parse_vector(torque, len(network.configuration), "--torque")
     if isinstance(bounds, str):
         bounds = parse_bounds(bounds, network.inputs)
-    if not hasattr(torques, "solution"):  # a network: nonlinear laws take the local path
+    torques, nonlinear = _torques_of(torques if hasattr(torques, "solution") else network)
+    if nonlinear:  # the local path, from the linearized network's answer
         from .nonlinear import force_distribution_at
-        from .torques import network_tableau, nonlinear_branches
 
-        if nonlinear_branches(network_tableau(network)):
-            return force_distribution_at(network, values(network, at), list(torque), bounds)
-        torques = solve(network)
+        return force_distribution_at(network, values(network, at), list(torque), bounds,
+                                     torques)
     return force_distribution(numeric_network(torques, values(network, at)), list(torque), bounds)
 
 
@@ -315,7 +314,8 @@ def _torques_of(given):
     from .torques import network_tableau, nonlinear_branches
 
     network = _network(given)
-    return symbolic_torques(network), bool(nonlinear_branches(network_tableau(network)))
+    tableau = network_tableau(network)
+    return symbolic_torques(network, tableau), bool(nonlinear_branches(tableau))
 
 
 def chain_points(network: Network, trajectory, at=None):
@@ -389,11 +389,12 @@ def export_network(network: Network | str, fmt: str, template_dir=None,
     with an iteration cap and a convergence flag (:mod:`~fingerlike_cli.newton_export`)."""
     from .errors import UsageError
     from .newton_export import newton_c, newton_python, reduce_network
-    from .torques import network_tableau, nonlinear_branches
+    from .torques import actuator_torques, network_tableau, nonlinear_branches
 
     network = _network(network)
-    if not nonlinear_branches(network_tableau(network)):
-        return export_files(solve(network), fmt, template_dir, argument)
+    tableau = network_tableau(network)
+    if not nonlinear_branches(tableau):
+        return export_files(actuator_torques(network, tableau), fmt, template_dir, argument)
     if fmt not in ("c", "python") or template_dir is not None:
         raise UsageError("a network with nonlinear laws exports as C or Python Newton "
                          "functions (--c, --python), without templates", "--" + fmt)

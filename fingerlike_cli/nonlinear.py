@@ -57,9 +57,10 @@ def linearized_tableau(tableau):
     return dataclasses.replace(tableau, laws=laws)
 
 
-def symbolic_torques(network):
-    """G and S of Theorem 2; of the linearized network when some laws are nonlinear."""
-    tableau = network_tableau(network)
+def symbolic_torques(network, tableau=None):
+    """G and S of Theorem 2; of the linearized network when some laws are nonlinear.
+    ``tableau``: the network's, when the caller has built it already."""
+    tableau = tableau or network_tableau(network)
     if nonlinear_branches(tableau):
         tableau = linearized_tableau(tableau)
     return actuator_torques(network, tableau)
@@ -603,13 +604,14 @@ LOCAL_NOTE = ("nonlinear laws: these inputs are local minima of ½‖u‖² foun
               "verdict is the linearized network's")
 
 
-def force_distribution_at(network, exact: dict, torque, bounds=None):
+def force_distribution_at(network, exact: dict, torque, bounds=None, linearized=None):
     """Inputs making ``torque`` at ``exact`` (θ, parameters) for a network with nonlinear
-    laws (:class:`NonlinearForces`, started from the linearized network's answer)."""
+    laws (:class:`NonlinearForces`, started from the linearized network's answer;
+    ``linearized``: its :func:`symbolic_torques`, when the caller has them)."""
     from .analysis import force_distribution, numeric_network
 
-    linear = force_distribution(numeric_network(symbolic_torques(network), exact), torque,
-                                bounds)
+    linearized = linearized or symbolic_torques(network)
+    linear = force_distribution(numeric_network(linearized, exact), torque, bounds)
     result, _, _ = NonlinearForces(network, exact).solve({}, torque, linear, bounds)
     return result
 
