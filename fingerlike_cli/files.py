@@ -2,7 +2,8 @@
 
 :func:`read_bounded` reads a network or data file: only a regular file (a FIFO,
 device or folder given as one would block or never end), at most a given
-number of bytes.
+number of bytes; :func:`read_text` a data file's text (the trajectory and moment-arm
+CSVs), with located errors.
 
 The content is written to a fresh temporary file in the destination folder,
 which then replaces the destination with :func:`os.replace` (atomic on POSIX
@@ -66,6 +67,35 @@ def read_bounded(path, limit: int) -> bytes:
     finally:
         if fd is not None:
             os.close(fd)
+
+
+def read_text(path, limit: int, what: str) -> str:
+    """The text of the file at ``path``: at most ``limit`` bytes, UTF-8 (a BOM is dropped).
+
+    A located :class:`~fingerlike_cli.errors.NetworkError` when it cannot be read, is
+    larger, or is not UTF-8 (at the first bad byte); ``what`` names it in the messages
+    (``"trajectory"``: "cannot read the trajectory file: …").
+    """
+    from .errors import Diagnostic, NetworkError, SourceLocation
+
+    def error(location, message, code):
+        return NetworkError(Diagnostic(location, message, code=code))
+
+    try:
+        data = read_bounded(path, limit)
+    except OSError as exc:
+        raise error(SourceLocation(path), f"cannot read the {what} file: "
+                    f"{exc.strerror or exc}", "unreadable") from None
+    if len(data) > limit:
+        raise error(SourceLocation(path), f"the {what} file is larger than "
+                    f"{limit // 1_000_000} MB, the limit", "too-large")
+    try:
+        return data.decode("utf-8").removeprefix("\ufeff")
+    except UnicodeDecodeError as exc:
+        line = data.count(b"\n", 0, exc.start) + 1
+        col = exc.start - (data.rfind(b"\n", 0, exc.start) + 1) + 1
+        raise error(SourceLocation(path, line, col), "the file is not valid UTF-8 "
+                    f"(byte 0x{data[exc.start]:02x})", "not-utf8") from None
 
 
 def output_folder(directory) -> Path:

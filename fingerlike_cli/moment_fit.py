@@ -220,7 +220,8 @@ def read_arms(path, joints, tendons) -> MeasuredArms:
     import numpy as np
 
     from .errors import DiagnosticSink, NetworkError, SourceLocation, did_you_mean
-    from .trajectory import MAX_ROWS, csv_cells
+    from .files import read_text
+    from .trajectory import MAX_CSV_BYTES, MAX_ROWS, csv_cells
 
     path, joints, tendons = str(path), list(joints), list(tendons)
     wanted = {j: ("angle", i) for i, j in enumerate(joints)}
@@ -228,7 +229,8 @@ def read_arms(path, joints, tendons) -> MeasuredArms:
         for i, joint in enumerate(joints):
             wanted[arm_column(tendon, joint, joints)] = ("arm", t, i)
     shown = ",".join(wanted)
-    lines = [(number, line.rstrip("\r")) for number, line in enumerate(_arms_text(path).split("\n"), 1)
+    text = read_text(path, MAX_CSV_BYTES, "moment-arm")
+    lines = [(number, line.rstrip("\r")) for number, line in enumerate(text.split("\n"), 1)
              if line.strip() and not line.lstrip().startswith("#")]
     if not lines:
         raise NetworkError(_located(SourceLocation(path, 1, 1), "the moment-arm file is empty: "
@@ -286,31 +288,6 @@ def _arm_value(sink, where, cell: str, kind: str) -> float:
                    f"`{cell}` is larger than {limit:.4g} in magnitude: {what}", code="out-of-range")
         return 0.0
     return value
-
-
-def _arms_text(path: str) -> str:
-    """The file's text (UTF-8, a BOM dropped), within trajectory's MAX_CSV_BYTES."""
-    from .errors import NetworkError, SourceLocation
-    from .files import read_bounded
-    from .trajectory import MAX_CSV_BYTES
-
-    try:
-        data = read_bounded(path, MAX_CSV_BYTES)
-    except OSError as exc:
-        why, where = f"cannot read the moment-arm file: {exc.strerror or exc}", "unreadable"
-    else:
-        if len(data) <= MAX_CSV_BYTES:
-            try:
-                return data.decode("utf-8").removeprefix("\ufeff")
-            except UnicodeDecodeError as exc:
-                start = exc.start
-                line, col = data.count(b"\n", 0, start) + 1, start - data.rfind(b"\n", 0, start)
-                raise NetworkError(_located(SourceLocation(path, line, col), "the file is not "
-                                            f"valid UTF-8 (byte 0x{data[start]:02x})",
-                                            "not-utf8")) from None
-        why, where = f"the moment-arm file is larger than {MAX_CSV_BYTES // 1_000_000} MB, " \
-                     "the limit", "too-large"
-    raise NetworkError(_located(SourceLocation(path), why, where))
 
 
 def _located(location, message, code):

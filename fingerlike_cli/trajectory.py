@@ -162,32 +162,13 @@ def load_csv(path, names) -> Trajectory:
     the three are one consistent motion (they differ from the file's by its noise).
     """
     path, names = str(path), tuple(names)
-    lines = _csv_lines(path, _csv_text(path), names)
+    from .files import read_text
+
+    lines = _csv_lines(path, read_text(path, MAX_CSV_BYTES, "trajectory"), names)
     header_line, header = lines[0]
     column_of = _header_columns(path, header_line, header, names)
     rows = _data_rows(path, lines, len(header), column_of[None])
     return _fitted(path, header_line, names, rows, column_of)
-
-
-def _csv_text(path: str) -> str:
-    """The text of the file: at most MAX_CSV_BYTES, UTF-8 (a BOM is dropped)."""
-    from .files import read_bounded
-
-    try:
-        data = read_bounded(path, MAX_CSV_BYTES)
-    except OSError as exc:
-        raise NetworkError(_diagnostic(SourceLocation(path), "cannot read the trajectory file: "
-                                       f"{exc.strerror or exc}", "unreadable")) from None
-    if len(data) > MAX_CSV_BYTES:
-        raise NetworkError(_diagnostic(SourceLocation(path), "the trajectory file is larger than "
-                                       f"{MAX_CSV_BYTES // 1_000_000} MB, the limit", "too-large"))
-    try:
-        return data.decode("utf-8").removeprefix("\ufeff")
-    except UnicodeDecodeError as exc:
-        line = data.count(b"\n", 0, exc.start) + 1
-        col = exc.start - (data.rfind(b"\n", 0, exc.start) + 1) + 1
-        raise NetworkError(_diagnostic(SourceLocation(path, line, col), "the file is not valid "
-                                       f"UTF-8 (byte 0x{data[exc.start]:02x})", "not-utf8")) from None
 
 
 def _csv_lines(path: str, text: str, names) -> list:
