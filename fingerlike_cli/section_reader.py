@@ -88,7 +88,16 @@ class SectionReader:
             self.error(mapping.loc, f"{what} is missing the required {keys}")
 
     def names_for(self, *, inputs: bool) -> dict:
-        """The SymPy objects an expression may use; inputs only in branch laws."""
+        """The SymPy objects an expression may use; inputs only in branch laws.
+
+        Asked for each expression (every route, every branch): made again only when a
+        name was declared, resolved or found unusable since (each is only ever added).
+        Callers that add to it take a copy.
+        """
+        key = (inputs, len(self.declared), len(getattr(self, "resolved", {})), len(self.unusable))
+        cached = getattr(self, "_names_for", {}).get(inputs)
+        if cached is not None and cached[0] == key:
+            return cached[1]
         allowed = {}
         for name, (role, _) in self.declared.items():
             if role == "input" and not inputs:
@@ -98,6 +107,9 @@ class SectionReader:
             allowed[name] = self.symbols[name]
         allowed.update(getattr(self, "resolved", {}))
         allowed.update({name: symbol(_UNUSABLE_NAME) for name in self.unusable})
+        if not hasattr(self, "_names_for"):
+            self._names_for = {}
+        self._names_for[inputs] = (key, allowed)
         return allowed
 
     def forbidden_inputs(self) -> dict:
