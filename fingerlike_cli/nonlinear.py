@@ -34,6 +34,7 @@ as nonlinear programs, whose answers are local), which ``forces`` and ``trajecto
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 from dataclasses import dataclass
 
@@ -86,15 +87,15 @@ class PointSolution:
     condition: float | None = None  # of the equilibrated Jacobian at the solution
     nonlinear: tuple = ()  # the branches with nonlinear laws
     f_u: dict = dataclasses.field(default_factory=dict)  # branch -> ∂f/∂u (a list)
-    monotone: str | None = None  # why no other solution exists (:mod:`uniqueness`), if shown
+    system: object = None  # the NewtonSystem that solved it (its ``monotone`` reason)
 
     @property
     def uniqueness(self) -> str:
         if self.method == "exact":
             return ("unique: the network is affine and its tableau nonsingular (Lemma 1), "
                     "so this is its only solution")
-        if self.monotone:
-            return self.monotone + f" (condition number {self.condition:.3g})"
+        if self.system is not None and self.system.monotone:
+            return self.system.monotone + f" (condition number {self.condition:.3g})"
         return (f"locally unique: the Jacobian is nonsingular at the solution (condition "
                 f"number {self.condition:.3g}), so by the implicit function theorem it is an "
                 "isolated solution, smooth in (θ, u); another may exist elsewhere")
@@ -138,9 +139,8 @@ class NewtonSystem:
         subs = substitution(network, exact, needed)
         laws = [sympy.sympify(r).xreplace(subs) for r in laws]
         linear = [sympy.sympify(r).xreplace(subs) for r in linear]
-        self.monotone = monotone_reason(tableau, subs)  # None: uniqueness is only local
-        self.nonlinear = tuple(b for b in layout.branches
-                               if isinstance(tableau.laws[b], NonlinearLaw))
+        self._substitution = subs
+        self.nonlinear = tuple(nonlinear_branches(tableau))
         column = {v: layout.x_column(b) for v, b in zip(xs, layout.branches)}
         column.update({v: layout.f_column(b) for v, b in zip(fs, layout.branches)})
         entries, u_entries = [], []  # (row, col, derivative)
@@ -189,6 +189,12 @@ class NewtonSystem:
         self._dP = _compiled([list(self.theta)], [d for *_, d in torque_terms])
         self._scale = {layout.x_column(b): float(tableau.scales.get(b, 1))
                        for b in layout.branches}
+
+    @functools.cached_property
+    def monotone(self) -> str | None:
+        """Why no other solution exists (:mod:`uniqueness`), or None: it is only local.
+        Worked out when first asked (a solve's ``uniqueness`` is read), not per build."""
+        return monotone_reason(self.tableau, self._substitution)
 
     # -- evaluation -------------------------------------------------------------------
     def _split(self, z):
@@ -421,7 +427,7 @@ class NewtonSystem:
                              "newton", iterations, norm, float(factored.condition),
                              self.nonlinear,
                              {b: [float(v) / scales.get(b, 1) for v in dz[layout.f_column(b)]]
-                              for b in layout.branches}, self.monotone)
+                              for b in layout.branches}, self)
 
 
 def _column_name(layout, column):

@@ -48,10 +48,12 @@ def monotone_reason(tableau, substitution: dict) -> str | None:
             if not _nondecreasing_law(law, substitution):
                 return None
             monotone.append(b)
-        elif _affine_kind(law, substitution) is None:
-            return None
-        elif _affine_kind(law, substitution) == "spring":
-            monotone.append(b)
+        else:
+            kind = _affine_kind(law, substitution)
+            if kind is None:
+                return None
+            if kind == "spring":
+                monotone.append(b)
     return ("unique: every law is an independent source or a nondecreasing relation "
             "between its own x and f (" + ", ".join(monotone) + "), so by Tellegen's theorem "
             "the difference of two solutions would solve the linearized tableau, whose "
