@@ -62,8 +62,8 @@ class _Builder(NamesSection, NodesSection, BranchesSection, GeometrySection, Mec
         self.check_keys(tree, TOP_KEYS, "the network file", REQUIRED_TOP_KEYS)
         self.check_version()
         name = self.network_name()
-        title = self.optional_text("title")
-        description = self.optional_text("description")
+        title = self.optional_field_text(tree, "title")
+        description = self.optional_field_text(tree, "description")
         self.symbols: dict = {}
         self.declared: dict = {}  # name -> (role, loc)
         configuration = self.declare(self.name_list("configuration", "configuration variable"),
