@@ -170,7 +170,7 @@ class _Graph:
             u, v = self.ends[b]
             if forest.union(u, v):
                 tree.append(b)
-            elif self._closes_at_axle(b, tree):
+            elif self.has_pulleys and self._closes_at_axle(self._cycle_with(b, tree)):
                 continue
             elif routed and not network.loops:
                 chosen.append(b)
@@ -193,10 +193,6 @@ class _Graph:
         sink.raise_if_errors()
         self.twigs = [b for b in self.order if b in tree_set]
         self.links = [b for b in self.order if b not in tree_set]
-        closing = set(preferred) | set(chosen)
-        if routed and not network.loops:  # a chosen branch whose loop has no length has no entry
-            closing = {b for b in closing if not self._zero_loop(b, tree)}
-        self.closing = [b for b in self.order if b in closing]  # the links with a loop entry
         self.kept_parallel = kept_parallel
         # parents and depths, breadth first from the reference
         for n, step in reached.items():
@@ -205,32 +201,45 @@ class _Graph:
             else:
                 self.parent[n] = step
                 self.depth[n] = self.depth[step[0]] + 1
+        closing = set(preferred) | set(chosen)
+        if routed and not network.loops:  # a chosen branch whose loop has no length has no entry
+            parents = self.parent_tree()
+            closing = {b for b in closing if not self._zero_loop(self._loop_in(b, tree, parents))}
+        self.closing = [b for b in self.order if b in closing]  # the links with a loop entry
 
-    def _zero_loop(self, branch, tree) -> bool:
-        """Whether ``branch`` closes a loop of zero length: with a parallel twin, or round a pulley."""
-        cycle = self._cycle_with(branch, tree)
+    def _zero_loop(self, cycle) -> bool:
+        """Whether the loop ``cycle`` (its closing branch first) has zero length: a branch
+        and its parallel twin, or a loop round a pulley."""
         parallel = len(cycle) == 2 and frozenset(self.ends[cycle[0]]) == frozenset(self.ends[cycle[1]])
-        return parallel or self._closes_at_axle(branch, tree)
+        return parallel or (self.has_pulleys and self._closes_at_axle(cycle))
 
-    def _closes_at_axle(self, branch, tree) -> bool:
-        """Whether the loop ``branch`` closes runs round a pulley: in by one side, out by the other.
+    def _closes_at_axle(self, cycle) -> bool:
+        """Whether the loop ``cycle`` runs round a pulley: in by one side, out by the other.
 
         Such a loop only says where the cable sits on the pulley (x₁ − x₂, which
         nothing else fixes: the pulley's law ties x₁ + x₂), so it closes with zero
         length, like parallel branches, and needs no entry.
         """
-        if not self.has_pulleys:
-            return False
         sides: dict = {}
-        for b in self._cycle_with(branch, tree):
+        for b in cycle:
             if self.branch[b].pulley is not None:
                 sides.setdefault(self.branch[b].pulley, set()).add(self.branch[b].half)
         return any(len(halves) == 2 for halves in sides.values())
 
     def _cycle_with(self, branch, tree) -> list:
+        """The loop ``branch`` closes in ``tree`` (a tree still being built): the
+        closing branch, then back from v to u."""
         u, v = self.ends[branch]
         _, branches = forest_path(adjacency((b, *self.ends[b]) for b in tree), u, v)
-        return [branch] + branches[::-1]  # the closing branch, then back from v to u
+        return [branch] + branches[::-1]
+
+    def _loop_in(self, branch, tree, parents) -> list:
+        """:meth:`_cycle_with` in the finished tree, by its parents (:meth:`parent_tree`):
+        the path walks up to the nearest common ancestor, not over the whole tree."""
+        u, v = self.ends[branch]
+        if u not in parents or v not in parents:
+            return self._cycle_with(branch, tree)
+        return [branch] + tree_path_between(parents, v, u)[1]
 
     # -- 3. directions --------------------------------------------------------
     def orient_at(self, branch, node):
