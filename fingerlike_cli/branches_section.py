@@ -29,10 +29,7 @@ class BranchesSection(SectionReader):
     """The `branches` and `torque_branches` of the model builder."""
 
     def branch_entries(self) -> list:
-        value = self.tree.get("branches")
-        if value is None:
-            return []
-        mapping = self.mapping(value, "`branches`")
+        mapping = self.optional_mapping(self.tree, "branches", "`branches`")
         if mapping is None:
             return []
         if len(mapping.entries) > MAX_BRANCHES:

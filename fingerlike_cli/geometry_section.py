@@ -56,8 +56,7 @@ class GeometrySection(SectionReader):
         parts = []
         for key, known in (("attachments", nodes), ("loops", self.declared_branches)):
             entries = {}
-            sub = mapping.get(key)
-            sub_map = self.mapping(sub, f"`geometry.{key}`") if sub is not None else None
+            sub_map = self.optional_mapping(mapping, key, f"`geometry.{key}`")
             for k, v in (sub_map.entries if sub_map else ()):
                 name = hinge.get(k.text, k.text) if key == "attachments" else k.text
                 if name not in known:
@@ -80,10 +79,7 @@ class GeometrySection(SectionReader):
         return {"routes": routes, "closing": closing, "geometry_loc": loc}
 
     def expectation(self, n_config, n_inputs) -> Expectation | None:
-        value = self.tree.get("expect")
-        if value is None:
-            return None
-        mapping = self.mapping(value, "`expect`")
+        mapping = self.optional_mapping(self.tree, "expect", "`expect`")
         if mapping is None:
             return None
         self.check_keys(mapping, ("G", "S"), "`expect`")

@@ -39,10 +39,7 @@ class MechanismSection(SectionReader):
     """The `mechanism:` part of the model builder (see :mod:`model`)."""
 
     def mechanism(self, configuration, parameters) -> Mechanism | None:
-        value = self.tree.get("mechanism")
-        if value is None:
-            return None
-        spec = self.mapping(value, "`mechanism`")
+        spec = self.optional_mapping(self.tree, "mechanism", "`mechanism`")
         if spec is None:
             return None
         self.check_keys(spec, MECHANISM_KEYS, "`mechanism`", ("links",))

@@ -154,6 +154,11 @@ class SectionReader:
         value = spec.get(key)
         return None if value is None else self.text(value, f"`{key}`")
 
+    def optional_mapping(self, spec: YMap, key: str, what: str):
+        """``spec[key]`` as a mapping; None when it is absent or (an error) not a mapping."""
+        value = spec.get(key)
+        return None if value is None else self.mapping(value, what)
+
     def flag(self, value, what) -> bool:
         if value is None:
             return False
