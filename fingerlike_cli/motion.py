@@ -169,10 +169,8 @@ def _solver(torques, values, bounds, step, nonlinear=False):
     else:
         def distribution(numeric, wanted, angles):
             result = force_distribution(numeric, wanted, bounds, controllability_too=False)
-            nonnegative = numpy.full(len(result.min_norm), numpy.nan) \
-                if result.nonnegative is None else numpy.array(result.nonnegative)
             return (result, numeric.P_c + numeric.Q_c @ numpy.array(result.min_norm),
-                    numeric.P_c + numeric.Q_c @ nonnegative)
+                    numeric.P_c + numeric.Q_c @ _taut_inputs(result))
 
     def solve(trajectory):
         torque = torques_along(trajectory)
@@ -181,9 +179,7 @@ def _solver(torques, values, bounds, step, nonlinear=False):
         angles = trajectory.angles[:, columns]
         for numeric, wanted, at in zip(networks_at(angles), torque, angles):
             result, pushing, taut = distribution(numeric, wanted, at)
-            nonnegative = numpy.full(len(result.min_norm), numpy.nan) \
-                if result.nonnegative is None else numpy.array(result.nonnegative)
-            rows.append((result.min_norm, nonnegative, pushing, taut,
+            rows.append((result.min_norm, _taut_inputs(result), pushing, taut,
                          result.nonnegative is not None))
             if step:
                 step()
@@ -193,6 +189,15 @@ def _solver(torques, values, bounds, step, nonlinear=False):
                           for k in range(4)), numpy.array([row[4] for row in rows], dtype=bool))
 
     return solve
+
+
+def _taut_inputs(result):
+    """A ForceDistribution's taut-cable inputs as an array, NaN where there are none."""
+    import numpy
+
+    if result.nonnegative is None:
+        return numpy.full(len(result.min_norm), numpy.nan)
+    return numpy.array(result.nonnegative)
 
 
 def follow(torques, trajectory, values: dict | None = None, bounds=None,
