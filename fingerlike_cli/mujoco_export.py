@@ -90,7 +90,6 @@ def mjcf_text(network) -> str:
                               "mechanism with `angles: relative`")
     values = {network.symbols[p.name]: p.value for p in network.parameters if p.value is not None}
     forces = _check_branches(network)
-    routes = {r.name: r for r in network.routes}
     for r in network.routes:
         if not r.points:
             raise MjcfExportError(r.loc, f"route `{r.name}` gives a length, not points: MuJoCo "
@@ -101,7 +100,7 @@ def mjcf_text(network) -> str:
         force = forces.get(u)
         if force is None:
             raise MjcfExportError(where, f"the input `{u}` drives no force branch")
-        mine = [r for r in routes.values() if r.branches[0] == force.name]
+        mine = [r for r in network.routes if r.branches[0] == force.name]
         if len(mine) == 1:
             tendons.append((u, [mine[0].points]))
         elif len(mine) == 2 and _split(network, force, mine):

@@ -141,7 +141,7 @@ def planar_chain(mm, joints):
         return None, "a chosen joint is a slide joint"
     depth = {}
     for j in joints:
-        body, count = int(m.jnt_bodyid[j]), 0
+        body = int(m.jnt_bodyid[j])
         ancestors = set()
         b = int(m.body_parentid[body])
         while True:

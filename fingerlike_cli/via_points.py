@@ -158,7 +158,7 @@ def _check_segment(squared, mechanism, symbols, near, far, values, ranges):
                        bounds=[ranges[j] for j in joints], options={"ftol": 1e-15, "gtol": 1e-12})
     if refined.fun * largest < smallest:
         smallest, where = refined.fun * largest, tuple(refined.x)
-    if largest > 0 and smallest < 1e-6 * largest:  # the length within 0.1% of nothing
+    if smallest < 1e-6 * largest:  # the length within 0.1% of nothing (largest > 0 above)
         at = ", ".join(f"`{j}` = {q:.4g}" for j, q in zip(joints, where))
         raise ViaPointError(far.loc, f"the straight segment from the previous point to this one "
                             f"shrinks to nothing near {at}, within the joints' ranges: the "
