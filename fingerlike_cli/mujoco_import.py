@@ -531,7 +531,7 @@ def _assemble(mm, path, shown_path, joints, tendons, pose, ranges, degree, items
 
     for attempt in range(2):
         text = written()
-        G = _solved_G(text, shown, configuration, held_out)
+        torques, G = _solved_G(text, shown, configuration, held_out)
         refit = False
         agreement = 0.0
         for c, t in enumerate(items):
@@ -554,12 +554,12 @@ def _assemble(mm, path, shown_path, joints, tendons, pose, ranges, degree, items
             break
     text = written()  # now with the figures measured on it (comments only: G is the same)
     if expect:
-        text += _expect_block(text, shown)
+        text += _expect_block(torques)
     return text, agreement
 
 
 def _solved_G(text, shown, configuration, poses):
-    """G of the network ``text`` at each pose: (k, rows, columns)."""
+    """(the network ``text``'s Torques, its G at each pose: (k, rows, columns))."""
     import numpy as np
     import sympy
 
@@ -568,20 +568,17 @@ def _solved_G(text, shown, configuration, poses):
     from .torques import actuator_torques
 
     network = build_network(load_text(text, shown + " (imported)"), shown + " (imported)")
-    G = actuator_torques(network).G
-    symbols = [network.symbols[n] for n in configuration]
-    function = sympy.lambdify(symbols, G, "numpy")
-    return np.array([np.array(function(*q), dtype=float) for q in poses])
-
-
-def _expect_block(text, shown) -> str:
-    from .loader import load_text
-    from .model import build_network
-    from .printing import file_syntax
-    from .torques import actuator_torques
-
-    network = build_network(load_text(text, shown), shown)
     torques = actuator_torques(network)
+    symbols = [network.symbols[n] for n in configuration]
+    function = sympy.lambdify(symbols, torques.G, "numpy")
+    return torques, np.array([np.array(function(*q), dtype=float) for q in poses])
+
+
+def _expect_block(torques) -> str:
+    """The `expect:` block of ``torques``' G and S (those of the text written last: it
+    differs from the one solved only in comments)."""
+    from .printing import file_syntax
+
     lines = ["# The tool's own G and S, written by `fingerlike import --expect`: a guard against",
              "# regressions, NOT a check of correctness (the witness of that is MuJoCo itself:",
              "# tests/test_mujoco.py compares G with MuJoCo's moment arms).", "expect:", "  G:"]
@@ -703,12 +700,12 @@ def import_arms(path, joints, tendons, degree: int = 3, expect: bool = False,
         return network_text(header, name, title, description, configuration, items, None,
                             {0: "base"})
 
-    G = _solved_G(written(), shown, configuration, data.angles[held])
+    torques, G = _solved_G(written(), shown, configuration, data.angles[held])
     for c, item in enumerate(items):
         item.errors = arm_errors(-G[:, :, c], data.arms[held, c, :], sample)
     text = written()
     if expect:
-        text += _expect_block(text, shown)
+        text += _expect_block(torques)
     return Imported(text, name, items, 0.0, warnings)
 
 

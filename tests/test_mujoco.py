@@ -329,3 +329,17 @@ def test_the_bundled_myohand_network_matches_its_model(tmp_path):
     for c, tendon in enumerate(INDEX_TENDONS):
         rms = np.sqrt(np.mean((G[:, :, c] + arms[:, c, :]) ** 2)) / np.abs(arms[:, c, :]).max()
         assert rms < 0.03, f"{tendon}: RMS moment-arm error {100 * rms:.2f}%"
+
+
+@pytest.mark.parametrize("xml, joints, tendons", [(CHAIN, ["q1", "q2", "q3"], ["flex", "split"]),
+                                                   (WRAP, ["q1", "q2"], ["flex"])])
+def test_the_expect_block_an_import_writes_is_the_files_own_G_and_S(tmp_path, xml, joints,
+                                                                    tendons):
+    """`import --expect` (exact and fitted tendons): the file checks against its own block,
+    and the block holds G and S as the solver gives them for the file."""
+    _, network, text, _ = imported(tmp_path, xml, joints, tendons, "--expect")
+    assert "\nexpect:\n" in text
+    torques = api.solve(network)
+    assert api.expectation_problems(torques) == []
+    G = sympy.Matrix(network.expect.G)
+    assert G.shape == torques.G.shape and sympy.simplify(G - torques.G) == sympy.zeros(*G.shape)
