@@ -758,20 +758,15 @@ def parse_pose(text) -> dict:
 
 def parse_joint_ranges(text) -> dict:
     """``"q1=-1:0"`` -> {name: (low, high)} (a mapping passes through)."""
-    from .numeric import _real_number, key_values
+    from .numeric import AssignmentError, key_values, parse_interval
 
     if text is None or not isinstance(text, str):
         return {k: (float(a), float(b)) for k, (a, b) in (text or {}).items()}
     found = {}
     for name, interval in key_values(text, "name=low:high"):
-        low, colon, high = interval.partition(":")
-        if not colon or not low.strip() or not high.strip():
-            raise UsageError(f"`{name}={interval}` is not of the form name=low:high", "--range")
-        bounds = [float(_real_number(v.strip(), "--range", f"a bound of `{name}`",
-                                     f"the bounds of `{name}` must be real numbers"))
-                  for v in (low, high)]
-        if not bounds[0] < bounds[1]:
-            raise UsageError(f"the range of `{name}` must have low < high, not {interval}",
-                             "--range")
-        found[name] = tuple(bounds)
+        try:
+            found[name] = parse_interval(name, interval)
+        except AssignmentError as exc:
+            exc.option = "--range"
+            raise
     return found

@@ -319,6 +319,23 @@ def vectorized(matrix, network, assignments: dict, variables):
     return evaluated
 
 
+def parse_interval(name: str, interval: str, name_problem: str | None = None) -> tuple:
+    """``"-1.5:0"`` of ``--range name=-1.5:0`` -> (low, high), finite, low < high; an
+    :class:`AssignmentError` otherwise (``name_problem``, the caller's objection to the
+    name, is raised once the form is known to be right)."""
+    low, colon, high = interval.partition(":")
+    if not colon or not low.strip() or not high.strip():
+        raise AssignmentError(f"`{name}={interval}` is not of the form name=low:high")
+    if name_problem is not None:
+        raise AssignmentError(name_problem)
+    bounds = [float(_real_number(v.strip(), "--range", f"a bound of `{name}`",
+                                 f"the bounds of `{name}` must be real numbers"))
+              for v in (low, high)]  # finite: _real_number refuses what no double holds
+    if not bounds[0] < bounds[1]:
+        raise AssignmentError(f"the range of `{name}` must have low < high, not {interval}")
+    return tuple(bounds)
+
+
 @_option("--range")
 def parse_ranges(text: str | None, network) -> list:
     """``"phi1=-1.5:0,phi2=-pi/2:0"`` -> [(low, high) per configuration variable].
@@ -328,18 +345,10 @@ def parse_ranges(text: str | None, network) -> list:
     """
     ranges = network.mechanism.ranges() if network.mechanism is not None else {}
     for name, interval in key_values(text, "name=low:high"):
-        low, colon, high = interval.partition(":")
-        if not colon or not low.strip() or not high.strip():
-            raise AssignmentError(f"`{name}={interval}` is not of the form name=low:high")
-        if name not in network.configuration:
-            raise AssignmentError(f"`{name}` is not a configuration variable of "
-                                  f"`{network.name}`{did_you_mean(name, network.configuration)}")
-        bounds = [float(_real_number(v.strip(), "--range", f"a bound of `{name}`",
-                                     f"the bounds of `{name}` must be real numbers"))
-                  for v in (low, high)]  # finite: _real_number refuses what no double holds
-        if not bounds[0] < bounds[1]:
-            raise AssignmentError(f"the range of `{name}` must have low < high, not {interval}")
-        ranges[name] = tuple(bounds)
+        unknown = None if name in network.configuration else (
+            f"`{name}` is not a configuration variable of `{network.name}`"
+            f"{did_you_mean(name, network.configuration)}")
+        ranges[name] = parse_interval(name, interval, unknown)
     missing = [n for n in network.configuration if n not in ranges]
     if missing:
         raise AssignmentError(f"no range for `{missing[0]}`: give --range {missing[0]}=LOW:HIGH "
