@@ -123,13 +123,7 @@ def affine_law(own, residual, branch_names, input_symbols) -> BranchLaw:
 
     inputs = input_symbols if isinstance(input_symbols, dict) else \
         {u: i for i, u in enumerate(input_symbols)}
-    variables = {}
-    for v in residual.free_symbols:
-        kind, bracket, rest = v.name.partition("(")
-        name = rest[:-1]
-        if kind in ("x", "f") and bracket and rest.endswith(")") and name in branch_names \
-                and v == branch_variable(kind, name):
-            variables[v] = (kind, name)
+    variables = {v: (v.name[0], v.name[2:-1]) for v in _branch_symbols(residual, branch_names)}
     present = set(variables)
     gamma, lam = {}, {}
     for var in sorted(present, key=str):
@@ -191,6 +185,7 @@ def branch_law(own, residual, branch_names, input_symbols, linear_residual=None)
 
 
 def _branch_symbols(residual, branch_names) -> list:
+    """The symbols x(b), f(b) of ``residual`` for branches b of ``branch_names``."""
     found = []
     for v in residual.free_symbols:
         kind, bracket, rest = v.name.partition("(")
