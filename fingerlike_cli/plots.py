@@ -57,10 +57,11 @@ def _pyplot():
     return pyplot
 
 
-def rendered(figure, stem: Path, formats=FORMATS) -> dict:
+def rendered(figure, stem: Path, formats=FORMATS, close: bool = True) -> dict:
     """``{stem.png: bytes, stem.svg: bytes}``: the figure drawn, nothing written yet.
 
-    The figure is laid out once (:func:`finished`); each format only draws it.
+    The figure is laid out once (:func:`finished`); each format only draws it.  It is
+    closed after, unless ``close`` is false (a figure drawn again with other data).
     """
     import io
 
@@ -71,7 +72,8 @@ def rendered(figure, stem: Path, formats=FORMATS) -> dict:
         buffer = io.BytesIO()
         figure.savefig(buffer, format=kind, metadata=metadata, dpi=120)
         files[Path(stem).with_suffix("." + kind)] = buffer.getvalue()
-    _pyplot().close(figure)
+    if close:
+        _pyplot().close(figure)
     return files
 
 
@@ -243,8 +245,6 @@ def workspace_figure(metrics, metric: str, angles=None):
     its unit; a field constant over the workspace says so.  Singular configurations
     (condition number ∞) are drawn in the colour map's "over" colour, past the bar.
     """
-    import itertools
-
     import numpy
 
     pyplot = _pyplot()
@@ -270,48 +270,125 @@ def workspace_figure(metrics, metric: str, angles=None):
         figure.suptitle(title.split(" (grey")[0], fontsize=11)  # a line has no grey cells
         _convention_note(figure, angles)
         return finished(figure)
-    pairs = list(itertools.combinations(range(len(names)), 2))
-    columns = min(3, len(pairs))
-    rows = -(-len(pairs) // columns)
-    figure, axes = pyplot.subplots(rows, columns, figsize=(4.4 * columns + 1, 3.8 * rows + 0.4),
-                                   layout="constrained", squeeze=False)
-    colour_map = pyplot.get_cmap(colours).with_extremes(bad="lightgrey", over="red")
-    panels = [_folded(values, pair, how) for pair in pairs]  # axes (i, j) in that order
-    # the colours span what the panels show (a min-fold hides the largest margins)
-    vmin, vmax, constant = _colour_limits(numpy.concatenate([p.ravel() for p in panels]),
-                                          metric)
-    singular = False
-    for axis, (i, j), panel in zip(axes.flat, pairs, panels):
-        if metric == "margin":  # where controllability is lost the cell is grey
-            panel = numpy.ma.masked_where(~(panel > 0), panel)
-        singular |= bool(numpy.isinf(panel).any())
-        image = axis.pcolormesh(metrics.axes[j], metrics.axes[i], panel, shading="nearest",
-                                cmap=colour_map, vmin=vmin, vmax=vmax)
-        axis.set_xlabel(_angle_label(names[j], angles))
-        axis.set_ylabel(_angle_label(names[i], angles))
-        hidden = [names[k] for k in range(len(names)) if k not in (i, j)]
-        if hidden:
-            axis.set_title(f"{how} over {', '.join(hidden)}", fontsize=9)
-    for axis in list(axes.flat)[len(pairs):]:
-        axis.set_visible(False)
-    bar = figure.colorbar(image, ax=axes, shrink=0.9, extend="max" if singular else "neither")
-    if constant is not None:
-        bar.set_ticks([constant], labels=[f"{constant:.4g}"])
-        bar.set_label(f"{quantity}\n{_constant_text(constant)} over the workspace")
-    else:
-        bar.set_label(quantity + ("\n(red: singular, condition ∞)" if singular else ""))
-    figure.suptitle(title, fontsize=11)
-    _convention_note(figure, angles)
-    return finished(figure)
+    panels = _PanelFigure(metrics, angles)
+    panels.draw(metric)
+    return finished(panels.figure)
+
+
+class _PanelFigure:
+    """The heatmap figure of ``metrics``: a panel per pair of configuration variables,
+    their axes labelled, a footnote; :meth:`draw` puts one metric on it (colours, panel
+    titles, colour bar, title) and :meth:`clear` takes it off again.
+
+    The four metrics share everything else (axes, ticks, labels, the footnote), so
+    `design` makes that once and draws the metrics on it in turn; each is laid out
+    afresh, from the panels' places in the grid, so its files are byte for byte those
+    of a figure made for it alone (``tests/test_design.py``).
+    """
+
+    def __init__(self, metrics, angles=None):
+        import itertools
+
+        pyplot = _pyplot()
+        self.metrics = metrics
+        self.names = [unicode_name(n) for n in metrics.configuration]
+        self.pairs = list(itertools.combinations(range(len(self.names)), 2))
+        columns = min(3, len(self.pairs))
+        rows = -(-len(self.pairs) // columns)
+        self.figure, self.axes = pyplot.subplots(
+            rows, columns, figsize=(4.4 * columns + 1, 3.8 * rows + 0.4),
+            layout="constrained", squeeze=False)
+        self.engine = self.figure.get_layout_engine()
+        for axis, (i, j) in zip(self.axes.flat, self.pairs):
+            axis.set_xlabel(_angle_label(self.names[j], angles))
+            axis.set_ylabel(_angle_label(self.names[i], angles))
+        for axis in list(self.axes.flat)[len(self.pairs):]:
+            axis.set_visible(False)
+        # the title's text before the footnote's, in the figure's texts as when drawn at once
+        self.figure.suptitle("", fontsize=11)
+        _convention_note(self.figure, angles)
+        self.drawn = []
+        # the texts that stay, as they are before any layout: drawing moves the axis labels
+        # (beside their tick labels) and the titles, finished() may wrap the footnote, and
+        # a layout's outcome depends a little on where it starts from
+        texts = [t for axis in self.axes.flat
+                 for t in (axis.xaxis.label, axis.yaxis.label, axis.xaxis.offsetText,
+                           axis.yaxis.offsetText, axis.title, axis._left_title,
+                           axis._right_title)]
+        texts += [t for t in (self.figure._suptitle, self.figure._supxlabel) if t is not None]
+        self.placed = [(t, t.get_position(), t.get_text()) for t in texts]
+        self.anchors = [(axis, axis.get_anchor()) for axis in self.axes.flat]
+
+    def draw(self, metric: str) -> None:
+        """Put ``metric`` on the panels: each the worst case over the hidden variables."""
+        import numpy
+
+        pyplot, metrics, names = _pyplot(), self.metrics, self.names
+        title, how, colours, quantity = WORKSPACE_PANELS[metric]
+        values = numpy.asarray(getattr(metrics, metric), dtype=float)
+        colour_map = pyplot.get_cmap(colours).with_extremes(bad="lightgrey", over="red")
+        panels = [_folded(values, pair, how) for pair in self.pairs]  # axes (i, j) in that order
+        # the colours span what the panels show (a min-fold hides the largest margins)
+        vmin, vmax, constant = _colour_limits(numpy.concatenate([p.ravel() for p in panels]),
+                                              metric)
+        singular = False
+        for axis, (i, j), panel in zip(self.axes.flat, self.pairs, panels):
+            if metric == "margin":  # where controllability is lost the cell is grey
+                panel = numpy.ma.masked_where(~(panel > 0), panel)
+            singular |= bool(numpy.isinf(panel).any())
+            self.drawn.append(axis.pcolormesh(metrics.axes[j], metrics.axes[i], panel,
+                                              shading="nearest", cmap=colour_map,
+                                              vmin=vmin, vmax=vmax))
+            hidden = [names[k] for k in range(len(names)) if k not in (i, j)]
+            if hidden:
+                axis.set_title(f"{how} over {', '.join(hidden)}", fontsize=9)
+        bar = self.figure.colorbar(self.drawn[-1], ax=self.axes, shrink=0.9,
+                                   extend="max" if singular else "neither")
+        if constant is not None:
+            bar.set_ticks([constant], labels=[f"{constant:.4g}"])
+            bar.set_label(f"{quantity}\n{_constant_text(constant)} over the workspace")
+        else:
+            bar.set_label(quantity + ("\n(red: singular, condition ∞)" if singular else ""))
+        self.drawn.insert(0, bar)  # removed first: it hangs on the last panel's colours
+        self.figure.suptitle(title, fontsize=11)
+
+    def clear(self) -> None:
+        """Take the metric off and undo its layout: the panels and their labels back where
+        they were before any, the layout engine on again (:func:`finished` froze it)."""
+        self.figure.set_layout_engine(self.engine)
+        self.figure._fingerlike_finished = False
+        for artist in self.drawn:
+            artist.remove()
+        self.drawn = []
+        for axis in self.axes.flat:
+            # not set_position, which would take the panel out of the layout
+            axis._set_position(axis.get_subplotspec().get_position(self.figure))
+        for axis, anchor in self.anchors:  # a colour bar anchors its panels to its side
+            axis.set_anchor(anchor)
+        for text, position, words in self.placed:
+            text.set_position(position)
+            text.set_text(words)
 
 
 def workspace_figures(metrics, directory: Path, angles=None) -> dict:
-    """Every workspace metric as ``workspace_<metric>.png`` and ``.svg``: {path: bytes}."""
+    """Every workspace metric as ``workspace_<metric>.png`` and ``.svg``: {path: bytes}.
+
+    With two or more variables the metrics are drawn in turn on one figure
+    (:class:`_PanelFigure`), whose axes and ticks are made and measured once.
+    """
     files = {}
+    stems = {metric: Path(directory) / f"workspace_{metric}" for metric in WORKSPACE_PANELS}
     with _measurements_kept():
-        for metric in WORKSPACE_PANELS:
-            files.update(rendered(workspace_figure(metrics, metric, angles),
-                                  Path(directory) / f"workspace_{metric}"))
+        if len(metrics.configuration) == 1:
+            for metric, stem in stems.items():
+                files.update(rendered(workspace_figure(metrics, metric, angles), stem))
+            return files
+        panels = _PanelFigure(metrics, angles)
+        for metric, stem in stems.items():
+            panels.draw(metric)
+            files.update(rendered(panels.figure, stem, close=False))
+            panels.clear()
+        _pyplot().close(panels.figure)
     return files
 
 

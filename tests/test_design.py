@@ -282,13 +282,29 @@ def test_a_figure_is_laid_out_once_and_saving_does_not_move_it(buchner_metrics, 
     assert again == files  # byte for byte, PNG and SVG
 
 
-def test_measuring_once_changes_no_byte_of_the_workspace_figures(buchner_metrics):
-    """workspace_figures keeps Matplotlib's text and tick measurements while it draws;
-    each figure drawn without that (plain Matplotlib) gives the same PNG and SVG bytes."""
+def mixed(metrics):
+    """Metrics whose figures differ in more than colours: S constant (one bar tick, a
+    note), G singular at a point (an extended bar, a red cell), margins as they are."""
+    from dataclasses import replace
+
+    condition = numpy.array(metrics.condition, dtype=float)
+    condition.flat[5] = numpy.inf
+    return replace(metrics, S_norm=numpy.full(numpy.shape(condition), 0.25),
+                   condition=condition)
+
+
+@pytest.mark.parametrize("shape", ["three", "two", "mixed"])
+def test_measuring_once_changes_no_byte_of_the_workspace_figures(buchner_metrics, shape):
+    """workspace_figures keeps Matplotlib's text and tick measurements while it draws,
+    and draws the metrics in turn on one figure; each figure drawn without either (plain
+    Matplotlib, a figure of its own) gives the same PNG and SVG bytes, whatever the
+    metrics before it left on the shared figure."""
     from pathlib import Path
 
     from fingerlike_cli.plots import WORKSPACE_PANELS, rendered, workspace_figures
 
+    buchner_metrics = {"three": buchner_metrics, "two": two_variables(buchner_metrics),
+                       "mixed": mixed(buchner_metrics)}[shape]
     kept = workspace_figures(buchner_metrics, Path("w"), angles="relative")
     plain = {}
     for metric in WORKSPACE_PANELS:
