@@ -145,7 +145,8 @@ def scaled(trajectory, factor: float):
 def _solver(torques, values, bounds, step, nonlinear=False):
     """``trajectory -> (τ, min_norm, nonnegative, min-norm tensions, tensions, feasible)``.
 
-    The dynamics and G, S, P_c, Q_c are compiled once; each call solves every sample.
+    The dynamics and G, S, P_c, Q_c are compiled once; each call solves every sample, in
+    order (a nonlinear network's SQP starts from the sample before's answer).
     """
     import numpy
 
@@ -159,15 +160,16 @@ def _solver(torques, values, bounds, step, nonlinear=False):
 
         forces = NonlinearForces(network, values or {})
 
-        def distribution(numeric, wanted, angles):
+        def distribution(numeric, wanted, angles, previous):
+            # the SQP starts from the sample before's answer (continuation along the motion)
             linear = force_distribution(numeric, wanted, bounds, controllability_too=False)
             result, low, point = forces.solve(dict(zip(network.configuration, angles)),
-                                              wanted, linear, bounds)
+                                              wanted, linear, bounds, previous)
             tensions = [numpy.array([p.f[c] for c in forces.cables]) if p is not None else
                         numpy.full(len(forces.cables), numpy.nan) for p in (low, point)]
             return result, tensions[0], tensions[1]
     else:
-        def distribution(numeric, wanted, angles):
+        def distribution(numeric, wanted, angles, previous):
             result = force_distribution(numeric, wanted, bounds, controllability_too=False)
             return (result, numeric.P_c + numeric.Q_c @ numpy.array(result.min_norm),
                     numeric.P_c + numeric.Q_c @ _taut_inputs(result))
@@ -175,10 +177,10 @@ def _solver(torques, values, bounds, step, nonlinear=False):
     def solve(trajectory):
         torque = torques_along(trajectory)
         columns = [trajectory.names.index(name) for name in network.configuration]
-        rows = []
+        rows, result = [], None
         angles = trajectory.angles[:, columns]
         for numeric, wanted, at in zip(networks_at(angles), torque, angles):
-            result, pushing, taut = distribution(numeric, wanted, at)
+            result, pushing, taut = distribution(numeric, wanted, at, result)
             rows.append((result.min_norm, _taut_inputs(result), pushing, taut,
                          result.nonnegative is not None))
             if step:

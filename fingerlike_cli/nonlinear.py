@@ -44,6 +44,8 @@ from .torques import actuator_torques, nonlinear_branches, branch_location as _b
 from .uniqueness import monotone_reason
 
 MAX_ITERATIONS = 50
+FTOL = 1e-12  # SLSQP's goal for ½‖u‖², relative to 1 + its value at the start: past the
+# rounding of the network's solves its line search only fails, after many more of them
 SINGULAR_CONDITION = 1e12  # of the row- and column-equilibrated Jacobian
 
 
@@ -88,6 +90,8 @@ class PointSolution:
     nonlinear: tuple = ()  # the branches with nonlinear laws
     f_u: dict = dataclasses.field(default_factory=dict)  # branch -> ∂f/∂u (a list)
     system: object = None  # the NewtonSystem that solved it (its ``monotone`` reason)
+    unknowns: object = None  # Newton's method: the tableau's unknowns z (a start for a
+    #                          neighbouring solve, NewtonSystem.solve(start=...))
 
     @property
     def uniqueness(self) -> str:
@@ -157,6 +161,11 @@ class NewtonSystem:
         self._rows = numpy.array([e[0] for e in entries], dtype=int)
         self._cols = numpy.array([e[1] for e in entries], dtype=int)
         self._jacobian = _compiled(args, [e[2] for e in entries])
+        # each nonlinear law's row of derivatives on its own, for _check_smooth
+        self._law_rows = {}
+        for b in self.nonlinear:
+            row = [e for e in entries if e[0] == layout.law_row(b)]
+            self._law_rows[b] = ([e[1] for e in row], _compiled(args, [e[2] for e in row]))
         self._urows = numpy.array([e[0] for e in u_entries], dtype=int)
         self._ucols = numpy.array([e[1] for e in u_entries], dtype=int)
         self._du = _compiled(args, [e[2] for e in u_entries])
@@ -219,18 +228,22 @@ class NewtonSystem:
         return J
 
     # -- the solve --------------------------------------------------------------------
-    def solve(self, configuration=None, inputs=None) -> PointSolution:
+    def solve(self, configuration=None, inputs=None, start=None) -> PointSolution:
         """Newton's method at θ (name -> value; missing ones from the values given when
-        built) and u (name -> value; missing inputs are 0)."""
+        built) and u (name -> value; missing inputs are 0), started from the linearized
+        network's solution, or from ``start`` (a neighbouring solution's ``unknowns``)."""
         import numpy
 
         theta, u = self._arguments(configuration, inputs)
-        z = numpy.zeros(self.size)
-        J0 = self.jacobian(z, theta, u, linear=True)
-        r0 = self._constant @ z
-        r0[self.n + self.nb:] = self._linear(*self._split(z), theta, u)
-        z = self._step(J0, r0, z, "the linearized network (where Newton's method starts)",
-                       check=True)
+        if start is not None:
+            z = numpy.array(start, dtype=float)
+        else:
+            z = numpy.zeros(self.size)
+            J0 = self.jacobian(z, theta, u, linear=True)
+            r0 = self._constant @ z
+            r0[self.n + self.nb:] = self._linear(*self._split(z), theta, u)
+            z = self._step(J0, r0, z, "the linearized network (where Newton's method starts)",
+                           check=True)
         iterations, steps = 0, []
         while True:
             r = self.residual(z, theta, u)
@@ -379,14 +392,14 @@ class NewtonSystem:
         layout = self.tableau.layout
         for b in self.nonlinear:
             row = layout.law_row(b)
-            columns = [c for r_, c in zip(self._rows, self._cols) if r_ == row]
+            columns, derivatives = self._law_rows[b]  # the row's only nonzeros in J
             for c in columns:
                 h = 1e-7 * max(abs(z[c]), 1e-9 * max(numpy.max(numpy.abs(z)), 1e-300))
                 sides = []
                 for sign in (1, -1):
                     shifted = z.copy()
                     shifted[c] += sign * h
-                    sides.append(self.jacobian(shifted, theta, u)[row])
+                    sides.append(derivatives(*self._split(shifted), theta, u))
                 gap = numpy.max(numpy.abs(sides[0] - sides[1]))
                 size = numpy.max(numpy.abs(J[row])) + 1e-300
                 if gap > 1e-3 * size:
@@ -427,7 +440,7 @@ class NewtonSystem:
                              "newton", iterations, norm, float(factored.condition),
                              self.nonlinear,
                              {b: [float(v) / scales.get(b, 1) for v in dz[layout.f_column(b)]]
-                              for b in layout.branches}, self)
+                              for b in layout.branches}, self, z)
 
 
 def _column_name(layout, column):
@@ -475,13 +488,14 @@ def _compiled(args, exprs):
 
 
 class _Factored:
-    """J with rows and columns equilibrated, LU-factored; its condition number estimated
-    from the factors (LAPACK's gecon, no SVD: one costs far more on a shared machine)."""
+    """J with rows and columns equilibrated, LU-factored (LAPACK's getrf, called directly:
+    SciPy's lu_factor and lu_solve wrap the same calls in checks that cost more than a
+    54-unknown factorization); its condition number estimated from the factors (gecon,
+    no SVD), when first asked for: a Newton step only solves with them."""
 
     def __init__(self, J):
         import numpy
-        from scipy.linalg import lu_factor
-        from scipy.linalg.lapack import dgecon
+        from scipy.linalg.lapack import dgetrf
 
         self.ok = bool(numpy.all(numpy.isfinite(J)))
         rows = numpy.max(numpy.abs(J), axis=1) if self.ok else numpy.ones(len(J))
@@ -491,27 +505,32 @@ class _Factored:
         cols[cols == 0] = 1
         scaled = scaled / cols[None, :]
         self.rows, self.cols = rows, cols
-        self.condition = math.inf
+        self.singular = not self.ok
         if not self.ok:
             return
-        import warnings
+        self._norm = numpy.max(numpy.sum(numpy.abs(scaled), axis=0))
+        self.lu, self.piv, info = dgetrf(scaled, overwrite_a=True)
+        self.singular = info != 0 or not numpy.all(numpy.diag(self.lu) != 0)
 
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")  # an exactly singular factor: reported below
-            self.lu = lu_factor(scaled, check_finite=False)
-        rcond, info = dgecon(self.lu[0], numpy.max(numpy.sum(numpy.abs(scaled), axis=0)))
-        if info == 0 and rcond > 0 and numpy.all(numpy.diag(self.lu[0]) != 0):
-            self.condition = 1 / rcond
+    @functools.cached_property
+    def condition(self) -> float:
+        from scipy.linalg.lapack import dgecon
+
+        if self.singular:
+            return math.inf
+        rcond, info = dgecon(self.lu, self._norm)
+        return 1 / rcond if info == 0 and rcond > 0 else math.inf
 
     def solve(self, b):
         import numpy
-        from scipy.linalg import lu_solve
+        from scipy.linalg.lapack import dgetrs
 
-        if not math.isfinite(self.condition):
+        if self.singular:
             return numpy.full(numpy.shape(b), numpy.nan)
         if numpy.ndim(b) == 2:  # column by column: a many-column solve starts BLAS threads
             return numpy.column_stack([self.solve(c) for c in b.T]) if b.shape[1] else b
-        return lu_solve(self.lu, b / self.rows, check_finite=False) / self.cols
+        x, info = dgetrs(self.lu, self.piv, b / self.rows)
+        return x / self.cols if info == 0 else numpy.full(numpy.shape(b), numpy.nan)
 
 
 def _null(J):
@@ -606,8 +625,9 @@ def local_networks(network, exact: dict, inputs: dict):
 # -- forces: inputs that make a torque, as a nonlinear program -------------------------
 
 LOCAL_NOTE = ("nonlinear laws: these inputs are local minima of ½‖u‖² found by SQP from the "
-              "linearized network's answer; another may be smaller, and the controllability "
-              "verdict is the linearized network's")
+              "linearized network's answer (along a motion, from the sample before's); "
+              "another may be smaller, and the controllability verdict is the linearized "
+              "network's")
 
 
 def force_distribution_at(network, exact: dict, torque, bounds=None, linearized=None):
@@ -636,11 +656,35 @@ class NonlinearForces:
         self.network, self.tolerance = network, tolerance
         self.system = NewtonSystem(network_tableau(network), exact)
         self.cables = tuple(b.name for b in network.branches if b.cable)
+        self._last = None  # the last point solved: where the next solve starts, if unique
 
-    def solve(self, configuration: dict, torque, linear, bounds=None):
+    def _point(self, configuration, u):
+        """The network solved at θ = ``configuration`` and inputs ``u`` (None if it cannot
+        be), by Newton's method from the last point solved when the network's solution is
+        proved unique (:mod:`uniqueness`: any start that converges finds the same one, and
+        the SQP's iterates, like a motion's samples, lie close together), else, and when
+        that start fails, from the linearized network."""
+        inputs = dict(zip(self.network.inputs, map(float, u)))
+        if self._last is not None and self.system.monotone:
+            try:
+                self._last = self.system.solve(configuration, inputs, self._last.unknowns)
+                return self._last
+            except NetworkError:
+                pass
+        try:
+            self._last = self.system.solve(configuration, inputs)
+        except NetworkError:
+            return None
+        return self._last
+
+    def solve(self, configuration: dict, torque, linear, bounds=None, previous=None):
         """(ForceDistribution, point at min_norm, point at nonnegative) at θ =
         ``configuration`` (names; missing ones as given when built); ``linear``: the
-        linearized network's ForceDistribution there.  The points are None when not found."""
+        linearized network's ForceDistribution there.  The points are None when not found.
+        ``previous``: the ForceDistribution this gave at a neighbouring θ (the sample
+        before, along a motion), whose answers, where found, are the SQP's starts instead
+        of the linearized network's: they are nearer, so fewer iterations (and solves of
+        the network) reach the same tolerance."""
         import numpy
         from scipy.optimize import minimize
 
@@ -654,10 +698,7 @@ class NonlinearForces:
         def at(u):
             key = tuple(numpy.round(u, 15))
             if key not in cache:
-                try:
-                    cache[key] = self.system.solve(configuration, dict(zip(inputs, map(float, u))))
-                except NetworkError:
-                    cache[key] = None
+                cache[key] = self._point(configuration, u)
             return cache[key]
 
         def value(u, get, size, bad):
@@ -673,10 +714,12 @@ class NonlinearForces:
             constraints = [{"type": "eq", "fun": gap[0], "jac": gap[1]}]
             if with_cables and cables:
                 constraints.append({"type": "ineq", "fun": taut[0], "jac": taut[1]})
-            u = minimize(lambda u: 0.5 * u @ u, numpy.asarray(start, dtype=float),
-                         jac=lambda u: u, constraints=constraints, method="SLSQP",
+            start = numpy.asarray(start, dtype=float)
+            u = minimize(lambda u: 0.5 * u @ u, start, jac=lambda u: u,
+                         constraints=constraints, method="SLSQP",
                          bounds=bounds if bounds else None,
-                         options={"maxiter": 200, "ftol": 1e-14}).x
+                         options={"maxiter": 200,
+                                  "ftol": FTOL * (1 + 0.5 * float(start @ start))}).x
             point = at(u)
             good = point is not None and \
                 numpy.abs(numpy.array(point.tau) - target).max() <= self.tolerance * scale and \
@@ -684,9 +727,13 @@ class NonlinearForces:
                      min(point.f[c] for c in cables) < -self.tolerance * scale)
             return ([float(v) for v in u], point) if good else (None, point)
 
-        min_norm, low = search(linear.min_norm, False)
-        start = linear.nonnegative if linear.nonnegative is not None else linear.min_norm
-        nonnegative, point = search(start, True)
+        starts = [linear.min_norm,
+                  linear.nonnegative if linear.nonnegative is not None else linear.min_norm]
+        if previous is not None:
+            starts = [mine if mine is not None and numpy.all(numpy.isfinite(mine)) else start
+                      for mine, start in zip((previous.min_norm, previous.nonnegative), starts)]
+        min_norm, low = search(starts[0], False)
+        nonnegative, point = search(starts[1], True)
         if min_norm is None:
             min_norm, low = (nonnegative, point) if nonnegative is not None else \
                 ([float("nan")] * len(inputs), None)

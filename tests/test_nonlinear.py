@@ -447,3 +447,71 @@ def test_a_tendon_law_is_written_in_its_between_order(tmp_path):
     assert pushed.f["element"] == pytest.approx(-0.5) and pushed.x["element"] < 0
     assert_located_error(run("solve", backward, "--at", "q=0.1", "--inputs", "F=0.5"),
                          backward, "`element`")
+
+
+def test_a_motions_min_norm_inputs_are_stationary_points_of_the_norm():
+    """min ½‖u‖² s.t. τ(θ, u) = τ*: at a (local) minimum u lies in the row space of the
+    local G = ∂τ/∂u (u = Gᵀλ).  From the linearized network's answer the SQP fails on the
+    toe finger where the linear model pushes on a tendon, and a fallback to the taut
+    answer is no stationary point; started from the sample before's answer it holds at
+    every sample."""
+    motion = api.follow("buchner_toe", "flex-extend:samples=41")
+    system = api.newton_system("buchner_toe")
+    names = motion.trajectory.names
+    for k in range(len(motion.trajectory.time)):
+        at = {n: float(motion.trajectory.angles[k, names.index(n)]) for n in names}
+        u = numpy.array(motion.min_norm[k])
+        point = system.solve(at, dict(zip(motion.inputs, u)))
+        assert numpy.allclose(point.tau, motion.torque[k], rtol=0, atol=1e-8)
+        G = numpy.array(point.G)
+        off_rows = u - G.T @ numpy.linalg.lstsq(G.T, u, rcond=None)[0]
+        assert numpy.linalg.norm(off_rows) <= 1e-6 * max(numpy.linalg.norm(u), 1e-12), k
+        if motion.feasible[k]:
+            assert numpy.linalg.norm(u) <= numpy.linalg.norm(motion.nonnegative[k]) + 1e-9
+
+
+def test_newton_started_from_a_neighbouring_solution_finds_the_same_one():
+    """The SQP's solves start from the point solved before, where the network's solution
+    is proved unique (buchner_toe): the same solution as from the linearized network."""
+    from fingerlike_cli.nonlinear import NonlinearForces
+
+    forces = NonlinearForces(api.load("buchner_toe"), {})
+    assert forces.system.monotone
+    rng = numpy.random.default_rng(7)
+    starts = []
+    original = forces.system.solve
+
+    def recorded(configuration=None, inputs=None, start=None):
+        starts.append(start is not None)
+        return original(configuration, inputs, start)
+
+    forces.system.solve = recorded
+    at = {"phi1": -0.4, "phi2": -0.6, "phi3": -0.3}
+    for _ in range(20):
+        u = rng.uniform(0, 20, 5)
+        warm = forces._point(at, u)
+        cold = original(at, dict(zip(forces.network.inputs, u)))
+        assert numpy.allclose(warm.unknowns, cold.unknowns, rtol=1e-12, atol=1e-14)
+        assert numpy.allclose(warm.G, cold.G, rtol=1e-10, atol=1e-14)
+    assert starts[0] is False and all(starts[1:])
+
+
+def test_a_network_not_proved_unique_starts_every_solve_from_the_linearized_network(hood):
+    """Another start might find another solution of a network whose laws are not shown
+    monotone: there each solve starts where a lone solve would."""
+    from fingerlike_cli.nonlinear import NonlinearForces
+
+    forces = NonlinearForces(api.load(str(hood)), {})
+    forces.system.__dict__["monotone"] = None  # as for a law not shown monotone
+    starts = []
+    original = forces.system.solve
+
+    def recorded(configuration=None, inputs=None, start=None):
+        starts.append(start)
+        return original(configuration, inputs, start)
+
+    forces.system.solve = recorded
+    at = {n: 0.1 for n in forces.network.configuration}
+    for scale in (1.0, 1.1, 1.2):
+        forces._point(at, [scale] * len(forces.network.inputs))
+    assert starts == [None, None, None]
