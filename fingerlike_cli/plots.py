@@ -89,23 +89,29 @@ def _measurements_kept():
     on and dropped when the block ends: a text's layout under its renderer and dpi,
     text, font, alignment, rotation, line spacing and math parsing (as Matplotlib kept
     it itself before 3.5); an axis's ticks under its view interval, the axes' place and
-    the figure's size and dpi, its locators and formatters.  The files are byte for
-    byte what Matplotlib writes without this (``tests/test_design.py``).  A Matplotlib
-    without these methods keeps nothing.
+    the figure's size and dpi, its locators and formatters, and only while its ticks
+    still say what that answer left them saying (working the ticks out sets them: a
+    call at another place in between, as when a figure is drawn again for the next
+    metric, leaves other ticks behind).  The files are byte for byte what Matplotlib
+    writes without this (``tests/test_design.py``).  A Matplotlib without these methods
+    keeps nothing.
     """
     from matplotlib.axis import Axis
     from matplotlib.text import Text
 
-    with _kept(Text, "_get_layout", _text_key), _kept(Axis, "_update_ticks", _ticks_key):
+    with _kept(Text, "_get_layout", _text_key), \
+            _kept(Axis, "_update_ticks", _ticks_key, _ticks_state):
         yield
 
 
 @contextlib.contextmanager
-def _kept(owner, name: str, key_of):
+def _kept(owner, name: str, key_of, state_of=None):
     """``owner.name`` answers once per key while the block runs.
 
     ``key_of(self, *args)`` gives (key, anchors): the anchors are the objects whose ids
     are in the key, held with the answer so that no id is reused for another object.
+    ``state_of(self)``: what the call leaves behind on ``self``; a kept answer is given
+    again only while that is unchanged.
     """
     original = getattr(owner, name, None)
     if original is None:
@@ -116,8 +122,10 @@ def _kept(owner, name: str, key_of):
     def remembered(self, *args):
         key, anchors = key_of(self, *args)
         found = kept.get(key)
-        if found is None or any(a is not b for a, b in zip(found[0], anchors)):
-            found = kept[key] = (anchors, original(self, *args))
+        if found is None or any(a is not b for a, b in zip(found[0], anchors)) or \
+                (state_of is not None and found[2] != state_of(self)):
+            answer = original(self, *args)
+            found = kept[key] = (anchors, answer, state_of(self) if state_of else None)
         return found[1]
 
     setattr(owner, name, remembered)
@@ -143,6 +151,23 @@ def _ticks_key(axis):
     key = (id(axis), *map(id, tickers), tuple(axis.get_view_interval()), axis.get_scale(),
            tuple(axis.axes._position.bounds), tuple(figure.get_size_inches()), figure.dpi)
     return key, (axis, *tickers)
+
+
+def _ticks_state(axis):
+    """What working an axis's ticks out sets: each tick's place and label texts, and the
+    places its formatters were last given (an offset or a precision depends on them)."""
+    ticks = tuple((float(t.get_loc()) if t.get_loc() is not None else None,
+                   t.label1.get_text(), t.label2.get_text())
+                  for t in (*axis.majorTicks, *axis.minorTicks))
+    return ticks, (_formatter_places(axis.major.formatter),
+                   _formatter_places(axis.minor.formatter))
+
+
+def _formatter_places(formatter) -> tuple:
+    places = getattr(formatter, "_locs", None)  # Matplotlib ≥ 3.11 (`locs` before)
+    if places is None:
+        places = getattr(formatter, "locs", None)  # a NumPy array, a list, or not there
+    return tuple(map(float, places)) if places is not None else ()
 
 
 def _titles(figure):
@@ -384,11 +409,13 @@ def workspace_figures(metrics, directory: Path, angles=None) -> dict:
                 files.update(rendered(workspace_figure(metrics, metric, angles), stem))
             return files
         panels = _PanelFigure(metrics, angles)
-        for metric, stem in stems.items():
-            panels.draw(metric)
-            files.update(rendered(panels.figure, stem, close=False))
-            panels.clear()
-        _pyplot().close(panels.figure)
+        try:
+            for metric, stem in stems.items():
+                panels.draw(metric)
+                files.update(rendered(panels.figure, stem, close=False))
+                panels.clear()
+        finally:
+            _pyplot().close(panels.figure)
     return files
 
 

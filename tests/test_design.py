@@ -293,8 +293,9 @@ def mixed(metrics):
                    condition=condition)
 
 
-@pytest.mark.parametrize("shape", ["three", "two", "mixed"])
-def test_measuring_once_changes_no_byte_of_the_workspace_figures(buchner_metrics, shape):
+@pytest.mark.parametrize("shape", ["three", "two", "mixed", "square"])
+def test_measuring_once_changes_no_byte_of_the_workspace_figures(buchner, buchner_metrics,
+                                                                  shape):
     """workspace_figures keeps Matplotlib's text and tick measurements while it draws,
     and draws the metrics in turn on one figure; each figure drawn without either (plain
     Matplotlib, a figure of its own) gives the same PNG and SVG bytes, whatever the
@@ -303,8 +304,12 @@ def test_measuring_once_changes_no_byte_of_the_workspace_figures(buchner_metrics
 
     from fingerlike_cli.plots import WORKSPACE_PANELS, rendered, workspace_figures
 
-    buchner_metrics = {"three": buchner_metrics, "two": two_variables(buchner_metrics),
-                       "mixed": mixed(buchner_metrics)}[shape]
+    if shape == "square":  # ticks that differ with the panels' width: the next metric's
+        # layout starts where the last one's did, with the ticks that one left behind
+        buchner_metrics = workspace_metrics(buchner, [(-1.5, 0.0)] * 3, 4)
+    else:
+        buchner_metrics = {"three": buchner_metrics, "two": two_variables(buchner_metrics),
+                           "mixed": mixed(buchner_metrics)}[shape]
     kept = workspace_figures(buchner_metrics, Path("w"), angles="relative")
     plain = {}
     for metric in WORKSPACE_PANELS:
