@@ -178,7 +178,8 @@ def _in_theta(expr, theta: tuple):
     denominator, in a power that is not a natural number)."""
     import sympy
 
-    gens = [t for t in theta if t in expr.free_symbols]
+    present = expr.free_symbols  # worked out anew on each use: once, not once per θ
+    gens = [t for t in theta if t in present]
     try:
         poly = sympy.Poly(expr, *gens)
     except sympy.PolynomialError:
@@ -224,6 +225,8 @@ def parameter_split(entries, theta_symbols) -> Block:
 
     def per_configuration(expr):
         """The form with fewer operations, the constants counted as symbols."""
+        if expr.is_Atom:  # a number or one symbol (most entries of a large G are 0)
+            return expr
         polynomial = None if free(expr) else _in_theta(expr, theta)
         forms = [hoist(expr)] + ([hoist(polynomial)] if polynomial is not None else [])
         return min(forms, key=sympy.count_ops)  # the first of equals: the form as solved
@@ -398,8 +401,10 @@ def _functions(blocks: dict, lay: Layout, printer, target, language: str, skip_z
             used |= e.expr.free_symbols
             if skip_zeros and e.expr == 0:
                 continue
-            assignments.append(Assignment(target(e),
-                                          _print_code(printer, e.expr, f"the {language} of {name}"),
+            # an exact 0 as the printer writes it, without its walk (most of a large G)
+            code = "0" if e.expr.is_Integer and e.expr == 0 else \
+                _print_code(printer, e.expr, f"the {language} of {name}")
+            assignments.append(Assignment(target(e), code,
                                           e.kind, lay.configuration[e.row],
                                           columns[e.kind][e.column] if e.column is not None
                                           else None))
