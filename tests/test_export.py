@@ -955,6 +955,10 @@ def test_networks_differing_only_in_case_share_a_program_and_pairs_must_match(tm
      "access to attribute '__init__' of 'type' object is unsafe"),
     ("{{ self.__init__.__globals__ }}", "is unsafe"),
     ("{% set x = parameters.append(1) %}", "is unsafe"),  # and cannot change what it is given
+    # the exporter's own records pass their fields at once, and nothing else
+    ("{{ functions[0].assignments[0].__class__.__init__.__globals__ }}", "is unsafe"),
+    ("{{ functions[0].__dataclass_fields__ }}", "is unsafe"),
+    ("{% set x = functions[0].assignments.__len__() %}", "is unsafe"),
     ('{% include "python_module.py.j2" %}', "recurses without end"),
 ])
 def test_user_templates_run_in_the_sandbox(tmp_path, monkeypatch, template, message):
