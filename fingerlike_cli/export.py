@@ -41,7 +41,7 @@ from fractions import Fraction
 from pathlib import Path
 
 from . import __version__
-from .codegen import Layout, c_functions, layout, python_functions
+from .codegen import Assignment, Function, Layout, c_functions, layout, python_functions
 from .latex_layout import latex_display
 from .printing import latex_names, latex_printer
 from .templating import ExportError, environment, render_template
@@ -229,7 +229,7 @@ def _render(fmt: str, torques, template_dir, argument: str | None) -> dict:
     """``{file name: text}`` of one format."""
     spec = FORMAT_TABLE[fmt]
     context = spec.context(torques, argument)
-    env = environment(template_dir)
+    env = environment(template_dir, records=(Function, Assignment))
     return {file.filename.format(name=context["name"]): render_template(env, file.template,
                                                                         context)
             for file in spec.templates}

@@ -475,12 +475,19 @@ def _field_groups(tableau: Tableau, parts, extra_expressions):
     """The independent parts grouped by the symbols they share, each group with the
     expressions of its field: [(parts, gains, others, names)].
 
-    Parts that share no symbol (also none inside an opaque part such as ``sin(θ)``,
-    and no opaque part such as ``pi``) get fields of their own.  The opaque parts are
-    named in one pass over every expression, in the order a single field for the
-    whole tableau would meet them (the gains of every law, then the inputs, the extra
-    expressions, and the laws' sources), so that each field orders its generators
-    exactly as that single field would, and the results are the same expressions.
+    A field's generators are its symbols, each either of the coefficient field (a gain
+    of a law, or under a denominator) or of the polynomial ring over it (the rest):
+    RationalField.  Parts get fields of their own unless they share a configuration
+    variable, a symbol that is of the coefficient field in one of them, an opaque part
+    (``sin(θ)``, ``pi``) or a symbol inside one.  So every symbol falls on the same side
+    in every field as in a single field for the whole tableau; parts that share only
+    ring symbols (a moment arm ``r`` of every finger, met only in the geometry) stay
+    apart, and no field's monomials grow with the whole network.  The opaque parts are
+    named in one pass
+    over every expression, in the order a single field for the whole tableau would
+    meet them (the gains of every law, then the inputs, the extra expressions, and the
+    laws' sources), so that each field orders its generators exactly as that single
+    field would, and the results are the same expressions.
     """
     import sympy
 
@@ -494,15 +501,23 @@ def _field_groups(tableau: Tableau, parts, extra_expressions):
     others += [(part_of[b], e) for b, law in tableau.laws.items()
                for e in list(law.phi.values()) + [law.mu]]
     names: dict = {}  # opaque part -> placeholder, shared by every field
-    symbols: list = [set() for _ in parts]  # symbols and placeholders, and the symbols inside
-    for k, expr in gains + others:
-        expr = sympy.sympify(expr)
-        _collect(expr, symbols[k], set(), {}, names)
-        symbols[k] |= expr.free_symbols
+    present: list = [set() for _ in parts]  # symbols, placeholders and the symbols inside
+    binding: set = set()  # the symbols that tie every part they are in into one field
+    for which, listed in ((gains, True), (others, False)):
+        for k, expr in which:
+            expr = sympy.sympify(expr)
+            found, denominators, atoms = set(), set(), {}
+            _collect(expr, found, denominators, atoms, names)
+            inside = set().union(*(a.free_symbols for a in atoms))  # within an opaque part
+            binding |= denominators | inside | set(atoms.values()) | (found if listed else set())
+            present[k] |= found | inside
+    # and the configuration: τ_i adds the torque branches of every part that θ_i moves,
+    # as elements of one field (torques.actuator_torques)
+    binding |= set(network.configuration_symbols)
     together = UnionFind(range(len(parts)))
     owner: dict = {}
-    for k, found in enumerate(symbols):
-        for symbol in found:
+    for k, found in enumerate(present):
+        for symbol in found & binding:
             together.union(k, owner.setdefault(symbol, k))
     groups = together.groups(range(len(parts)))
     field_of = {k: i for i, group in enumerate(groups) for k in group}

@@ -112,9 +112,11 @@ def latex_unit(text) -> str:
 
 # -- the environment and rendering --------------------------------------------------------
 
-def environment(template_dir=None):
+def environment(template_dir=None, records=()):
     """The Jinja2 environment: ``template_dir`` (if given) first, then the bundled
-    templates; the bundled ones are also ``bundled/NAME``."""
+    templates; the bundled ones are also ``bundled/NAME``.  ``records``: frozen
+    dataclasses of plain data (text, numbers, tuples of them) whose fields the sandbox
+    lets through at once (:func:`_sandbox`)."""
     import jinja2
 
     from .resources import bundled_directory
@@ -124,28 +126,26 @@ def environment(template_dir=None):
     loaders += [bundled, jinja2.PrefixLoader({BUNDLED_PREFIX: bundled}, delimiter="/")]
     # the sandbox: a template (the user's too) reads the context, it cannot reach Python's
     # internals (`cycler.__init__.__globals__.os`) nor change what it is given
-    env = _sandbox()(loader=jinja2.ChoiceLoader(loaders), undefined=jinja2.StrictUndefined,
-                     autoescape=False, keep_trailing_newline=True, trim_blocks=True,
-                     lstrip_blocks=True)
+    env = _sandbox(records)(loader=jinja2.ChoiceLoader(loaders),
+                            undefined=jinja2.StrictUndefined, autoescape=False,
+                            keep_trailing_newline=True, trim_blocks=True, lstrip_blocks=True)
     env.filters.update(c_comment=c_comment, python_docstring=python_docstring,
                        python_literal=python_literal, latex_text=latex_text,
                        latex_unit=latex_unit, latex_comment=latex_comment)
     return env
 
 
-def _sandbox():
-    """Jinja's immutable sandbox, with the fields of the exporter's own records let through
-    at once: a :class:`codegen.Function`'s and an :class:`codegen.Assignment`'s, frozen
-    dataclasses of text and tuples, which the sandbox's general check (is it internal,
-    does it change a known mutable type) passes anyway.  Rendering a large network's
-    code reads them millions of times; every other attribute is checked as before."""
+def _sandbox(records=()):
+    """Jinja's immutable sandbox, with the fields of ``records`` let through at once (the
+    exporter's own: codegen's Function and Assignment, frozen dataclasses of text and
+    tuples, which the sandbox's general check, is it internal, does it change a known
+    mutable type, passes anyway).  Rendering a large network's code reads them millions
+    of times; every other attribute is checked as before."""
     from dataclasses import fields
 
     from jinja2.sandbox import ImmutableSandboxedEnvironment
 
-    from .codegen import Assignment, Function
-
-    plain = {record: frozenset(f.name for f in fields(record)) for record in (Function, Assignment)}
+    plain = {record: frozenset(f.name for f in fields(record)) for record in records}
 
     class Sandbox(ImmutableSandboxedEnvironment):
         def is_safe_attribute(self, obj, attr, value):

@@ -192,3 +192,82 @@ def test_torque_branch_written_in_reverse(tmp_path):
     G, S = paper_GS("example1")
     assert_matrix_equal(torques.G, G, "G")
     assert_matrix_equal(torques.S, S, "S")
+
+
+# -- fields of parts that share symbols ------------------------------------------------
+
+SHARED_SYMBOLS = """\
+fingerlike: 1
+name: shared
+configuration: [q0, q1, q2, q3]
+inputs: [F0, F1, F2, F3]
+parameters:
+  r: {value: 0.01, unit: m}
+  c: {value: 0.002, unit: m}
+  K: {value: 200, unit: N/m}
+  K2: {value: 300, unit: N/m}
+  K3: {value: 400, unit: N/m}
+nodes:
+  n0: reference
+%(nodes)s
+branches:
+%(branches)s
+geometry:
+  attachments:
+    a0: r*q0
+    a1: r*q1 + c*sin(q1)
+    a2: (r + c)*q2**2
+    a3: %(a3)s
+"""
+
+
+def shared_symbols_network(tmp_path, a3="r*sin(q3)*q3", stiffness=("K", "K", "K2", "K3")):
+    """Four independent parts (one per joint) that share parameters in different roles:
+    r and c only in the geometry (ring symbols); K a spring's stiffness (a gain: of the
+    coefficient field) in parts 0 and 1; K2 and K3 one part's each."""
+    nodes = "".join(f"  a{j}: mechanical\n  m{j}:\n    actuator:\n    - - s{j}\n    - - k{j}\n"
+                    f"  h{j}:\n    actuator:\n    - - k{j}\n    - - d{j}\n" for j in range(4))
+    branches = "".join(
+        f"  s{j}: {{type: force, value: F{j}, between: [n0, m{j}], cable: true}}\n"
+        f"  k{j}: {{type: spring, stiffness: {stiffness[j]}, between: [m{j}, h{j}]}}\n"
+        f"  d{j}: {{type: displacement, value: 0, between: [h{j}, a{j}]}}\n" for j in range(4))
+    path = tmp_path / "shared.yaml"
+    path.write_text(SHARED_SYMBOLS % {"nodes": nodes.rstrip("\n"),
+                                      "branches": branches.rstrip("\n"), "a3": a3})
+    return path
+
+
+def _one_field(groups):
+    """Every part in a single field, as the solver did before parts were grouped."""
+    parts, gains, others, names = [], [], [], None
+    for group_parts, group_gains, group_others, names in groups:
+        parts += group_parts
+        gains += group_gains
+        others += group_others
+    return [(parts, gains, others, names)]
+
+
+@pytest.mark.parametrize("a3, groups", [("r*sin(q3)*q3", 3),  # K ties parts 0 and 1
+                                        ("K*q3", 2),  # K, a gain there, ties part 3 to them
+                                        ("r*q3/(K3 + c)", 1)])  # c under a denominator
+def test_parts_sharing_only_ring_symbols_get_fields_of_their_own_and_the_same_answers(
+        tmp_path, monkeypatch, a3, groups):
+    """Fields of their own for parts that share only symbols of the ring (r, c here):
+    every expression is the same, term for term, as when one field holds them all."""
+    from fingerlike_cli import solve as solver
+
+    path = shared_symbols_network(tmp_path, a3)
+    original = solver._field_groups
+    seen = []
+    monkeypatch.setattr(solver, "_field_groups",
+                        lambda *a: seen.append(original(*a)) or seen[-1])
+    _, apart = solve_file(path)
+    assert len(seen[-1]) == groups
+    monkeypatch.setattr(solver, "_field_groups", lambda *a: _one_field(original(*a)))
+    _, together = solve_file(path)
+    for name in ("G", "S"):
+        assert sympy.srepr(getattr(apart, name)) == sympy.srepr(getattr(together, name)), name
+    for kind in ("e", "x", "f"):
+        mine, theirs = getattr(apart.solution, kind), getattr(together.solution, kind)
+        assert mine.keys() == theirs.keys()
+        assert all(sympy.srepr(mine[k]) == sympy.srepr(theirs[k]) for k in mine), kind
