@@ -13,6 +13,7 @@ from __future__ import annotations
 from .routes import combination_text
 
 COLUMNS = ("S", "N")  # printed as vectors: one index per entry
+EVERY_ENTRY = 1000  # a matrix with more entries is listed by its nonzero ones, then a count
 
 
 
@@ -233,10 +234,18 @@ def _matrix_lines(matrices, numeric=None, names=None) -> list[str]:
         return lines
     for name, matrix in matrices:
         lines.append("")
-        for i in range(matrix.rows):
-            for j in range(matrix.cols):
-                indices = (i + 1,) if name in COLUMNS else (i + 1, j + 1)
-                lines.append(_entry(name, indices, matrix[i, j], names))
+        size = matrix.rows * matrix.cols
+        entries = (((i, j), matrix[i, j]) for i in range(matrix.rows)
+                   for j in range(matrix.cols)) if size <= EVERY_ENTRY else \
+            sorted(matrix.todok().items())  # a large network's G is mostly zeros
+        listed = 0
+        for (i, j), expr in entries:
+            indices = (i + 1,) if name in COLUMNS else (i + 1, j + 1)
+            lines.append(_entry(name, indices, expr, names))
+            listed += 1
+        if size > EVERY_ENTRY:
+            lines.append(f"({name} is {matrix.rows}×{matrix.cols}: the {size - listed} entries "
+                         "not listed are 0)")
     return lines
 
 

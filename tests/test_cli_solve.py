@@ -402,3 +402,41 @@ def test_a_pole_is_named_with_the_matrix_it_is_in():
             evaluate(matrix, network, {"theta": sympy.S.Zero}, name)
         assert info.value.diagnostics[0].message.startswith(
             f"{where} is not a finite real number at these values: it divides by `theta`")
+
+
+def one_joint_parts(count: int) -> str:
+    """``count`` one-joint parts sharing a moment arm r: G is count×count, diagonal."""
+    lines = ["fingerlike: 1", "name: parts", "configuration: [%s]" % ", ".join(
+        f"q{j}" for j in range(count)), "inputs: [%s]" % ", ".join(f"F{j}" for j in range(count)),
+        "parameters:", "  r: {value: 0.01, unit: m}", "nodes:", "  n0: reference"]
+    for j in range(count):
+        lines += [f"  a{j}: mechanical", f"  m{j}:", "    actuator:", f"    - - s{j}",
+                  f"    - - d{j}"]
+    lines.append("branches:")
+    for j in range(count):
+        lines += [f"  s{j}: {{type: force, value: F{j}, between: [n0, m{j}], cable: true}}",
+                  f"  d{j}: {{type: displacement, value: 0, between: [m{j}, a{j}]}}"]
+    lines += ["geometry:", "  attachments:"] + [f"    a{j}: r*q{j}*(1 + q{j})"
+                                                 for j in range(count)]
+    return "\n".join(lines) + "\n"
+
+
+@pytest.mark.parametrize("count", [31, 32])  # 961 entries of G listed, then 1024: not
+def test_a_large_G_is_listed_by_its_nonzero_entries_in_text(tmp_path, count):
+    """Past EVERY_ENTRY entries the text lists the nonzero ones and counts the rest (a
+    2490-joint file would otherwise print six million lines of `= 0`); the JSON keeps
+    every entry (its contract)."""
+    from fingerlike_cli.render import EVERY_ENTRY
+
+    path = tmp_path / "parts.yaml"
+    path.write_text(one_joint_parts(count))
+    text = run("solve", str(path)).output
+    data = json.loads(run("solve", str(path), "--format", "json").output)
+    assert len(data["G"]) == count and all(len(row) == count for row in data["G"])
+    lines = [line for line in text.splitlines() if line.startswith("G")]
+    every = count * count <= EVERY_ENTRY
+    assert len(lines) == (count * count if every else count)
+    assert ("G₁₂ = 0" in lines) == every  # an entry off the diagonal
+    assert "G₁₁ = -2⋅q₀⋅r - r" in lines and "G₃₁,₃₁ = -2⋅q₃₀⋅r - r" in lines  # the diagonal
+    tail = f"(G is {count}×{count}: the {count * count - count} entries not listed are 0)"
+    assert (tail in text) != every
