@@ -223,6 +223,11 @@ FORMAT_TABLE = {f.name: f for f in (
            "NAME.json (as `solve --format json`)"),
 )}
 FORMATS = tuple(FORMAT_TABLE)  # ("c", "python", "latex", "json")
+# code and documents hold G's and S's every entry (C and LaTeX write each, the Python's
+# common subexpressions go over each): past this many the export is refused, before any
+# work, as a file's size is bounded (a 2490-joint file's G has 6.2 million; the C of
+# 360 000 took 14 s, 0.5 GB and 41 MB)
+MAX_EXPORT_ENTRIES = 250_000
 
 
 def _render(fmt: str, torques, template_dir, argument: str | None) -> dict:
@@ -262,8 +267,27 @@ def rendered(torques, fmt: str, template_dir=None, argument: str | None = None) 
         raise ValueError(f"unknown format {fmt!r}; use one of {', '.join(FORMATS)}")
     if template_dir is not None and not Path(template_dir).is_dir():
         raise ExportError(f"the template folder `{template_dir}` does not exist")
+    _check_size(torques, fmt)
     return {filename: text.encode("utf-8")
             for filename, text in _render(fmt, torques, template_dir, argument).items()}
+
+
+def _check_size(torques, fmt: str) -> None:
+    """An ExportError, located at the file, when G and S have more entries than an
+    export of ``fmt`` writes in reasonable time and memory (MAX_EXPORT_ENTRIES)."""
+    from .errors import Diagnostic, SourceLocation
+
+    rows, columns = torques.G.shape
+    entries = rows * columns + rows
+    if fmt == "json" or entries <= MAX_EXPORT_ENTRIES:
+        return
+    network = torques.network
+    raise ExportError(Diagnostic(
+        SourceLocation(network.path, 1, 1),
+        f"G is {rows}×{columns} and S {rows}×1: {entries:,} entries, more than the "
+        f"{MAX_EXPORT_ENTRIES:,} an export as {fmt} writes one by one", code="too-large",
+        notes=("`solve --format json` (or `export --json`) gives every entry; or export "
+               "the network's independent parts as networks of their own",)))
 
 
 def export(torques, fmt: str, directory=".", template_dir=None,

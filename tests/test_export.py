@@ -971,3 +971,18 @@ def test_user_templates_run_in_the_sandbox(tmp_path, monkeypatch, template, mess
     assert result.exit_code == 1, result.output
     assert message in result.stderr and "bug in fingerlike" not in result.stderr
     assert not (tmp_path / "PWNED").exists() and not (tmp_path / "out" / "example1.py").exists()
+
+
+@pytest.mark.parametrize("fmt", ["c", "python", "latex"])
+def test_an_export_of_more_entries_than_it_can_write_is_refused_before_any_work(
+        tmp_path, monkeypatch, fmt):
+    """G and S of example1 have 2 + 1 entries: with the bound at 2 every code export is a
+    located error (exit 1, nothing written); the JSON, which `solve` writes too, is not."""
+    monkeypatch.setattr(export_module, "MAX_EXPORT_ENTRIES", 2)
+    out = tmp_path / "out"
+    result = run("export", "example1", f"--{fmt}", "-o", out)
+    assert result.exit_code == 1, result.output
+    assert "example1.yaml:1:1: error: G is 1×2 and S 1×1: 3 entries, more than the 2" \
+        in result.stderr
+    assert "Traceback" not in result.stderr and not out.exists()
+    assert run("export", "example1", "--json", "-o", out).exit_code == 0
