@@ -188,9 +188,12 @@ def test_an_affine_network_gives_exactly_todays_numbers():
                             for row, s in zip(today["G"], today["S"])]
     assert point["method"] == "exact" and point["uniqueness"].startswith("unique")
     newton = api.solve_at("buchner", at, inputs, method="newton")
-    assert numpy.allclose(newton.G, today["G"], rtol=1e-12, atol=1e-17)
-    assert numpy.allclose(newton.S, today["S"], rtol=1e-12, atol=1e-17)
-    assert numpy.allclose(newton.tau, point["tau"], rtol=1e-12, atol=1e-17)
+    # Newton's floating point against exact numbers: agreement to 1e-12 of each
+    # quantity's size (an exact 0 of S comes out as round-off, ~1e-17, and how large
+    # depends on the machine's LAPACK)
+    for got, want in ((newton.G, today["G"]), (newton.S, today["S"]),
+                      (newton.tau, point["tau"])):
+        assert numpy.allclose(got, want, rtol=1e-12, atol=1e-12 * numpy.abs(want).max())
     exact = api.solve_at("buchner", at, inputs)
     assert all(newton.f[b] == pytest.approx(exact.f[b], rel=1e-12, abs=1e-14) for b in exact.f)
 
