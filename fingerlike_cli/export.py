@@ -42,6 +42,7 @@ from pathlib import Path
 
 from . import __version__
 from .codegen import Assignment, Function, Layout, c_functions, layout, python_functions
+from .errors import Diagnostic, SourceLocation
 from .latex_layout import latex_display
 from .printing import latex_names, latex_printer
 from .templating import ExportError, environment, render_template
@@ -275,8 +276,6 @@ def rendered(torques, fmt: str, template_dir=None, argument: str | None = None) 
 def _check_size(torques, fmt: str) -> None:
     """An ExportError, located at the file, when G and S have more entries than an
     export of ``fmt`` writes in reasonable time and memory (MAX_EXPORT_ENTRIES)."""
-    from .errors import Diagnostic, SourceLocation
-
     rows, columns = torques.G.shape
     entries = rows * columns + rows
     if fmt == "json" or entries <= MAX_EXPORT_ENTRIES:
