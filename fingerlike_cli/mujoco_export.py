@@ -5,9 +5,9 @@ What MuJoCo can express, one to one:
 * the `mechanism:` chain (relative angles): nested bodies, a hinge about z per link
   (its `range`), the link's mass, centre of mass and inertia, gravity;
 * a route's points: sites on the base (the world body) or on the links; a joint
-  pulley: a cylinder geom of its radius on the joint, wrapped by the tendon on the
-  side of a `sidesite` placed at the middle of the arc (MuJoCo's cylinder wrap is
-  tangent, arc, tangent, as :mod:`via_points` computes it);
+  pulley: a cylinder geom of its radius on the joint, in the body before the joint,
+  wrapped by the tendon on the side of a side site at the middle of the arc
+  (MuJoCo's cylinder wrap is tangent, arc, tangent, as :mod:`via_points` computes it);
 * each input u: a force branch from the reference, ``value: u``, pulling one
   spatial tendon, and a motor on that tendon with gear −1 (its control is the
   tendon's tension; MuJoCo's generalized force ten_Jᵀ·(−u) = −(∂ℓ/∂θ)ᵀu = G u);
@@ -15,17 +15,28 @@ What MuJoCo can express, one to one:
   split of that tendon into its two routes' branches after their shared points
   (MuJoCo's length ℓ₀ + (ℓ_a + ℓ_b)/2 is the average of the two routes).
 
-Anything else is an :class:`MjcfExportError` naming the branch and why: a spring
-(MuJoCo's tendon stiffness acts on a whole tendon, not on a piece in series with
-it), a controlled source (MuJoCo's actuators are driven by their own controls),
-a force that is not one input, a route without points, absolute angles.
+The model holds nothing else: one body, hinge and (visual) capsule per link, one site
+per distinct point, one cylinder per distinct (joint, radius) pulley and one side site
+per distinct way a route passes one, one tendon and one motor per input.
+
+Anything else is an :class:`MjcfExportError` naming the branch or route and why: a
+spring (MuJoCo's tendon stiffness acts on a whole tendon, not on a piece in series with
+it), a general law, a controlled source, a force that is not one input, a route without
+points or that no input pulls, absolute angles.  Names reach the XML only as
+attribute values, written by ElementTree (escaped), and a body name must be one MuJoCo
+takes (printable, not `world`, not another body's).
 """
 
 from __future__ import annotations
 
 import math
+import xml.etree.ElementTree as ET
 
-from .errors import Diagnostic, FingerlikeError
+from .errors import Diagnostic, FingerlikeError, SourceLocation
+
+COMMENT = (" written by fingerlike (export, MJCF) from the network {name}: the mechanism's "
+           "chain in the x-y plane, hinges about z; each motor's control is its input, a tendon "
+           "tension in N ")
 
 
 class MjcfExportError(FingerlikeError):
@@ -36,19 +47,34 @@ class MjcfExportError(FingerlikeError):
 
 
 def _number(expr, values, loc, what) -> float:
+    """``expr`` with the parameters' values as a finite real float, or a located error."""
     value = expr.xreplace(values) if hasattr(expr, "xreplace") else expr
     if getattr(value, "free_symbols", None):
         names = ", ".join(sorted(s.name for s in value.free_symbols))
         raise MjcfExportError(loc, f"{what} needs a value for {names}: a MuJoCo model is numbers")
-    return float(value)
+    try:
+        number = complex(value)
+    except (TypeError, ValueError, OverflowError):
+        number = complex("nan")
+    if number.imag != 0 or not math.isfinite(number.real):
+        raise MjcfExportError(loc, f"{what} is {value}, not a finite real number, with the "
+                              "parameters' values: MuJoCo needs one")
+    return number.real
 
 
 def _f(value: float) -> str:
     return repr(float(value))
 
 
-def _check_branches(network) -> dict:
-    """input name -> its force branch; an error for a branch MuJoCo cannot express."""
+def _comment(text: str) -> ET.Element:
+    """An XML comment; XML forbids ``--`` in one and a ``-`` at its end."""
+    if "--" in text or text.endswith("-"):
+        raise ValueError(f"not a valid XML comment: {text!r}")  # a bug here, not in the network
+    return ET.Comment(text)
+
+
+def _forces(network, values) -> dict:
+    """input name -> (its force branch, the motor's gear); an error for what MuJoCo cannot express."""
     forces = {}
     inputs = set(network.inputs)
     for b in network.branches:
@@ -57,7 +83,7 @@ def _check_branches(network) -> dict:
             raise MjcfExportError(b.loc, f"branch `{b.name}` is a spring: MuJoCo's tendon "
                                   "stiffness acts on a whole tendon, not on a piece in series "
                                   "with it, so the model cannot express it")
-        if b.type == "law":
+        if b.type not in ("force", "displacement", "pulley"):
             raise MjcfExportError(b.loc, f"branch `{b.name}` has a general law, which MuJoCo's "
                                   "tendons and actuators cannot express")
         if b.pulley is not None:  # a side of a pulley element: see the routes
@@ -66,22 +92,29 @@ def _check_branches(network) -> dict:
             raise MjcfExportError(b.loc, f"branch `{b.name}` is a controlled source (its value "
                                   "uses another branch's x or f): MuJoCo's actuators are driven "
                                   "by their own controls only")
-        if b.type == "force":
-            names = [getattr(u, "name", str(u)) for u in law.phi]
-            gain = list(law.phi.values())[0] / law.lam.get(b.name, 1) if len(names) == 1 else None
-            if len(names) != 1 or names[0] not in inputs or law.mu != 0 or gain not in (1, -1):
-                raise MjcfExportError(b.loc, f"branch `{b.name}`: a force MuJoCo can drive is "
-                                      "exactly one input (`value: F1`), pulled by one motor")
-            forces.setdefault(names[0], b)
+        if b.type == "displacement":
+            if law.phi:
+                raise MjcfExportError(b.loc, f"branch `{b.name}` is a displacement an input "
+                                      "drives: MuJoCo's motors here pull tendons with forces; "
+                                      "make the input a force")
+            continue
+        names = [getattr(u, "name", str(u)) for u in law.phi]
+        gain = list(law.phi.values())[0] / law.lam.get(b.name, 1) if len(names) == 1 else None
+        if len(names) != 1 or names[0] not in inputs or law.mu != 0 or gain not in (1, -1):
+            raise MjcfExportError(b.loc, f"branch `{b.name}`: a force MuJoCo can drive is "
+                                  "exactly one input (`value: F1`), pulled by one motor")
+        if names[0] in forces:
+            raise MjcfExportError(b.loc, f"the input `{names[0]}` drives both `{forces[names[0]][0].name}` "
+                                  f"and `{b.name}`: a MuJoCo motor pulls one tendon; give each "
+                                  "force an input of its own")
+        forces[names[0]] = (b, -1.0)
     return forces
 
 
 def mjcf_text(network) -> str:
     """The MJCF model of ``network`` (see the module docstring)."""
-    from .via_points import JointPulley
-
     mech = network.mechanism
-    where = network.geometry_loc or None
+    where = network.geometry_loc or SourceLocation(network.path, 1, 1)
     if mech is None:
         raise MjcfExportError(where, "a MuJoCo model needs the network's `mechanism:` section "
                               "(its bodies and joints)")
@@ -89,20 +122,31 @@ def mjcf_text(network) -> str:
         raise MjcfExportError(mech.loc, "MuJoCo's hinges measure relative angles: write the "
                               "mechanism with `angles: relative`")
     values = {network.symbols[p.name]: p.value for p in network.parameters if p.value is not None}
-    forces = _check_branches(network)
+    forces = _forces(network, values)
     for r in network.routes:
         if not r.points:
             raise MjcfExportError(r.loc, f"route `{r.name}` gives a length, not points: MuJoCo "
                                   "derives a tendon's length from sites on its bodies")
-    sites, geoms = {}, {}  # (body, x, y) -> name; (joint, radius, turn) -> (geom, side site)
-    tendons = []
+    tendons = _tendons(network, forces, where)
+    root = _Writer(network, values).model(tendons)
+    ET.indent(root, space="  ")
+    return ET.tostring(root, encoding="unicode") + "\n"
+
+
+def _tendons(network, forces, where) -> list:
+    """[(input, gear, [(route, items) per tendon branch])]: each input's tendon, in input order."""
+    from .via_points import JointPulley
+
+    tendons, used = [], set()
     for u in network.inputs:
-        force = forces.get(u)
-        if force is None:
-            raise MjcfExportError(where, f"the input `{u}` drives no force branch")
+        if u not in forces:
+            raise MjcfExportError(where, f"the input `{u}` drives no force branch: each MuJoCo "
+                                  "motor here pulls the tendon of one force")
+        force, gear = forces[u]
         mine = [r for r in network.routes if r.branches[0] == force.name]
+        used.update(r.name for r in mine)
         if len(mine) == 1:
-            tendons.append((u, [mine[0].points]))
+            tendons.append((u, gear, [(mine[0], mine[0].points)]))
         elif len(mine) == 2 and _split(network, force, mine):
             a, b = (r.points for r in mine)
             shared = 0
@@ -115,37 +159,19 @@ def mjcf_text(network) -> str:
                 raise MjcfExportError(mine[0].loc, f"routes `{mine[0].name}` and `{mine[1].name}` "
                                       "split at a pulley element but share no first point")
             hood = a[shared - 1]
-            tendons.append((u, [a[:shared], (hood,) + a[shared:], (hood,) + b[shared:]]))
+            tendons.append((u, gear, [(mine[0], a[:shared]), (mine[0], (hood,) + a[shared:]),
+                                      (mine[1], (hood,) + b[shared:])]))
         else:
             found = ", ".join(f"`{r.name}`" for r in mine) or "none"
             raise MjcfExportError(force.loc, f"the force `{force.name}` starts the routes {found}: "
                                   "a MuJoCo tendon is one route, or two split by a pulley "
                                   "element round the node it pulls")
-    lengths = [_number(link.length, values, link.loc, "a link's length") for link in mech.links]
-    body_lines = _bodies(network, mech, values, lengths, tendons, sites, geoms)
-    out = [f'<mujoco model="{network.name}">',
-           "  <!-- written by `fingerlike export --mjcf`: the mechanism's chain in the x-y plane,"
-           " hinges about z; each motor's control is its tendon's tension (N) -->",
-           '  <compiler angle="radian" inertiafromgeom="false" autolimits="true"/>',
-           f'  <option gravity="{_f(_number(mech.gravity[0], values, mech.loc, "gravity"))} '
-           f'{_f(_number(mech.gravity[1], values, mech.loc, "gravity"))} 0"/>',
-           "  <worldbody>", *body_lines, "  </worldbody>", "  <tendon>"]
-    for u, branches in tendons:
-        out.append(f'    <spatial name="{u}" width="0.0005">')
-        for k, items in enumerate(branches):
-            if k:
-                out.append('      <pulley divisor="2"/>')
-            for item in items:
-                if isinstance(item, JointPulley):
-                    geom, side = geoms[_pulley_key(item, values)]
-                    out.append(f'      <geom geom="{geom}" sidesite="{side}"/>')
-                else:
-                    out.append(f'      <site site="{sites[_key(item, values)]}"/>')
-        out.append("    </spatial>")
-    out += ["  </tendon>", "  <actuator>"]
-    out += [f'    <motor name="{u}" tendon="{u}" gear="-1"/>' for u, _ in tendons]
-    out += ["  </actuator>", "</mujoco>"]
-    return "\n".join(out) + "\n"
+    for r in network.routes:
+        if r.name not in used:
+            raise MjcfExportError(r.loc, f"route `{r.name}` starts with no input's force branch: "
+                                  "the MuJoCo model's tendons are the ones its motors pull, so "
+                                  "this route would be left out")
+    return tendons
 
 
 def _split(network, force, routes) -> bool:
@@ -160,88 +186,151 @@ def _same(p, q) -> bool:
         getattr(p, k) == getattr(q, k) for k in p.__dict__ if k != "loc")
 
 
-def _key(point, values):
-    return (point.body, *(float(c.xreplace(values)) for c in point.at))
+class _Writer:
+    """The model's elements, each made once, in the order the tendons first use them."""
 
+    def __init__(self, network, values):
+        self.network, self.mech, self.values = network, network.mechanism, values
+        links = self.mech.links
+        self.lengths = [self.number(link.length, link.loc, "a link's length") for link in links]
+        self.base = self.number(self.mech.base_angle, self.mech.loc, "the base angle")
+        self.per_body = {k: [] for k in range(len(links) + 1)}  # body -> its sites and cylinders
+        self.sites, self.geoms, self.sides = {}, {}, {}  # key -> name
 
-def _pulley_key(pulley, values):
-    return (pulley.joint, float(pulley.radius.xreplace(values)), pulley.turn)
+    def number(self, expr, loc, what) -> float:
+        return _number(expr, self.values, loc, what)
 
+    def point(self, point) -> tuple:
+        return tuple(self.number(c, point.loc, "a point's coordinate") for c in point.at)
 
-def _bodies(network, mech, values, lengths, tendons, sites, geoms) -> list:
-    from .via_points import ViaPoint
+    def centre(self, joint: int) -> float:
+        """Joint ``joint``'s axis along the x axis of the body before it."""
+        return self.lengths[joint - 2] if joint > 1 else 0.0
 
-    per_body = {k: [] for k in range(len(mech.links) + 1)}
-    for u, branches in tendons:
-        for items in branches:
-            for i, item in enumerate(items):
-                if isinstance(item, ViaPoint):
-                    key = _key(item, values)
-                    if key not in sites:
-                        sites[key] = f"s{len(sites)}"
-                        per_body[item.body].append(
-                            f'<site name="{sites[key]}" pos="{_f(key[1])} {_f(key[2])} 0" '
-                            'size="0.0008"/>')
-                elif _pulley_key(item, values) not in geoms:
-                    before, after = items[i - 1], items[i + 1]
-                    per_body[item.joint - 1].extend(
-                        _pulley_lines(network, mech, values, lengths, item, before, after, geoms))
-    lines, indent = [], "    "
-    per_body[0] = [indent + line for line in per_body[0]]
-    lines += per_body[0]
-    base = _number(mech.base_angle, values, mech.loc, "the base angle")
-    for i, link in enumerate(mech.links, start=1):
-        pad = indent + "  " * (i - 1)
-        pos = "0 0 0" if i == 1 else f"{_f(lengths[i - 2])} 0 0"
-        turn = f' euler="0 0 {_f(base)}"' if i == 1 and base else ""
-        lines.append(f'{pad}<body name="{link.name or link.joint}" pos="{pos}"{turn}>')
-        limits = ""
-        if link.range is not None:
-            low, high = (float(v) for v in link.range)
-            limits = f' range="{_f(low)} {_f(high)}"'
-        lines.append(f'{pad}  <joint name="{link.joint}" type="hinge" axis="0 0 1"{limits}/>')
-        mass = _number(link.mass, values, link.loc, "a link's mass")
-        com = _number(link.com, values, link.loc, "a link's com")
-        inertia = max(_number(link.inertia, values, link.loc, "a link's inertia"), 1e-12)
-        lines.append(f'{pad}  <inertial pos="{_f(com)} 0 0" mass="{_f(mass)}" '
-                     f'diaginertia="{_f(inertia)} {_f(inertia)} {_f(inertia)}"/>')
-        lines.append(f'{pad}  <geom type="capsule" fromto="0 0 0 {_f(lengths[i - 1])} 0 0" '
-                     'size="0.002" contype="0" conaffinity="0"/>')
-        lines += [f"{pad}  {line}" for line in per_body[i]]
-    for i in range(len(mech.links), 0, -1):
-        lines.append(f'{indent + "  " * (i - 1)}</body>')
-    return lines
+    def model(self, tendons) -> ET.Element:
+        from .via_points import JointPulley
 
+        paths = []
+        for u, gear, branches in tendons:
+            path = []
+            for k, (route, items) in enumerate(branches):
+                if k:
+                    path.append(("pulley", {"divisor": "2"}))
+                for i, item in enumerate(items):
+                    if isinstance(item, JointPulley):
+                        geom, side = self.pulley(route, items[i - 1], item, items[i + 1])
+                        path.append(("geom", {"geom": geom, "sidesite": side}))
+                    else:
+                        path.append(("site", {"site": self.site(item)}))
+            paths.append((u, gear, path))
+        mech = self.mech
+        root = ET.Element("mujoco", model=self.network.name)
+        root.append(_comment(COMMENT.format(name=self.network.name)))
+        ET.SubElement(root, "compiler", angle="radian", inertiafromgeom="false", autolimits="true")
+        gravity = [self.number(g, mech.loc, "gravity") for g in mech.gravity]
+        ET.SubElement(root, "option", gravity=f"{_f(gravity[0])} {_f(gravity[1])} 0")
+        parent = ET.SubElement(root, "worldbody")
+        parent.extend(self.per_body[0])
+        for i, (link, name) in enumerate(zip(mech.links, self.body_names()), start=1):
+            body = ET.SubElement(parent, "body", name=name,
+                                 pos="0 0 0" if i == 1 else f"{_f(self.lengths[i - 2])} 0 0")
+            if i == 1 and self.base:
+                body.set("euler", f"0 0 {_f(self.base)}")
+            joint = ET.SubElement(body, "joint", name=link.joint, type="hinge", axis="0 0 1")
+            if link.range is not None:
+                joint.set("range", " ".join(_f(v) for v in link.range))
+            mass = self.number(link.mass, link.loc, "a link's mass")
+            if not mass > 0:
+                raise MjcfExportError(link.loc, f"the link of `{link.joint}` has mass {mass:g}: "
+                                      "MuJoCo's moving bodies need a positive mass")
+            inertia = _f(max(self.number(link.inertia, link.loc, "a link's inertia"), 1e-12))
+            com = self.number(link.com, link.loc, "a link's com")
+            ET.SubElement(body, "inertial", pos=f"{_f(com)} 0 0", mass=_f(mass),
+                          diaginertia=f"{inertia} {inertia} {inertia}")
+            ET.SubElement(body, "geom", type="capsule", fromto=f"0 0 0 {_f(self.lengths[i - 1])} 0 0",
+                          size="0.002", contype="0", conaffinity="0")
+            body.extend(self.per_body[i])
+            parent = body
+        tendon = ET.SubElement(root, "tendon")
+        actuator = ET.SubElement(root, "actuator")
+        for u, gear, path in paths:
+            spatial = ET.SubElement(tendon, "spatial", name=u, width="0.0005")
+            for tag, attributes in path:
+                ET.SubElement(spatial, tag, attributes)
+            ET.SubElement(actuator, "motor", name=u, tendon=u, gear=_f(gear))
+        return root
 
-def _pulley_lines(network, mech, values, lengths, pulley, before, after, geoms) -> list:
-    """A cylinder on the joint, in the frame of the body before it, and its side site."""
-    j = pulley.joint
-    centre = lengths[j - 2] if j > 1 else 0.0
-    radius = _number(pulley.radius, values, pulley.loc, "a pulley's radius")
-    first, second, turn = before, after, pulley.turn
-    if before.body == j:  # walking towards the base: mirror
-        first, second, turn = after, before, -turn
-    link = mech.links[j - 1]
-    low, high = (float(v) for v in link.range) if link.range is not None else (0.0, 0.0)
-    mid = (low + high) / 2
-    px, py = (float(c.xreplace(values)) for c in first.at)
-    qx, qy = (float(c.xreplace(values)) for c in second.at)
-    a = math.atan2(py, px - centre)
-    b = math.atan2(qy, qx) + mid + (float(mech.base_angle.xreplace(values)) if j == 1 else 0.0)
-    sweep = (b - a) % (2 * math.pi) if turn > 0 else -((a - b) % (2 * math.pi))
-    middle = a + sweep / 2
-    name = f"pulley{len(geoms)}_{link.joint}"
-    geoms[_pulley_key(pulley, values)] = (name, f"{name}_side")
-    side = 2.0 * radius
-    return [f'<geom name="{name}" type="cylinder" pos="{_f(centre)} 0 0" size="{_f(radius)} '
-            f'0.002" contype="0" conaffinity="0" rgba=".3 .9 .3 .4"/>',
-            f'<site name="{name}_side" pos="{_f(centre + side * math.cos(middle))} '
-            f'{_f(side * math.sin(middle))} 0" size="0.0005"/>']
+    def body_names(self) -> list:
+        """Each link's body name (its `name`, or its joint's), checked against MuJoCo's rules."""
+        names = {}
+        for link in self.mech.links:
+            name = link.name if link.name is not None else link.joint
+            problem = None
+            if not name:
+                problem = "is empty"
+            elif not name.isprintable():
+                bad = next(c for c in name if not c.isprintable())
+                problem = f"holds the unprintable character U+{ord(bad):04X}"
+            elif name == "world":
+                problem = "is `world`, MuJoCo's name for the base"
+            elif name in names:
+                problem = f"names the body of the link of `{names[name]}` too"
+            if problem:
+                shown = name if name.isprintable() else repr(name)[1:-1]
+                raise MjcfExportError(link.loc, f"the link of `{link.joint}` would make a MuJoCo body "
+                                      f"named `{shown}`, which {problem}: MuJoCo's bodies need "
+                                      "distinct printable names; give the link a `name` of its own")
+            names[name] = link.joint
+        return list(names)
+
+    def site(self, point) -> str:
+        key = (point.body, *self.point(point))
+        if key not in self.sites:
+            self.sites[key] = f"s{len(self.sites)}"
+            self.per_body[point.body].append(ET.Element(
+                "site", name=self.sites[key], pos=f"{_f(key[1])} {_f(key[2])} 0", size="0.0008"))
+        return self.sites[key]
+
+    def pulley(self, route, before, pulley, after) -> tuple:
+        """(cylinder, side site) of ``pulley`` on ``route`` between ``before`` and ``after``."""
+        j = pulley.joint
+        radius = self.number(pulley.radius, pulley.loc, "a pulley's radius")
+        key = (j, radius)
+        if key not in self.geoms:
+            self.geoms[key] = f"pulley{len(self.geoms)}_{self.mech.links[j - 1].joint}"
+            self.per_body[j - 1].append(ET.Element(
+                "geom", name=self.geoms[key], type="cylinder", pos=f"{_f(self.centre(j))} 0 0",
+                size=f"{_f(radius)} 0.002", contype="0", conaffinity="0", rgba=".3 .9 .3 .4"))
+        side = (key, pulley.turn, self.point(before), before.body, self.point(after), after.body)
+        if side not in self.sides:
+            x, y = self.side_site(route, before, pulley, after, radius)
+            self.sides[side] = f"{self.geoms[key]}_side{sum(s[0] == key for s in self.sides)}"
+            self.per_body[j - 1].append(ET.Element(
+                "site", name=self.sides[side], pos=f"{_f(x)} {_f(y)} 0", size="0.0005"))
+        return self.geoms[key], self.sides[side]
+
+    def side_site(self, route, before, pulley, after, radius) -> tuple:
+        """Where the side site goes, in the body before the joint: the middle of the arc from
+        the point on that body to the other, seen from the axis, at the middle of the range."""
+        j, turn = pulley.joint, pulley.turn
+        link = self.mech.links[j - 1]
+        first, second = before, after
+        if before.body == j:  # walking towards the base: mirror
+            first, second, turn = after, before, -turn
+        low, high = (float(v) for v in link.range) if link.range is not None else (0.0, 0.0)
+        px, py = self.point(first)
+        qx, qy = self.point(second)
+        a = math.atan2(py, px - self.centre(j))
+        b = math.atan2(qy, qx) + (low + high) / 2 + (self.base if j == 1 else 0.0)
+        sweep = (b - a) % (2 * math.pi) if turn > 0 else -((a - b) % (2 * math.pi))
+        middle = a + sweep / 2
+        return (self.centre(j) + 2 * radius * math.cos(middle), 2 * radius * math.sin(middle))
 
 
 def mjcf_files(network) -> dict:
-    """``{NAME.xml: bytes}``: the model, checked by MuJoCo when it is installed."""
+    """``{NAME.xml: bytes}``: the model, parsed back as XML and checked by MuJoCo when installed."""
     text = mjcf_text(network)
+    ET.fromstring(text)  # well-formed, or a bug here (ParseError, exit 3)
     try:
         import mujoco
     except ImportError:

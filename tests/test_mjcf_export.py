@@ -1,0 +1,332 @@
+"""`fingerlike export --mjcf` against a strict XML parser and MuJoCo itself.
+
+The witnesses are never our own formulas: expat (Python's strict, non-validating XML
+parser) for well-formedness; MuJoCo's compiled model for what the file holds (bodies,
+joints, geoms, sites, tendons, motors, path elements), against what the network file
+implies, counted here from its YAML; MuJoCo's moment arms (``ten_J``) over the joints'
+ranges and its actuator forces (``qfrc_actuator``) at random poses and inputs, against
+the network's G; MuJoCo's passive forces (``qfrc_spring``) of the element a refused
+spring's message says MuJoCo writes instead, against the network's S.
+"""
+
+from __future__ import annotations
+
+import random
+import re
+import xml.etree.ElementTree as ET
+import xml.parsers.expat
+from pathlib import Path
+
+import numpy as np
+import pytest
+import sympy
+import yaml
+from click.testing import CliRunner
+
+mujoco = pytest.importorskip("mujoco", reason="the `mujoco` package is not installed "
+                             "(pip install '.[test]' installs it)")
+
+from helpers.networks import NONLINEAR_BUNDLED  # noqa: E402
+
+from fingerlike_cli import api  # noqa: E402
+from fingerlike_cli.cli import main  # noqa: E402
+from fingerlike_cli.resources import bundled_networks  # noqa: E402
+
+REPO_ROOT = Path(__file__).resolve().parents[1]
+VIA_FINGER = (REPO_ROOT / "networks" / "via_finger.yaml").read_text(encoding="utf-8")
+EXPORTABLE_BUNDLED = ("via_finger",)  # every other bundled network is refused, at a place
+
+# One joint, one tendon round a pulley on it: the route's points and the joint's range vary.
+ONE_PULLEY = """\
+fingerlike: 1
+name: one_pulley
+configuration: [q1]
+inputs: [F1]
+nodes:
+  o: reference
+  n: mechanical
+  a: {actuator: [[M], [T]]}
+branches:
+  M: {type: force, value: VALUE, between: [o, a], cable: true}
+  T: {type: displacement, value: 0, between: [a, n]}
+geometry:
+  routes:
+    cable:
+      path: [M, T]
+      points:
+POINTS
+mechanism:
+  angles: relative
+  base_angle: BASE
+  links:
+    - {name: proximal, joint: q1, length: 0.04, mass: 0.01, com: 0.02, inertia: 1e-6, range: RANGE}
+"""
+OVER = """\
+        - {body: base, at: [-0.05, 0.006]}
+        - {body: base, at: [-0.012, 0.006]}
+        - {pulley: q1, radius: 0.008, turn: cw}
+        - {body: proximal, at: [0.012, 0.006]}"""
+OVER_BACKWARDS = """\
+        - {body: proximal, at: [0.012, 0.006]}
+        - {pulley: q1, radius: 0.008, turn: ccw}
+        - {body: base, at: [-0.012, 0.006]}
+        - {body: base, at: [-0.05, 0.006]}"""
+# A cable that comes back round the pulley (half a turn of arc): past q1 ≈ 0.47 it turns
+# round the axis by more than a full turn, its arc plus its straight parts' angles.
+BACK_P, BACK_Q, BACK_R = (0.05, 0.009), (0.03, -0.009), 0.008
+BACK = f"""\
+        - {{body: base, at: [{BACK_P[0]}, {BACK_P[1]}]}}
+        - {{pulley: q1, radius: {BACK_R}, turn: ccw}}
+        - {{body: proximal, at: [{BACK_Q[0]}, {BACK_Q[1]}]}}"""
+
+
+def one_pulley(points=OVER, joint_range="[-2.8, 0]", value="F1", base="0") -> str:
+    return (ONE_PULLEY.replace("POINTS", points).replace("RANGE", joint_range)
+            .replace("VALUE", value).replace("BASE", base))
+
+
+def chain(links: int, seed: int) -> str:
+    """A generated finger of ``links`` links: a flexor over via points, an extensor over a
+    pulley on every joint, and a tendon along the extensor's path backwards, tip to base."""
+    rng = random.Random(seed)
+    lengths = [round(rng.uniform(0.02, 0.045), 4) for _ in range(links)]
+    flexor = [{"body": "base", "at": [-0.06, -0.006]}, {"body": "base", "at": [-0.01, -0.006]}]
+    extensor = [{"body": "base", "at": [-0.06, 0.003]}, {"body": "base", "at": [-0.012, 0.003]}]
+    for j, length in enumerate(lengths, start=1):
+        flexor.append({"body": f"q{j}", "at": [0.008, -0.006]})
+        extensor += [{"pulley": f"q{j}", "radius": round(rng.uniform(0.004, 0.008), 4), "turn": "cw"},
+                     {"body": f"q{j}", "at": [0.009, 0.003]}]
+        if j < links:  # before the next joint
+            flexor.append({"body": f"q{j}", "at": [round(length - 0.008, 4), -0.006]})
+            extensor.append({"body": f"q{j}", "at": [round(length - 0.011, 4), 0.003]})
+    backwards = [dict(p, turn="ccw") if "turn" in p else p for p in reversed(extensor)]
+    network = {
+        "fingerlike": 1, "name": f"chain{links}",
+        "configuration": [f"q{j}" for j in range(1, links + 1)], "inputs": ["F1", "F2", "F3"],
+        "nodes": {"o": "reference", **{k: v for i in (1, 2, 3) for k, v in (
+            (f"n{i}", "mechanical"), (f"a{i}", {"actuator": [[f"M{i}"], [f"T{i}"]]}))}},
+        "branches": {k: v for i in (1, 2, 3) for k, v in (
+            (f"M{i}", {"type": "force", "value": f"F{i}", "between": ["o", f"a{i}"], "cable": True}),
+            (f"T{i}", {"type": "displacement", "value": 0, "between": [f"a{i}", f"n{i}"]}))},
+        "geometry": {"routes": {"flexor": {"path": ["M1", "T1"], "points": flexor},
+                                "extensor": {"path": ["M2", "T2"], "points": extensor},
+                                "backwards": {"path": ["M3", "T3"], "points": backwards}}},
+        "mechanism": {"angles": "relative", "links": [
+            {"name": f"l{j}", "joint": f"q{j}", "length": length, "mass": 0.01, "com": length / 2,
+             "inertia": 1e-6, "range": [-1.2, 0.3]} for j, length in enumerate(lengths, start=1)]},
+    }
+    return yaml.safe_dump(network, sort_keys=False, default_flow_style=None)
+
+
+# Link names that would break out of an attribute or a comment if pasted into the XML.
+INJECTION = ('x" pos="0 0 0"></body></worldbody><actuator><motor name="evil" tendon="F1" '
+             'gear="1000"/></actuator><worldbody><body name="y')
+HOSTILE_NAMES = {"proximal": INJECTION, "middle": "--><!-- m -", "distal": "d & <é> 'q' \"--\""}
+
+
+def hostile(names=HOSTILE_NAMES) -> str:
+    """via_finger with the link names ``names`` (old name -> new) and a title with `--`."""
+    text = VIA_FINGER.split("\nexpect:")[0] + "\n"
+    text = text.replace("title: Three-joint finger", "title: A -- finger -->")
+    for joint, (old, new) in zip(("phi1", "phi2", "phi3"), names.items()):
+        text = text.replace(f"body: {old},", f"body: {joint},")
+        quoted = "'" + new.replace("'", "''") + "'"
+        text = text.replace(f"{{name: {old}, joint:", f"{{name: {quoted}, joint:")
+    return text
+
+
+NETWORKS = {"via_finger": VIA_FINGER, "one_pulley": one_pulley(), "chain4": chain(4, seed=1),
+            "hostile_names": hostile()}
+
+
+def write(tmp_path, text, name="net.yaml") -> Path:
+    path = tmp_path / name
+    path.write_text(text, encoding="utf-8")
+    return path
+
+
+def export(tmp_path, text) -> Path:
+    """The exported model of the network ``text`` (the CLI must succeed)."""
+    out = tmp_path / "out"
+    result = CliRunner().invoke(main, ["export", str(write(tmp_path, text)), "--mjcf", "-o", str(out)])
+    assert result.exit_code == 0, result.output
+    (xml,) = out.glob("*.xml")
+    return xml
+
+
+def refused(tmp_path, text) -> str:
+    """The CLI's located error for the network ``text``; nothing may be written."""
+    out = tmp_path / "out"
+    path = write(tmp_path, text)
+    result = CliRunner().invoke(main, ["export", str(path), "--mjcf", "-o", str(out)])
+    assert result.exit_code == 1, result.output
+    assert "Traceback" not in result.output
+    assert re.search(rf"^{re.escape(str(path))}:\d+:\d+: error: ", result.output, re.M), result.output
+    assert not out.exists() or not any(out.iterdir())
+    return result.output
+
+
+def dense(m, d) -> np.ndarray:
+    """MuJoCo's tendon Jacobian ten_J (∂L/∂q), dense (ntendon, nv)."""
+    J = np.zeros((m.ntendon, m.nv))
+    mujoco.mju_sparse2dense(J, d.ten_J, m.ten_J_rownnz, m.ten_J_rowadr, m.ten_J_colind)
+    return J
+
+
+def at_pose(m, d, network, q, ctrl=None):
+    for name, value in zip(network.configuration, q):
+        d.qpos[m.jnt_qposadr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, name)]] = value
+    if ctrl is not None:
+        for name, value in zip(network.inputs, ctrl):
+            d.ctrl[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, name)] = value
+    mujoco.mj_forward(m, d)
+    return [m.jnt_dofadr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, n)]
+            for n in network.configuration]
+
+
+def G_and_S(network):
+    """Numeric G(q) and S(q) of the network, from its symbolic solution."""
+    torques = api.solve(network)
+    values = {network.symbols[p.name]: p.value for p in network.parameters if p.value is not None}
+    q = network.configuration_symbols
+    G = sympy.lambdify(q, torques.G.xreplace(values), "numpy")
+    S = sympy.lambdify(q, torques.S.xreplace(values), "numpy")
+    return (lambda *v: np.array(G(*v), dtype=float)), (lambda *v: np.array(S(*v), dtype=float).ravel())
+
+
+def poses(network, count=60, seed=3):
+    """Random poses within the joints' ranges, with every corner of the box of ranges."""
+    ranges = [network.mechanism.ranges()[n] for n in network.configuration]
+    rng = np.random.default_rng(seed)
+    low, high = np.array(ranges).T
+    corners = [np.where(np.array([(k >> i) & 1 for i in range(len(ranges))]), high, low)
+               for k in range(2 ** min(len(ranges), 4))]
+    return np.vstack([*corners, low + (high - low) * rng.random((count, len(ranges)))])
+
+
+def arm_error(xml, network, qs) -> float:
+    """Largest |MuJoCo's moment arm + G| over ``qs``, relative to the largest moment arm."""
+    m = mujoco.MjModel.from_xml_path(str(xml))
+    d = mujoco.MjData(m)
+    G, _ = G_and_S(network)
+    tendons = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_TENDON, u) for u in network.inputs]
+    worst, largest = 0.0, 0.0
+    for q in qs:
+        dofs = at_pose(m, d, network, q)
+        arms = dense(m, d)[np.ix_(tendons, dofs)]  # (inputs, joints)
+        worst = max(worst, np.abs(arms + G(*q).T).max())
+        largest = max(largest, np.abs(arms).max())
+    return worst / largest
+
+
+# -- 1. well-formed, escaped ------------------------------------------------------------
+
+@pytest.mark.parametrize("name", NETWORKS)
+def test_every_export_parses_with_a_strict_xml_parser(tmp_path, name):
+    text = export(tmp_path, NETWORKS[name]).read_text(encoding="utf-8")
+    parser = xml.parsers.expat.ParserCreate()
+    comments = []
+    parser.CommentHandler = comments.append
+    parser.Parse(text, True)  # raises ExpatError on anything not well-formed
+    assert comments, "the model says where it comes from"
+    for comment in comments:
+        assert "--" not in comment and not comment.endswith("-")
+
+
+@pytest.mark.parametrize("names", [
+    {"proximal": INJECTION, "middle": "middle", "distal": "distal"},  # pasted, it loaded: gear 1000
+    HOSTILE_NAMES,
+], ids=["injection", "hostile"])
+def test_hostile_link_names_stay_body_names(tmp_path, names):
+    m = mujoco.MjModel.from_xml_path(str(export(tmp_path, hostile(names))))
+    bodies = [mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_BODY, b) for b in range(m.nbody)]
+    assert bodies == ["world", *names.values()]
+    assert m.nu == 3 and list(m.actuator_gear[:, 0]) == [-1.0, -1.0, -1.0]
+    assert [mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_ACTUATOR, a) for a in range(m.nu)] == \
+        ["F1", "F2", "F3"]
+
+
+@pytest.mark.parametrize("names, message", [
+    (("proximal", "proximal", "distal"), "names the body of the link of `phi1` too"),
+    (("world", "middle", "distal"), "`world`, MuJoCo's name for the base"),
+    (("phi2", None, "distal"), "names the body of the link of `phi1` too"),
+    (("''", "middle", "distal"), "is empty"),
+    (('"pro\\nx"', "middle", "distal"), "named `pro\\nx`, which holds the unprintable character U+000A"),
+])
+def test_body_names_mujoco_cannot_hold_are_refused_at_the_link(tmp_path, names, message):
+    text = VIA_FINGER.split("\nexpect:")[0] + "\n"
+    for joint, old, new in zip(("phi1", "phi2", "phi3"), ("proximal", "middle", "distal"), names):
+        text = text.replace(f"body: {old},", f"body: {joint},")
+        text = text.replace(f"{{name: {old}, joint:", "{joint:" if new is None else f"{{name: {new}, joint:")
+    output = refused(tmp_path, text)
+    assert message in output and "give the link a `name` of its own" in output
+    assert len(output.strip().splitlines()) == 1  # one line: the name shown escaped
+
+
+# -- 4. the model holds exactly what the network implies ----------------------------------
+
+def implied(text) -> dict:
+    """MuJoCo's element counts that the network file implies, read from its YAML alone."""
+    doc = yaml.safe_load(text)
+    links, inputs = doc["mechanism"]["links"], doc["inputs"]
+    joint_of = {"base": 0, **{link["joint"]: j for j, link in enumerate(links, 1)},
+                **{link.get("name"): j for j, link in enumerate(links, 1) if link.get("name")}}
+
+    def key(p):
+        return (joint_of[p["body"]], *map(float, p["at"]))
+    points, pulleys, passes, path = set(), set(), set(), 0
+    routes = doc["geometry"]["routes"]
+    for route in routes.values():
+        items = route["points"]
+        for i, p in enumerate(items):
+            if "pulley" in p:
+                pulleys.add((p["pulley"], float(p["radius"])))
+                passes.add((p["pulley"], float(p["radius"]), p["turn"], key(items[i - 1]), key(items[i + 1])))
+            else:
+                points.add(key(p))
+    # each tendon's path: its route's items; two routes through a pulley element: their
+    # common points up to the last one before they part (or before the shorter one's
+    # insertion) that is not a pulley, then for each route a pulley element, that point again
+    # and the rest of the route
+    starts = {}
+    for route in routes.values():
+        starts.setdefault(route["path"][0], []).append(route["points"])
+    for first in starts.values():
+        if len(first) == 1:
+            path += len(first[0])
+            continue
+        a, b = first
+        shared = 0
+        while shared < min(len(a), len(b)) - 1 and a[shared] == b[shared]:
+            shared += 1
+        while "pulley" in a[shared - 1]:
+            shared -= 1
+        path += shared + (2 + len(a) - shared) + (2 + len(b) - shared)
+    return {"nbody": 1 + len(links), "njnt": len(links), "ngeom": len(links) + len(pulleys),
+            "nsite": len(points) + len(passes), "ntendon": len(inputs), "nu": len(inputs),
+            "nwrap": path}
+
+
+@pytest.mark.parametrize("name", NETWORKS)
+def test_the_model_holds_only_what_the_network_implies(tmp_path, name):
+    xml = export(tmp_path, NETWORKS[name])
+    m = mujoco.MjModel.from_xml_path(str(xml))
+    counts = implied(NETWORKS[name])
+    assert {k: int(getattr(m, k)) for k in counts} == counts
+    tags = [element.tag for element in ET.parse(xml).iter()]  # the file, element by element
+    assert tags.count("body") == counts["nbody"] - 1 and tags.count("joint") == counts["njnt"]
+    assert tags.count("motor") == counts["nu"] and tags.count("spatial") == counts["ntendon"]
+    assert set(tags) <= {"mujoco", ET.Comment, "compiler", "option", "worldbody", "body", "joint",
+                         "inertial", "geom", "site", "tendon", "spatial", "pulley", "actuator", "motor"}
+
+
+@pytest.mark.parametrize("path", [p for p in bundled_networks() if p.stem not in NONLINEAR_BUNDLED],
+                         ids=lambda p: p.stem)
+def test_every_bundled_network_exports_or_is_refused_at_a_place(tmp_path, path):
+    result = CliRunner().invoke(main, ["export", str(path), "--mjcf", "-o", str(tmp_path / "out")])
+    if path.stem in EXPORTABLE_BUNDLED:
+        assert result.exit_code == 0, result.output
+    else:
+        assert result.exit_code == 1 and "Traceback" not in result.output
+        assert re.search(rf"^{re.escape(str(path))}:\d+:\d+: error: ", result.output, re.M), result.output
+        assert not (tmp_path / "out").exists()
