@@ -8,9 +8,10 @@ What MuJoCo can express, one to one:
   pulley: a cylinder geom of its radius on the joint, in the body before the joint,
   wrapped by the tendon on the side of a side site at the middle of the arc
   (MuJoCo's cylinder wrap is tangent, arc, tangent, as :mod:`via_points` computes it);
-* each input u: a force branch from the reference, ``value: u``, pulling one
-  spatial tendon, and a motor on that tendon with gear −1 (its control is the
-  tendon's tension; MuJoCo's generalized force ten_Jᵀ·(−u) = −(∂ℓ/∂θ)ᵀu = G u);
+* each input u: the force branch ``value: g*u`` (g a number, usually 1) from the
+  reference that starts a route, as a spatial tendon along the route and a motor on
+  it named after the input, with gear −g: its control is u, and MuJoCo's generalized
+  force ten_Jᵀ·(−g·u) = −g·(∂ℓ/∂θ)ᵀu is G's column times u;
 * a pulley element whose axle is the node the force pulls: a ``<pulley divisor="2">``
   split of that tendon into its two routes' branches after their shared points
   (MuJoCo's length ℓ₀ + (ℓ_a + ℓ_b)/2 is the average of the two routes).
@@ -21,7 +22,7 @@ per distinct way a route passes one, one tendon and one motor per input.
 
 Anything else is an :class:`MjcfExportError` naming the branch or route and why: a
 spring (MuJoCo's tendon stiffness acts on a whole tendon, not on a piece in series with
-it), a general law, a controlled source, a force that is not one input, a route without
+it), a general law, a controlled source, a force that is not one input times a number, a route without
 points or that no input pulls, absolute angles.  Names reach the XML only as
 attribute values, written by ElementTree (escaped), and a body name must be one MuJoCo
 takes (printable, not `world`, not another body's).
@@ -99,15 +100,18 @@ def _forces(network, values) -> dict:
                                       "make the input a force")
             continue
         names = [getattr(u, "name", str(u)) for u in law.phi]
-        gain = list(law.phi.values())[0] / law.lam.get(b.name, 1) if len(names) == 1 else None
-        if len(names) != 1 or names[0] not in inputs or law.mu != 0 or gain not in (1, -1):
+        if len(names) != 1 or names[0] not in inputs or law.mu != 0:
             raise MjcfExportError(b.loc, f"branch `{b.name}`: a force MuJoCo can drive is "
-                                  "exactly one input (`value: F1`), pulled by one motor")
+                                  "one input times a number (`value: F1`), pulled by one motor")
+        gain = _number(list(law.phi.values())[0] / law.lam.get(b.name, 1), values, b.loc,
+                       f"the gain of the input in branch `{b.name}`")
+        if gain == 0:
+            raise MjcfExportError(b.loc, f"branch `{b.name}` multiplies its input by 0")
         if names[0] in forces:
             raise MjcfExportError(b.loc, f"the input `{names[0]}` drives both `{forces[names[0]][0].name}` "
                                   f"and `{b.name}`: a MuJoCo motor pulls one tendon; give each "
                                   "force an input of its own")
-        forces[names[0]] = (b, -1.0)
+        forces[names[0]] = (b, -gain)
     return forces
 
 

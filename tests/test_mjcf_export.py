@@ -263,6 +263,30 @@ def test_body_names_mujoco_cannot_hold_are_refused_at_the_link(tmp_path, names, 
     assert len(output.strip().splitlines()) == 1  # one line: the name shown escaped
 
 
+# -- 3. the motors' gear: MuJoCo's actuator forces are G u --------------------------------
+
+@pytest.mark.parametrize("text", [
+    VIA_FINGER, chain(4, seed=1), one_pulley(joint_range="[-1.5, 0]"),
+    one_pulley(joint_range="[-1.5, 0]", value="-F1"),  # pushes: gear +1 (gear -1 gave -G u)
+    one_pulley(joint_range="[-1.5, 0]", value="2*F1"),  # twice the input: gear -2
+    VIA_FINGER.replace("between: [o, af]", "between: [af, o]"),
+], ids=["via_finger", "chain4", "one_pulley", "minus_F1", "twice_F1", "reversed_branch"])
+def test_mujoco_actuator_forces_are_G_times_u(tmp_path, text):
+    network = api.load(str(write(tmp_path, text)))
+    m = mujoco.MjModel.from_xml_path(str(export(tmp_path, text)))
+    d = mujoco.MjData(m)
+    G, _ = G_and_S(network)
+    rng = np.random.default_rng(11)
+    worst, largest = 0.0, 0.0
+    for q in poses(network, count=30):
+        u = rng.uniform(0, 50, len(network.inputs))
+        dofs = at_pose(m, d, network, q, ctrl=u)
+        expected = G(*q) @ u
+        worst = max(worst, np.abs(d.qfrc_actuator[dofs] - expected).max())
+        largest = max(largest, np.abs(expected).max())
+    assert largest > 0.01 and worst < 1e-9 * largest
+
+
 # -- 4. the model holds exactly what the network implies ----------------------------------
 
 def implied(text) -> dict:
