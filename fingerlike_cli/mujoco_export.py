@@ -6,8 +6,7 @@ What MuJoCo can express, one to one:
   (its `range`), the link's mass, centre of mass and inertia, gravity;
 * a route's points: sites on the base (the world body) or on the links; a joint
   pulley: a cylinder geom of its radius on the joint, in the body before the joint,
-  wrapped by the tendon on the side of a side site at the middle of the arc
-  (MuJoCo's cylinder wrap is tangent, arc, tangent, as :mod:`via_points` computes it);
+  wrapped by the tendon on the side a side site picks (see *Side sites* below);
 * each input u: the force branch ``value: g*u`` (g a number, usually 1) from the
   reference that starts a route, as a spatial tendon along the route and a motor on
   it named after the input, with gear −g: its control is u, and MuJoCo's generalized
@@ -19,6 +18,19 @@ What MuJoCo can express, one to one:
 The model holds nothing else: one body, hinge and (visual) capsule per link, one site
 per distinct point, one cylinder per distinct (joint, radius) pulley and one side site
 per distinct way a route passes one, one tendon and one motor per input.
+
+Side sites.  Since MuJoCo 4.1 a cylinder's side site s makes the tendon the shortest
+path from the point P before the cylinder to the point Q after it with the winding
+angle round the axis of the polyline P → s → Q, whose two legs each turn by less than
+π (the XML reference, ``sidesite``).  The network's cable round a pulley turns round
+the axis by Ω = its two tangents' angles plus its arc, which must be that winding, so
+MuJoCo follows it while Ω < 2π and never past a full turn.  The point on the body
+before the joint and the side site are fixed together; the point on the body after it
+turns with the joint, so Ω changes by the joint's angle and the leg from the moving
+point spans Ω_min − c .. Ω_max − c when the fixed leg is c.  c = Ω_max/2 keeps both
+legs at least π − Ω_max/2 short of ±π (no site does better), so where Ω stays below 2π over
+the joint's range the export follows the network exactly, and where it reaches 2π
+within it no side site does: the export is refused with the angle where it does.
 
 Anything else is an :class:`MjcfExportError` naming the branch or route and why: a
 spring (MuJoCo's tendon stiffness acts on a whole tendon, not on a piece in series with
@@ -35,9 +47,11 @@ import xml.etree.ElementTree as ET
 
 from .errors import Diagnostic, FingerlikeError, SourceLocation
 
+FULL_TURN = 2 * math.pi
+SIDE_MARGIN = 1e-6  # rad: how near ±π a side site's legs may come (floating point, not physics)
 COMMENT = (" written by fingerlike (export, MJCF) from the network {name}: the mechanism's "
            "chain in the x-y plane, hinges about z; each motor's control is its input, a tendon "
-           "tension in N ")
+           "tension in N; side sites follow the rule of MuJoCo 4.1 and later ")
 
 
 class MjcfExportError(FingerlikeError):
@@ -314,21 +328,57 @@ class _Writer:
         return self.geoms[key], self.sides[side]
 
     def side_site(self, route, before, pulley, after, radius) -> tuple:
-        """Where the side site goes, in the body before the joint: the middle of the arc from
-        the point on that body to the other, seen from the axis, at the middle of the range."""
+        """Where the side site goes, in the body before the joint (module docstring: Side sites)."""
         j, turn = pulley.joint, pulley.turn
         link = self.mech.links[j - 1]
-        first, second = before, after
-        if before.body == j:  # walking towards the base: mirror
-            first, second, turn = after, before, -turn
-        low, high = (float(v) for v in link.range) if link.range is not None else (0.0, 0.0)
-        px, py = self.point(first)
-        qx, qy = self.point(second)
-        a = math.atan2(py, px - self.centre(j))
-        b = math.atan2(qy, qx) + (low + high) / 2 + (self.base if j == 1 else 0.0)
-        sweep = (b - a) % (2 * math.pi) if turn > 0 else -((a - b) % (2 * math.pi))
-        middle = a + sweep / 2
-        return (self.centre(j) + 2 * radius * math.cos(middle), 2 * radius * math.sin(middle))
+        if link.range is None:
+            raise MjcfExportError(pulley.loc, f"route `{route.name}` wraps a pulley on the joint "
+                                  f"`{link.joint}`, which has no `range`: MuJoCo's hinge would turn "
+                                  "without limit, and the cable past a full turn round the pulley, "
+                                  "where no side site keeps it on its side; give the link a `range`")
+        low, high = (float(v) for v in link.range)
+        mid = (low + high) / 2
+
+        def polar(point):  # angle and distance from the axis at mid-range, in the cylinder's frame
+            x, y = self.point(point)
+            if point.body == j:  # on the body after the joint: turned by the joint
+                c, s = math.cos(self.base * (j == 1) + mid), math.sin(self.base * (j == 1) + mid)
+                x, y = c * x - s * y, s * x + c * y
+            else:
+                x -= self.centre(j)
+            return math.atan2(y, x), math.hypot(x, y)
+
+        (a, d_before), (b, d_after) = polar(before), polar(after)
+        tangents = math.acos(radius / d_before) + math.acos(radius / d_after)
+        winding = tangents + (turn * (b - a) - tangents) % FULL_TURN  # Ω at mid-range
+        slope = turn if after.body == j else -turn  # dΩ/dq: the point after the joint turns with q
+        most = winding + (high - low) / 2
+        if most > FULL_TURN - 2 * SIDE_MARGIN:
+            raise self.full_turn(route, link, pulley, winding, slope, (low, high))
+        fixed, sign = (a, turn) if after.body == j else (b, -turn)
+        angle = fixed + sign * most / 2  # the fixed leg c = Ω_max/2, from the fixed point
+        return (self.centre(j) + 2 * radius * math.cos(angle), 2 * radius * math.sin(angle))
+
+    def full_turn(self, route, link, pulley, winding, slope, bounds) -> MjcfExportError:
+        """The error for a cable that turns a full turn round its pulley within the range."""
+        low, high = bounds
+        q = link.joint
+        at = (low + high) / 2 + (FULL_TURN - winding) / slope  # where Ω = 2π
+        if low <= at <= high:
+            where = (f"at `{q}` = {at:.6g} rad, within the joint's range [{low:g}, {high:g}], and "
+                     f"more towards {high if slope > 0 else low:g}")
+            inside = math.floor(at * 1e4) / 1e4 if slope > 0 else math.ceil(at * 1e4) / 1e4
+            fix = f"narrow the range to {'end' if slope > 0 else 'start'} at {inside:g}"
+        else:
+            where = f"over all of the joint's range [{low:g}, {high:g}]"
+            fix = "narrow the range"
+        return MjcfExportError(pulley.loc, f"route `{route.name}`: its cable turns a full turn (2π "
+                               "rad: its arc plus the angles its two straight parts make at the "
+                               f"axis) round the pulley on `{q}` {where}: a MuJoCo side site keeps "
+                               "a tendon on its side of a cylinder only for less than a full turn, "
+                               "so past that angle MuJoCo's tendon jumps off the pulley or to its "
+                               f"other side; {fix}, or move the points beside the pulley so that "
+                               "the cable turns less")
 
 
 def mjcf_files(network) -> dict:

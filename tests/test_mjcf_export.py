@@ -11,8 +11,12 @@ spring's message says MuJoCo writes instead, against the network's S.
 
 from __future__ import annotations
 
+import math
+import os
 import random
 import re
+import subprocess
+import sys
 import xml.etree.ElementTree as ET
 import xml.parsers.expat
 from pathlib import Path
@@ -261,6 +265,86 @@ def test_body_names_mujoco_cannot_hold_are_refused_at_the_link(tmp_path, names, 
     output = refused(tmp_path, text)
     assert message in output and "give the link a `name` of its own" in output
     assert len(output.strip().splitlines()) == 1  # one line: the name shown escaped
+
+
+# -- 2. pulleys keep their side ----------------------------------------------------------
+
+def test_a_cable_past_a_full_turn_round_its_pulley_is_refused_with_the_angle(tmp_path):
+    path = write(tmp_path, one_pulley(BACK, "[-1, 1]"))
+    out = tmp_path / "out"
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(filter(None, [str(REPO_ROOT), os.environ.get("PYTHONPATH")])),
+               PYTHONIOENCODING="utf-8")
+    done = subprocess.run([sys.executable, "-m", "fingerlike_cli.cli", "export", str(path), "--mjcf",
+                           "-o", str(out)], cwd=tmp_path, env=env, capture_output=True, text=True,
+                          encoding="utf-8", timeout=300)
+    assert done.returncode == 1 and "Traceback" not in done.stderr and not out.exists()
+    found = re.fullmatch(rf"{re.escape(str(path))}:(\d+):\d+: error: route `cable`: .* round the pulley "
+                         r"on `q1` at `q1` = (-?[\d.]+) rad, within the joint's range \[-1, 1\].*"
+                         r"narrow the range to end at (-?[\d.]+), .*\n", done.stderr, re.S)
+    assert found, done.stderr
+    lines = path.read_text().splitlines()
+    assert "pulley: q1" in lines[int(found.group(1)) - 1]  # located at the pulley
+    # by hand: the cable turns round the axis by (its arc plus) the angles P and Q make at the
+    # axis; from P counterclockwise to Q turned by q, that is 2π at q = θ_P − θ_Q (mod 2π)
+    full = (math.atan2(BACK_P[1], BACK_P[0]) - math.atan2(BACK_Q[1], BACK_Q[0])) % (2 * math.pi)
+    assert float(found.group(2)) == pytest.approx(full, abs=1e-5)
+    assert full - 1e-4 <= float(found.group(3)) < full  # the advice stops short of it
+
+
+def back_model(side_angle: float) -> str:
+    """The refused network's geometry by hand, with its side site at ``side_angle``."""
+    s = 2 * BACK_R
+    return f"""<mujoco><compiler angle="radian"/><worldbody>
+  <site name="p" pos="{BACK_P[0]} {BACK_P[1]} 0"/>
+  <site name="side" pos="{s * math.cos(side_angle)} {s * math.sin(side_angle)} 0"/>
+  <geom name="c" type="cylinder" size="{BACK_R} 0.002" contype="0" conaffinity="0"/>
+  <body><joint name="q1" type="hinge" axis="0 0 1"/><inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/>
+    <site name="q" pos="{BACK_Q[0]} {BACK_Q[1]} 0"/></body></worldbody>
+  <tendon><spatial name="t"><site site="p"/><geom geom="c" sidesite="side"/><site site="q"/></spatial></tendon>
+</mujoco>"""
+
+
+def test_past_that_angle_no_side_site_gives_the_networks_moment_arm(tmp_path):
+    output = refused(tmp_path, one_pulley(BACK, "[-1, 1]"))
+    angle = float(re.search(r"at `q1` = (-?[\d.]+) rad", output).group(1))
+    network = api.load(str(write(tmp_path, one_pulley(BACK, "[-1, 0.3]"), "narrow.yaml")))
+    G, _ = G_and_S(network)
+    ours = -G(0.0)[0, 0]  # ∂ℓ/∂q1: a pulley's radius, whatever the angle
+    matched = {}
+    for k in range(360):  # side sites every degree round the axis
+        m = mujoco.MjModel.from_xml_string(back_model(2 * math.pi * k / 360))
+        d = mujoco.MjData(m)
+        for q in (angle - 0.05, angle + 0.05, angle + 0.3):
+            d.qpos[0] = q
+            mujoco.mj_forward(m, d)
+            matched.setdefault(q, []).append(abs(dense(m, d)[0, 0] - ours) < 1e-9)
+    assert any(matched[angle - 0.05])  # just before the angle, some side site follows the network
+    assert not any(matched[angle + 0.05]) and not any(matched[angle + 0.3])  # past it, none does
+
+
+@pytest.mark.parametrize("text", [
+    one_pulley(),  # [-2.8, 0]: with the side site mid-way between the points MuJoCo flipped at -2.7345
+    one_pulley(OVER_BACKWARDS),
+    one_pulley(base="-0.3"),
+    one_pulley(BACK, "[-1, 0.46]"),  # stops just before the full turn
+    VIA_FINGER, chain(4, seed=1), chain(2, seed=5),
+], ids=["over", "backwards", "base_angle", "back_narrowed", "via_finger", "chain4", "chain2"])
+def test_a_pulley_that_keeps_its_side_agrees_with_mujoco_over_the_whole_range(tmp_path, text):
+    xml = export(tmp_path, text)
+    network = api.load(str(write(tmp_path, text)))
+    if len(network.configuration) == 1:
+        low, high = network.mechanism.ranges()["q1"]
+        qs = [(low + (high - low) * k / 400,) for k in range(401)]
+    else:
+        qs = poses(network, count=150)
+    assert arm_error(xml, network, qs) < 1e-9
+
+
+def test_a_pulley_on_a_joint_without_a_range_is_refused(tmp_path):
+    text = one_pulley().replace(", range: [-2.8, 0]", "")
+    assert "range" not in text.split("mechanism:")[1]
+    output = refused(tmp_path, text)
+    assert "the joint `q1`, which has no `range`" in output and "give the link a `range`" in output
 
 
 # -- 3. the motors' gear: MuJoCo's actuator forces are G u --------------------------------
