@@ -32,9 +32,10 @@ legs at least π − Ω_max/2 short of ±π (no site does better), so where Ω s
 the joint's range the export follows the network exactly, and where it reaches 2π
 within it no side site does: the export is refused with the angle where it does.
 
-Anything else is an :class:`MjcfExportError` naming the branch or route and why: a
-spring (MuJoCo's tendon stiffness acts on a whole tendon, not on a piece in series with
-it), a general law, a controlled source, a force that is not one input times a number, a route without
+A spring is refused with what MuJoCo writes instead, for the spring where it is (see
+:func:`_spring_message`).  Anything else MuJoCo cannot express is an
+:class:`MjcfExportError` naming the branch or route and why: a general law, a
+controlled source, a force that is not one input times a number, a route without
 points or that no input pulls, absolute angles.  Names reach the XML only as
 attribute values, written by ElementTree (escaped), and a body name must be one MuJoCo
 takes (printable, not `world`, not another body's).
@@ -95,9 +96,7 @@ def _forces(network, values) -> dict:
     for b in network.branches:
         law = b.law
         if b.type == "spring":
-            raise MjcfExportError(b.loc, f"branch `{b.name}` is a spring: MuJoCo's tendon "
-                                  "stiffness acts on a whole tendon, not on a piece in series "
-                                  "with it, so the model cannot express it")
+            raise MjcfExportError(b.loc, _spring_message(network, b, values))
         if b.type not in ("force", "displacement", "pulley"):
             raise MjcfExportError(b.loc, f"branch `{b.name}` has a general law, which MuJoCo's "
                                   "tendons and actuators cannot express")
@@ -127,6 +126,88 @@ def _forces(network, values) -> dict:
                                   "force an input of its own")
         forces[names[0]] = (b, -gain)
     return forces
+
+
+def _spring_message(network, spring, values) -> str:
+    """Why the spring cannot be exported, and what MuJoCo writes instead for a spring there.
+
+    In series with a force (on every route the force pulls) a spring carries that force
+    and changes neither G nor S: a displacement of 0 is the same network.  On some of a
+    force's routes only, springs share the force out by stiffness and stretch: MuJoCo has
+    nothing for that.  Alone on a route no force pulls, it is an elastic tendon of its
+    own, MuJoCo's tendon `stiffness` and `springlength` (or a joint's `stiffness` and
+    `springref`), as :func:`_passive_spring` says.
+    """
+    head = f"branch `{spring.name}` is a spring, and MuJoCo's tendons do not stretch"
+    on = [r for r in network.routes if spring.name in r.branches]
+    forces = {r.branches[0] for r in on if network.branch(r.branches[0]).type == "force"}
+    if len(forces) == 1:
+        force = forces.pop()
+        if all(spring.name in r.branches for r in network.routes if r.branches[0] == force):
+            return (f"{head}: in series with the force `{force}` (on every route it pulls) it "
+                    "carries that force whatever its stiffness, and changes neither G nor S: write "
+                    "it as `{type: displacement, value: 0}` to export the network")
+        return (f"{head}: on some of the routes the force `{force}` pulls and not others, the "
+                "springs share its pull out by their stiffness and stretch (a share of G and a "
+                "term of S), which MuJoCo cannot: its `<pulley divisor>` split shares a tension "
+                "in fixed ratios and adds no S")
+    if len(on) == 1 and not forces:
+        passive = _passive_spring(network, spring, on[0], values)
+        if passive:
+            return (f"{head}: alone on the route `{on[0].name}`, which no force pulls, it is an "
+                    f"elastic tendon, which MuJoCo writes as {passive}; `export --mjcf` writes "
+                    "only the tendons the inputs pull, so add it to the model by hand")
+    where = "here it is neither" if on else "no route of the network's `geometry` passes it"
+    return (f"{head}: MuJoCo writes a spring as a tendon of its own (a tendon's `stiffness` and "
+            "`springlength`, or a joint's `stiffness` and `springref`) where it is the only "
+            "branch that stretches on a route no force pulls, and in series with a force it "
+            f"changes neither G nor S (write it as a displacement of 0); {where}")
+
+
+def _passive_spring(network, spring, route, values) -> str | None:
+    """MuJoCo's element for ``spring`` alone on ``route`` (beside it only displacements), or None.
+
+    The spring's stretch is the route's length ℓ less the displacements' values d
+    (its force k·(ℓ − d − x₀)), so a tendon of length ℓ with `stiffness` k and
+    `springlength` x₀ + d is the same; a length c·q + e of one joint is a joint
+    spring, torque −k·c·(c·q + e − d − x₀): `stiffness` k·c², `springref`
+    (x₀ + d − e)/c; a length Σ cᵢ·qᵢ + e is a fixed tendon with `coef`s cᵢ.
+    """
+    import sympy
+
+    others = [network.branch(n) for n in route.branches if n != spring.name]
+    if any(b.type != "displacement" or b.law.phi for b in others):
+        return None
+    law, name = spring.law, spring.name
+    try:
+        k = _number(-law.gamma[name] / law.lam[name], values, spring.loc, "the stiffness")
+        rest = _number(law.mu / law.gamma[name], values, spring.loc, "the rest length")
+        rest += sum(_number(b.law.mu, values, b.loc, "a displacement") for b in others)
+    except MjcfExportError:
+        return None
+    if route.points:
+        return (f'a `<spatial>` tendon through the route\'s points with stiffness="{k:.12g}" and '
+                f'springlength="{rest:.12g}" (the spring\'s rest length plus the displacements\' '
+                "values along the route)")
+    joints = [network.symbols[q] for q in network.configuration]
+    length = sympy.expand(route.length.xreplace(values))
+    coefficients = {q: length.coeff(q) for q in joints if length.has(q)}
+    offset = length.xreplace({q: 0 for q in joints})
+    if not coefficients or (length - offset - sum(c * q for q, c in coefficients.items())) != 0 \
+            or any(c.free_symbols or offset.free_symbols for c in coefficients.values()):
+        return (f'a `<spatial>` tendon with stiffness="{k:.12g}" and springlength="{rest:.12g}" '
+                "through points that give the route's length")
+    if len(coefficients) == 1:
+        (q, c), = coefficients.items()
+        c = float(c)
+        return (f'the joint `{q.name}`\'s stiffness="{k * c * c:.12g}" and '
+                f'springref="{(rest - float(offset)) / c:.12g}" (the route\'s length is '
+                f"{c:.12g}·{q.name} + {float(offset):.12g}: stiffness k·c², springref "
+                "(rest length + displacements − offset)/c)")
+    coefs = ", ".join(f'`{q.name}` coef="{float(c):.12g}"' for q, c in coefficients.items())
+    return (f'a `<fixed>` tendon of the joints {coefs} with stiffness="{k:.12g}" and '
+            f'springlength="{rest - float(offset):.12g}" (the route\'s length is linear in the '
+            "joint angles)")
 
 
 def mjcf_text(network) -> str:

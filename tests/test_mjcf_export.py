@@ -438,3 +438,111 @@ def test_every_bundled_network_exports_or_is_refused_at_a_place(tmp_path, path):
         assert result.exit_code == 1 and "Traceback" not in result.output
         assert re.search(rf"^{re.escape(str(path))}:\d+:\d+: error: ", result.output, re.M), result.output
         assert not (tmp_path / "out").exists()
+
+
+# -- 5. a spring says what MuJoCo writes instead ------------------------------------------
+
+def test_a_spring_in_series_with_a_force_says_to_write_a_displacement(tmp_path):
+    springy = VIA_FINGER.split("\nexpect:")[0].replace(
+        "Tf: {type: displacement, value: 0, between: [af, nf]}",
+        "Tf: {type: spring, stiffness: 1000, rest_length: 0.02, between: [af, nf]}") + "\n"
+    output = refused(tmp_path, springy)
+    assert "branch `Tf` is a spring" in output and "in series with the force `Mf`" in output
+    assert "write it as `{type: displacement, value: 0}`" in output
+    # done as it says, MuJoCo's forces are the springy network's G u (and its S is 0)
+    network = api.load(str(write(tmp_path, springy, "springy.yaml")))
+    G, S = G_and_S(network)
+    m = mujoco.MjModel.from_xml_path(str(export(tmp_path, VIA_FINGER)))
+    d = mujoco.MjData(m)
+    for q in poses(network, count=10):
+        dofs = at_pose(m, d, network, q, ctrl=[3.0, 5.0, 7.0])
+        assert np.abs(d.qfrc_actuator[dofs] - G(*q) @ [3.0, 5.0, 7.0]).max() < 1e-12
+        assert not S(*q).any()
+
+
+def with_ligament(route: str, text=None, between="[o, nl]") -> str:
+    """The network ``text`` (``one_pulley()``) and a spring from the reference to a node of
+    its own, alone on ``route``."""
+    text = (text or one_pulley()).replace("  o: reference\n", "  o: reference\n  nl: mechanical\n")
+    text = text.replace("geometry:", "  K: {type: spring, stiffness: 400, rest_length: 0.03, "
+                        f"between: {between}}}\ngeometry:")
+    return text.replace("mechanism:", f"    ligament:\n      path: [K]\n{route}\nmechanism:")
+
+
+def spring_force_error(network, m) -> float:
+    """Largest |MuJoCo's qfrc_spring − S| over poses, relative to the largest S."""
+    d = mujoco.MjData(m)
+    _, S = G_and_S(network)
+    worst, largest = 0.0, 0.0
+    for q in poses(network, count=20):
+        dofs = at_pose(m, d, network, q)
+        worst = max(worst, np.abs(d.qfrc_spring[dofs] - S(*q)).max())
+        largest = max(largest, np.abs(S(*q)).max())
+    assert largest > 1e-3
+    return worst / largest
+
+
+@pytest.mark.parametrize("between", ["[o, nl]", "[nl, o]"])
+def test_a_spring_alone_on_a_route_of_points_says_spatial_stiffness_and_springlength(tmp_path, between):
+    springy = with_ligament("      points:\n        - {body: base, at: [-0.03, -0.01]}\n"
+                            "        - {body: proximal, at: [0.02, -0.004]}", between=between)
+    output = refused(tmp_path, springy)
+    found = re.search(r'a `<spatial>` tendon through the route\'s points with stiffness="([\d.e+-]+)" '
+                      r'and springlength="([\d.e+-]+)"', output)
+    assert found and "branch `K` is a spring" in output, output
+    # done as it says: the exported model and that tendon give MuJoCo the springy network's S
+    root = ET.parse(export(tmp_path, one_pulley())).getroot()
+    ET.SubElement(root.find("worldbody"), "site", name="l0", pos="-0.03 -0.01 0")
+    ET.SubElement(root.find("worldbody/body"), "site", name="l1", pos="0.02 -0.004 0")
+    tendon = ET.SubElement(root.find("tendon"), "spatial", name="K", stiffness=found.group(1),
+                           springlength=found.group(2))
+    ET.SubElement(tendon, "site", site="l0")
+    ET.SubElement(tendon, "site", site="l1")
+    m = mujoco.MjModel.from_xml_string(ET.tostring(root, encoding="unicode"))
+    assert spring_force_error(api.load(str(write(tmp_path, springy, "springy.yaml"))), m) < 1e-9
+
+
+def test_a_spring_on_a_joint_angle_says_the_joints_stiffness_and_springref(tmp_path):
+    springy = with_ligament("      length: 0.012*q1 + 0.05")
+    output = refused(tmp_path, springy)
+    found = re.search(r'the joint `q1`\'s stiffness="([\d.e+-]+)" and springref="([\d.e+-]+)"', output)
+    assert found and "branch `K` is a spring" in output, output
+    root = ET.parse(export(tmp_path, one_pulley())).getroot()
+    joint = root.find("worldbody/body/joint")
+    joint.set("stiffness", found.group(1))
+    joint.set("springref", found.group(2))
+    m = mujoco.MjModel.from_xml_string(ET.tostring(root, encoding="unicode"))
+    assert spring_force_error(api.load(str(write(tmp_path, springy, "springy.yaml"))), m) < 1e-9
+
+
+def test_springs_sharing_a_force_say_mujoco_cannot(tmp_path):
+    text = VIA_FINGER.split("\nexpect:")[0] + "\n"
+    text = text.replace("H: {type: pulley, between: [nc, nt], axle: h, label: extensor hood (floating pulley)}",
+                        "Hc: {type: spring, stiffness: 2000, between: [h, nc]}\n"
+                        "  Ht: {type: spring, stiffness: 3400, between: [h, nt]}")
+    text = text.replace("h: {actuator: [[Ml], [H]]}", "h: {actuator: [[Ml], [Hc, Ht]]}")
+    text = text.replace("path: [Ml, H_1]", "path: [Ml, Hc]").replace("path: [Ml, H_2]", "path: [Ml, Ht]")
+    output = refused(tmp_path, text)
+    assert "branch `Hc` is a spring" in output and "the force `Ml` pulls and not others" in output
+    assert "which MuJoCo cannot" in output
+
+
+def test_a_spring_on_a_sum_of_joint_angles_says_a_fixed_tendon(tmp_path):
+    springy = with_ligament("      length: 0.01*q1 - 0.004*q2 + 0.06", chain(2, seed=5))
+    output = refused(tmp_path, springy)
+    found = re.search(r'a `<fixed>` tendon of the joints `q1` coef="([\d.e+-]+)", `q2` coef="([\d.e+-]+)" '
+                      r'with stiffness="([\d.e+-]+)" and springlength="([\d.e+-]+)"', output)
+    assert found and "branch `K` is a spring" in output, output
+    root = ET.parse(export(tmp_path, chain(2, seed=5))).getroot()
+    fixed = ET.SubElement(root.find("tendon"), "fixed", name="K", stiffness=found.group(3),
+                          springlength=found.group(4))
+    ET.SubElement(fixed, "joint", joint="q1", coef=found.group(1))
+    ET.SubElement(fixed, "joint", joint="q2", coef=found.group(2))
+    m = mujoco.MjModel.from_xml_string(ET.tostring(root, encoding="unicode"))
+    assert spring_force_error(api.load(str(write(tmp_path, springy, "springy.yaml"))), m) < 1e-9
+
+
+def test_a_spring_no_route_passes_says_what_mujoco_writes_and_where_it_cannot_tell(tmp_path):
+    output = refused(tmp_path, (REPO_ROOT / "networks" / "buchner.yaml").read_text(encoding="utf-8"))
+    assert "branch `b8` is a spring" in output and "a joint's `stiffness` and `springref`" in output
+    assert "no route of the network's `geometry` passes it" in output
