@@ -111,10 +111,11 @@ def mechanism_warnings(network) -> list:
         return found
     import numpy
 
-    from .mechanics import derive_dynamics, numeric_model
+    from .mechanics import mass_matrix
 
-    model = numeric_model(derive_dynamics(mechanism, network.symbols), values)
-    eigenvalues = numpy.linalg.eigvalsh(model.mass_matrix(numpy.zeros(len(mechanism.links))))
+    at_zero = {network.symbols[link.joint]: 0 for link in mechanism.links}
+    M = mass_matrix(mechanism, network.symbols).xreplace({**values, **at_zero})
+    eigenvalues = numpy.linalg.eigvalsh(numpy.array(M.tolist(), dtype=float))
     if eigenvalues.min() <= 1e-12 * max(eigenvalues.max(), 1e-300):
         found.append(Diagnostic(mechanism.loc, "the mechanism's inertia matrix M(θ) is singular "
                                 "at θ = 0: some joint moves no mass (a link with no inertia "

@@ -65,7 +65,26 @@ def derive_dynamics(mechanism: Mechanism, symbols: dict) -> Dynamics:
     q = _coordinates(mechanism, symbols)
     # Dummies: no file name (a parameter or a joint called `phi1_dot`) can be taken for q̇
     velocities = tuple(sympy.Dummy(f"{link.joint}_dot", real=True) for link in mechanism.links)
-    alpha, _, centres = _chain_points(mechanism, q)
+    _, _, centres = _chain_points(mechanism, q)
+    links = mechanism.links
+    M = mass_matrix(mechanism, symbols).applyfunc(sympy.expand)
+    g = sympy.Matrix(mechanism.gravity)
+    V = sympy.expand(-sum((link.mass * g.dot(sympy.Matrix(p)) for link, p in zip(links, centres)),
+                          sympy.S.Zero))
+    N = sympy.Matrix([V.diff(qi) for qi in q])
+    return Dynamics(q, velocities, sympy.ImmutableMatrix(M),
+                    sympy.ImmutableMatrix(_christoffel_matrix(M, q, velocities)),
+                    sympy.ImmutableMatrix(N.applyfunc(sympy.expand)), V)
+
+
+def mass_matrix(mechanism: Mechanism, symbols: dict):
+    """M(q) = Aᵀ H A in the closed form of :func:`derive_dynamics`, not expanded: cheap to
+    evaluate at one configuration (``check`` asks whether M(0) is singular), where the
+    expanded M, C and N of a 12-link chain take a minute."""
+    import sympy
+
+    q = _coordinates(mechanism, symbols)
+    alpha, _, _ = _chain_points(mechanism, q)
     links = mechanism.links
     n = len(links)
 
@@ -76,14 +95,7 @@ def derive_dynamics(mechanism: Mechanism, symbols: dict) -> Dynamics:
                      * sum(links[k].mass * reach(i, k) * reach(j, k) for k in range(max(i, j), n))
                      + (links[i].inertia if i == j else 0))
     A = sympy.Matrix(alpha).jacobian(q)
-    M = (A.T * H * A).applyfunc(sympy.expand)
-    g = sympy.Matrix(mechanism.gravity)
-    V = sympy.expand(-sum((link.mass * g.dot(sympy.Matrix(p)) for link, p in zip(links, centres)),
-                          sympy.S.Zero))
-    N = sympy.Matrix([V.diff(qi) for qi in q])
-    return Dynamics(q, velocities, sympy.ImmutableMatrix(M),
-                    sympy.ImmutableMatrix(_christoffel_matrix(M, q, velocities)),
-                    sympy.ImmutableMatrix(N.applyfunc(sympy.expand)), V)
+    return A.T * H * A
 
 
 def _christoffel_matrix(M, q, qd):

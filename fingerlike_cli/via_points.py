@@ -8,7 +8,10 @@ derived exactly from the chain's forward kinematics (the conventions of
 frame at its joint with x along the link):
 
 * between consecutive points, the straight distance sqrt(Δx² + Δy²), computed in
-  the frame of the nearer-to-base body, so only the joints between them appear;
+  the frame of the nearer-to-base body, so only the joints between them appear.
+  It is composed, never simplified: Δ is a sum of one rotated vector per joint
+  crossed (the angles partial sums of the joint angles), so its size and the work
+  grow linearly with the joints (:meth:`_Chain.segment`);
 * round a pulley of radius r centred on joint j, between a point P on the body
   before the joint and a point Q on the body after it, the two tangents and the
   arc: sqrt(d_P² − r²) + sqrt(d_Q² − r²) + r·w, where the wrap angle w is the
@@ -58,32 +61,54 @@ class ViaPointError(Exception):
 
 
 class _Chain:
-    """The chain's body angles and link lengths, for frames relative to one another."""
+    """The chain's link lengths and body angles, composed exactly and never simplified.
+
+    A body's angle is kept as (offset, coefficients): offset + Σ c_j·q_j, with c_j
+    integers over the joints j (1-based), so that the angle of one body in another's
+    frame is a difference of coefficients, not an expression to simplify.
+    """
 
     def __init__(self, mechanism, symbols):
         import sympy
 
         self.lengths = [sympy.S.Zero] + [link.length for link in mechanism.links]
-        self.alpha = [sympy.S.Zero]  # body 0, the base, is the world frame
-        angle = mechanism.base_angle
-        for link in mechanism.links:
-            q = symbols[link.joint]
-            angle = angle + q if mechanism.angles == "relative" else q
-            self.alpha.append(angle)
+        self.joints = [None] + [symbols[link.joint] for link in mechanism.links]
+        self.angles = [(sympy.S.Zero, {})]  # body 0, the base, is the world frame
+        for i in range(1, len(mechanism.links) + 1):
+            if mechanism.angles == "relative":  # α_i = base angle + q_1 + ... + q_i
+                self.angles.append((mechanism.base_angle, dict.fromkeys(range(1, i + 1), 1)))
+            else:  # α_i = q_i
+                self.angles.append((sympy.S.Zero, {i: 1}))
 
-    def in_frame(self, point: ViaPoint, body: int) -> tuple:
-        """``point`` in the frame of ``body`` (a body nearer the base, or its own)."""
+    def angle_in(self, body: int, frame: int) -> tuple:
+        """Body ``body``'s angle in ``frame``'s frame: (offset, ((joint, coefficient), ...))."""
+        (offset, own), (base, other) = self.angles[body], self.angles[frame]
+        coefficients = {j: own.get(j, 0) - other.get(j, 0) for j in own.keys() | other.keys()}
+        return offset - base, tuple(sorted((j, c) for j, c in coefficients.items() if c))
+
+    def angle(self, key):
+        """The SymPy expression of an angle given as :meth:`angle_in` gives it."""
         import sympy
 
-        x, y = sympy.S.Zero, sympy.S.Zero
-        for m in range(max(body, 1), point.body):  # body m+1's origin is (L_m, 0) in body m
-            turn = self.alpha[m] - self.alpha[body]
-            x += self.lengths[m] * sympy.cos(turn)
-            y += self.lengths[m] * sympy.sin(turn)
-        turn = self.alpha[point.body] - self.alpha[body]
-        c, s = sympy.cos(turn), sympy.sin(turn)
-        px, py = point.at
-        return x + c * px - s * py, y + s * px + c * py
+        offset, coefficients = key
+        return offset + sympy.Add(*(c * self.joints[j] for j, c in coefficients))
+
+    def segment(self, near: ViaPoint, far: ViaPoint) -> list:
+        """The vector from ``near`` to ``far`` (``near.body`` <= ``far.body``), in near's frame,
+        as [(angle, (x, y))]: vectors fixed in the bodies between, R(angle)·(x, y) each, one
+        per distinct angle (the constant ones summed), none zero.  A segment across k
+        joints has at most k + 1 of them: its length costs work linear in k."""
+        import sympy
+
+        vectors = [((-near.at[0], -near.at[1]), self.angle_in(near.body, near.body))]
+        for m in range(max(near.body, 1), far.body):  # body m+1's origin is (L_m, 0) in body m
+            vectors.append(((self.lengths[m], sympy.S.Zero), self.angle_in(m, near.body)))
+        vectors.append((far.at, self.angle_in(far.body, near.body)))
+        grouped: dict = {}
+        for (x, y), key in vectors:
+            gx, gy = grouped.get(key, (sympy.S.Zero, sympy.S.Zero))
+            grouped[key] = (gx + x, gy + y)
+        return [(key, v) for key, v in grouped.items() if v != (0, 0)]
 
 
 def path_length(mechanism, symbols: dict, items, values: dict, ranges: dict):
@@ -109,61 +134,125 @@ def path_length(mechanism, symbols: dict, items, values: dict, ranges: dict):
                                     "them, where the tendon leaves one for the other")
             total += _wrap(chain, mechanism, symbols, before, item, after, values, ranges)
         elif isinstance(before, ViaPoint):
-            total += _distance(chain, mechanism, symbols, before, item, values, ranges)
+            total += _distance(chain, mechanism, before, item, values, ranges)
     return total
 
 
-def _distance(chain, mechanism, symbols, a: ViaPoint, b: ViaPoint, values, ranges):
-    """The straight segment's length; it must not shrink to nothing within the joints' ranges."""
+def _distance(chain, mechanism, a: ViaPoint, b: ViaPoint, values, ranges):
+    """The straight segment's length; it must not shrink to nothing within the joints' ranges.
+
+    Its squared length is |Σ R(angle_g)·v_g|² over the vectors of :meth:`_Chain.segment`.
+    Across one joint (two vectors u, v) it is written out, |u|² + |v|² + 2(u·v) cos δ −
+    2(u×v) sin δ with δ the joint's angle: the memo's ℓ² = C + A cos φ + B sin φ.  Across
+    more, it stays X² + Y², the sums of the rotated vectors: the form that grows linearly
+    with the joints (written out, it would have a term for every pair of them).
+    """
     import sympy
 
     near, far = (a, b) if a.body <= b.body else (b, a)
-    fx, fy = chain.in_frame(far, near.body)
-    dx, dy = fx - near.at[0], fy - near.at[1]
-    squared = sympy.trigsimp(sympy.expand(dx ** 2 + dy ** 2))
-    _check_segment(squared, mechanism, symbols, near, far, values, ranges)
+    groups = chain.segment(near, far)
+    if len(groups) <= 2:
+        squared = sympy.Add(*(x ** 2 + y ** 2 for _, (x, y) in groups))
+        if len(groups) == 2:
+            (first, (ux, uy)), (second, (vx, vy)) = groups
+            delta = chain.angle(second) - chain.angle(first)
+            squared += 2 * ((ux * vx + uy * vy) * sympy.cos(delta)
+                            - (ux * vy - uy * vx) * sympy.sin(delta))
+    else:
+        X, Y = sympy.S.Zero, sympy.S.Zero
+        for key, (x, y) in groups:
+            c, s = sympy.cos(chain.angle(key)), sympy.sin(chain.angle(key))
+            X, Y = X + x * c - y * s, Y + x * s + y * c
+        squared = X ** 2 + Y ** 2
+    _check_segment(groups, mechanism, far, values, ranges)
     return sympy.sqrt(squared)
 
 
-SAMPLES = 13  # per joint between a segment's bodies, at most 3 joints sampled together
+SAMPLES = 13  # per joint on a grid, for a segment across at most GRID_JOINTS joints
+GRID_JOINTS = 3
+MAX_SAMPLES = SAMPLES ** GRID_JOINTS  # across more: as many points of a Halton sequence
+STARTS = 4  # local minimisations, from the smallest samples
 
 
-def _check_segment(squared, mechanism, symbols, near, far, values, ranges):
+def _check_segment(groups, mechanism, far, values, ranges):
     """A segment that passes through zero length flips its pull (a flexor turned extensor).
 
-    Its squared length is sampled over the ranges of the joints between its two
-    points' bodies and minimised from the smallest sample; where the length falls
-    below a thousandth of its largest, the points meet, and the tendon would pass
-    through itself there.
+    Its squared length is sampled over the ranges of the joints it spans (a grid across
+    up to GRID_JOINTS joints, else MAX_SAMPLES points of a Halton sequence: the work is
+    bounded and linear in the joints) and minimised from the smallest samples; where
+    the length falls below a thousandth of its largest, the points meet, and the
+    tendon would pass through itself there.  Skipped when a joint has no range or a
+    parameter no value.
     """
     import itertools
 
-    import sympy
+    import numpy as np
     from scipy.optimize import minimize
 
-    joints = [mechanism.links[j - 1].joint for j in range(near.body + 1, far.body + 1)]
-    joints = [j for j in joints if j in ranges][:3]
-    expr = squared.xreplace(values)
-    if not joints or expr.free_symbols - {symbols[j] for j in joints}:
+    joints = sorted({j for (_, coefficients), _ in groups for j, _ in coefficients})
+    names = [mechanism.links[j - 1].joint for j in joints]
+    numbers = [[_number(e, values) for e in (offset, x, y)] for (offset, _), (x, y) in groups]
+    if not joints or any(n not in ranges for n in names) or None in itertools.chain(*numbers):
         return
-    grids = [[low + (high - low) * k / (SAMPLES - 1) for k in range(SAMPLES)]
-             for low, high in (ranges[j] for j in joints)]
-    evaluate = sympy.lambdify([symbols[j] for j in joints], expr, "math")
-    found = [(evaluate(*point), point) for point in itertools.product(*grids)]
-    largest = max(v for v, _ in found)
-    smallest, where = min(found)
+    offset, vx, vy = (np.array(column) for column in zip(*numbers))
+    column = {j: k for k, j in enumerate(joints)}
+    C = np.zeros((len(groups), len(joints)))  # angle_g = offset_g + C[g]·q
+    for g, ((_, coefficients), _) in enumerate(groups):
+        for j, c in coefficients:
+            C[g, column[j]] = c
+    bounds = [ranges[n] for n in names]
+    low, high = np.array(bounds).T
+
+    def squared(q):  # (..., joints) -> (...,)
+        angle = offset + q @ C.T
+        cos, sin = np.cos(angle), np.sin(angle)
+        x, y = (vx * cos - vy * sin).sum(-1), (vx * sin + vy * cos).sum(-1)
+        return x * x + y * y, x, y, cos, sin
+
+    if len(joints) <= GRID_JOINTS:
+        unit = np.array(list(itertools.product(np.linspace(0, 1, SAMPLES), repeat=len(joints))))
+    else:
+        unit = _halton(MAX_SAMPLES, len(joints))
+    points = low + (high - low) * unit
+    found = squared(points)[0]
+    largest = found.max()
     if not largest > 0:
         return
-    refined = minimize(lambda q: evaluate(*q) / largest, where, method="L-BFGS-B",
-                       bounds=[ranges[j] for j in joints], options={"ftol": 1e-15, "gtol": 1e-12})
-    if refined.fun * largest < smallest:
-        smallest, where = refined.fun * largest, tuple(refined.x)
+
+    def scaled(q):  # the squared length over its largest, and its gradient
+        value, x, y, cos, sin = squared(q)
+        d_angle = 2 * (x * (-vx * sin - vy * cos) + y * (vx * cos - vy * sin))
+        return value / largest, (d_angle @ C) / largest
+
+    order = np.argsort(found)
+    smallest, where = found[order[0]], points[order[0]]
+    for start in order[:STARTS]:
+        refined = minimize(scaled, points[start], jac=True, method="L-BFGS-B", bounds=bounds,
+                           options={"ftol": 1e-15, "gtol": 1e-12})
+        if refined.fun * largest < smallest:
+            smallest, where = refined.fun * largest, refined.x
     if smallest < 1e-6 * largest:  # the length within 0.1% of nothing (largest > 0 above)
-        at = ", ".join(f"`{j}` = {q:.4g}" for j, q in zip(joints, where))
+        at = ", ".join(f"`{n}` = {q:.4g}" for n, q in zip(names, where))
         raise ViaPointError(far.loc, f"the straight segment from the previous point to this one "
                             f"shrinks to nothing near {at}, within the joints' ranges: the "
                             "tendon would pass through itself there and its pull flip; move "
                             "a point, or narrow the range")
+
+
+def _halton(count: int, dimensions: int):
+    """The first ``count`` points of the Halton sequence in [0, 1)^dimensions: coordinate d
+    of point k is k's digits in the d-th prime base, reversed after the point."""
+    import numpy as np
+
+    primes = [p for p in range(2, 8 * dimensions + 8) if all(p % d for d in range(2, p))]
+    points = np.zeros((count, dimensions))
+    for d, base in enumerate(primes[:dimensions]):
+        k, scale = np.arange(1, count + 1), 1.0
+        while k.any():
+            scale /= base
+            k, digit = np.divmod(k, base)
+            points[:, d] += digit * scale
+    return points
 
 
 def _wrap(chain, mechanism, symbols, before, pulley, after, values, ranges):
@@ -187,7 +276,7 @@ def _wrap(chain, mechanism, symbols, before, pulley, after, values, ranges):
     px, py = first.at[0] - centre_x, first.at[1]
     qx, qy = second.at
     d_p, d_q = sympy.sqrt(px ** 2 + py ** 2), sympy.sqrt(qx ** 2 + qy ** 2)
-    relative = chain.alpha[j] - chain.alpha[j - 1]
+    relative = chain.angle(chain.angle_in(j, j - 1))
     # counterclockwise: tangent point from P at angle a + acos(r/d_P), to Q at b − acos(r/d_Q)
     offsets = sympy.acos(r / d_p) + sympy.acos(r / d_q)
     base = turn * (relative + sympy.atan2(qy, qx) - sympy.atan2(py, px)) - offsets

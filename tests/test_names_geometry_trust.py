@@ -1,0 +1,210 @@
+"""Names and geometry of a network file: no silent overwrite, no hang, linear cost.
+
+* Geometry.  A straight tendon segment across n links is composed from the chain's
+  kinematics (partial sums of the joint angles), never simplified: its length is
+  checked against a forward kinematics written here in NumPy (no code of
+  :mod:`fingerlike_cli.via_points`) at random configurations to 1e-12, its G against
+  that witness's complex-step derivative, and a 6-joint MuJoCo chain's import against
+  MuJoCo's own moment arms.  The work is bounded by the expression's size, which is
+  tested to grow linearly (operations after common-subexpression elimination);
+  ``tests/benchmarks/bench_geometry.py`` times it.  The check that a segment never
+  shrinks to nothing runs whatever the number of joints it spans.
+
+No test here times anything.
+"""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import sympy
+
+from benchmarks.bench_geometry import chain_mjcf, cse_ops, segment_network
+from fingerlike_cli import api
+
+REPO_ROOT = Path(__file__).resolve().parents[1]
+
+
+def cli(*args, cwd=REPO_ROOT):
+    env = dict(os.environ, PYTHONIOENCODING="utf-8")
+    env["PYTHONPATH"] = os.pathsep.join(filter(None, [str(REPO_ROOT), env.get("PYTHONPATH")]))
+    return subprocess.run([sys.executable, "-m", "fingerlike_cli.cli", *args], cwd=cwd, env=env,
+                          capture_output=True, text=True, encoding="utf-8", timeout=600)
+
+
+def write(tmp_path, text, name="net.yaml") -> Path:
+    path = tmp_path / name
+    path.write_text(text, encoding="utf-8")
+    return path
+
+
+# -- an independent forward kinematics -----------------------------------------------------
+
+def world_point(lengths, q, angles, base_angle, body, at):
+    """Where the point ``at`` of ``body`` (0 the base, i link i) is in the world frame.
+
+    Link i's frame sits at its joint, x along the link; with relative angles its
+    direction is base_angle + q_1 + ... + q_i, with absolute ones q_i.  Works on complex
+    numbers too (for the complex-step derivative).
+    """
+    origin, direction = np.zeros(2, dtype=complex), 0.0
+    for i in range(body):
+        if i > 0:
+            origin = origin + lengths[i - 1] * np.array([np.cos(direction), np.sin(direction)])
+        direction = (base_angle if i == 0 else direction) + q[i] if angles == "relative" else q[i]
+    c, s = np.cos(direction), np.sin(direction)
+    return origin + np.array([c * at[0] - s * at[1], s * at[0] + c * at[1]])
+
+
+def witness_length(spec, q):
+    lengths, angles, base_angle, near, far = spec
+    d = world_point(lengths, q, angles, base_angle, *far) - world_point(lengths, q, angles,
+                                                                          base_angle, *near)
+    return np.sqrt(d[0] * d[0] + d[1] * d[1])
+
+
+def witness_gradient(spec, q):
+    """∂ℓ/∂q by the complex step: exact to rounding, no difference quotient."""
+    h = 1e-30
+    return np.array([(witness_length(spec, q + 1j * h * np.eye(len(q))[j])).imag / h
+                     for j in range(len(q))])
+
+
+def random_segment(n, angles, seed):
+    rng = np.random.default_rng(seed)
+    lengths = [float(v) for v in np.round(rng.uniform(0.02, 0.05, n), 4)]
+    near_body = int(rng.integers(0, n))
+    far_body = int(rng.integers(near_body + 1, n + 1))
+    near = (near_body, tuple(float(v) for v in np.round(rng.uniform(-0.01, 0.01, 2), 4)))
+    far = (far_body, tuple(float(v) for v in np.round(rng.uniform(-0.01, 0.01, 2), 4)))
+    if n >= 4:  # one segment that spans every joint, whatever the draw
+        near, far = (0, near[1]), (n, far[1])
+    return lengths, angles, 0.3, near, far
+
+
+def segment_of(tmp_path, spec):
+    lengths, angles, base_angle, near, far = spec
+    text = segment_network(len(lengths), lengths=lengths, near=near, far=far, angles=angles,
+                           base_angle=repr(base_angle), ranges=None)
+    network = api.load(str(write(tmp_path, text)))
+    (route,) = network.routes
+    return network, route
+
+
+@pytest.mark.parametrize("angles", ["relative", "absolute"])
+@pytest.mark.parametrize("n", [1, 2, 3, 5, 8, 12])
+def test_a_segment_s_length_is_the_forward_kinematics_distance(tmp_path, n, angles):
+    spec = random_segment(n, angles, seed=100 * n + len(angles))
+    network, route = segment_of(tmp_path, spec)
+    q_symbols = network.configuration_symbols
+    length = sympy.lambdify(q_symbols, route.length, "numpy")
+    rng = np.random.default_rng(n)
+    for q in rng.uniform(-1.5, 1.5, (20, n)):
+        expected = witness_length(spec, q).real
+        assert length(*q) == pytest.approx(expected, rel=1e-12, abs=1e-15), q
+
+
+@pytest.mark.parametrize("n, angles", [(3, "relative"), (5, "absolute"), (12, "relative")])
+def test_a_long_segment_s_G_is_minus_the_length_gradient(tmp_path, n, angles):
+    spec = random_segment(n, angles, seed=7 * n)
+    network, _ = segment_of(tmp_path, spec)
+    G = sympy.lambdify(network.configuration_symbols, api.solve(network).G, "numpy")
+    rng = np.random.default_rng(n + 1)
+    for q in rng.uniform(-1.5, 1.5, (5, n)):
+        got = np.array(G(*q), dtype=float)[:, 0]
+        expected = -witness_gradient(spec, q)
+        np.testing.assert_allclose(got, expected, rtol=0, atol=1e-12 * np.abs(expected).max())
+
+
+def test_a_segment_s_size_grows_linearly_with_the_links(tmp_path):
+    """ℓ of a segment across n links is a sum of n + 1 rotated vectors, the angles partial
+    sums; after CSE its operation count is at most 10·n + 10.  (Expanded and simplified,
+    it had a term for every pair of links: 49 operations at 3 links, 73 at 4.)"""
+    for n in range(1, 13):
+        path = write(tmp_path, segment_network(n, ranges=None), f"s{n}.yaml")
+        (route,) = api.load(str(path)).routes
+        ops = cse_ops(route.length)
+        assert ops <= 10 * n + 10, (n, ops)
+
+
+def test_check_of_a_12_link_straight_segment_passes(tmp_path):
+    path = write(tmp_path, segment_network(12))
+    done = cli("check", str(path))
+    assert done.returncode == 0, done.stdout + done.stderr
+    assert "checked 1 file: 1 passed, 0 failed (0 errors, 0 warnings)" in done.stdout
+
+
+def mujoco_arms(xml_path, joints, poses):
+    """MuJoCo's ∂L/∂q of the model's one tendon at each pose: (poses, joints)."""
+    mujoco = pytest.importorskip("mujoco")
+    m = mujoco.MjModel.from_xml_path(str(xml_path))
+    d = mujoco.MjData(m)
+    ids = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, j) for j in joints]
+    arms = []
+    for q in poses:
+        d.qpos[:] = 0
+        for j, v in zip(ids, q):
+            d.qpos[m.jnt_qposadr[j]] = v
+        mujoco.mj_forward(m, d)
+        dense = np.zeros(m.nv)
+        flat = np.asarray(d.ten_J).ravel()
+        if hasattr(m, "ten_J_rownnz"):
+            a, k = m.ten_J_rowadr[0], m.ten_J_rownnz[0]
+            dense[m.ten_J_colind[a:a + k]] = flat[a:a + k]
+        else:
+            dense = flat[:m.nv]
+        arms.append([dense[m.jnt_dofadr[j]] for j in ids])
+    return np.array(arms)
+
+
+def test_import_of_a_6_joint_mjcf_chain_finishes_and_matches_mujoco(tmp_path):
+    """Its tendon is two sites, on the world and on the last link: one segment across six
+    joints (the import hung in `trigsimp` there)."""
+    pytest.importorskip("mujoco")
+    model = write(tmp_path, chain_mjcf(6), "chain6.xml")
+    out = tmp_path / "chain6.yaml"
+    joints = [f"q{i}" for i in range(1, 7)]
+    done = cli("import", str(model), "--joints", ",".join(joints), "--tendons", "flex",
+               "-o", str(out))
+    assert done.returncode == 0, done.stdout + done.stderr
+    network = api.load(str(out))
+    G = sympy.lambdify(network.configuration_symbols, api.solve(network).G, "numpy")
+    poses = np.random.default_rng(6).uniform(-0.3, 0.3, (10, 6))
+    arms = mujoco_arms(model, joints, poses)
+    got = np.array([np.array(G(*q), dtype=float)[:, 0] for q in poses])
+    np.testing.assert_allclose(got, -arms, rtol=0, atol=1e-12 * np.abs(arms).max())
+
+
+# -- the zero-length check, whatever the joints a segment spans ------------------------------
+
+def folded(n):
+    """An n-link chain whose last link's tip comes back to a point on the base: at the
+    configuration ``fold`` (inside ranges of ±0.2 about it) the segment is of zero length."""
+    lengths = [0.03] * n
+    fold = np.array([0.1] + [2 * np.pi / n] * (n - 1))
+    tip = world_point(lengths, fold, "relative", 0.0, n, (0.03, 0.0)).real
+    return lengths, fold, tuple(float(v) for v in np.round(tip, 12))
+
+
+@pytest.mark.parametrize("n", [4, 6])
+def test_the_zero_length_check_spans_every_joint(tmp_path, n):
+    lengths, fold, base_point = folded(n)
+    text = segment_network(n, lengths=lengths, near=(0, base_point), far=(n, (0.03, 0.0)),
+                           ranges=[(float(c) - 0.2, float(c) + 0.2) for c in fold])
+    path = write(tmp_path, text)
+    done = cli("check", str(path))
+    assert done.returncode == 1, done.stdout
+    (error,) = [line for line in done.stdout.splitlines() if ": error: " in line]
+    line = next(i for i, t in enumerate(text.splitlines(), 1) if f"body: q{n}," in t)
+    assert error.startswith(f"{path}:{line}:11: error: route `t`: the straight segment from the "
+                            "previous point to this one shrinks to nothing near `q1` = "), error
+    assert all(f"`q{i}` = " in error for i in range(1, n + 1)), error
+    # straight (every joint within ±0.2 of 0) the tip stays far from that base point
+    straight = write(tmp_path, segment_network(n, lengths=lengths, near=(0, base_point),
+                                               far=(n, (0.03, 0.0)), ranges=(-0.2, 0.2)), "s.yaml")
+    assert cli("check", str(straight)).returncode == 0
