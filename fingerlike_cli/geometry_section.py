@@ -55,7 +55,7 @@ class GeometrySection(SectionReader):
         names = self.names_for(inputs=False)
         parts = []
         for key, known in (("attachments", nodes), ("loops", self.declared_branches)):
-            entries = {}
+            entries, given = {}, {}  # given: node -> the key that gave it (hinged names are one)
             sub_map = self.optional_mapping(mapping, key, f"`geometry.{key}`")
             for k, v in (sub_map.entries if sub_map else ()):
                 name = hinge.get(k.text, k.text) if key == "attachments" else k.text
@@ -64,6 +64,12 @@ class GeometrySection(SectionReader):
                     self.error(k.loc, f"unknown {kind} `{k.text}` in `geometry.{key}`"
                                f"{did_you_mean(k.text, known)}")
                     continue
+                if name in given:  # `n1` and `m1` with `hinge: [[n1, m1]]`
+                    self.error(k.loc, f"the attachment of `{name}` is given twice: here as "
+                               f"`{k.text}` and on line {given[name].loc.line} as "
+                               f"`{given[name].text}` (hinged nodes are one node); give it once")
+                    continue
+                given[name] = k
                 expr = self.parse(v, names, f"the entry `geometry.{key}.{k.text}`",
                                   forbidden=self.forbidden_inputs())
                 if expr is not None and (key == "attachments" or name in branches):

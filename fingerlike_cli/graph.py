@@ -34,7 +34,7 @@ from __future__ import annotations
 import dataclasses
 from dataclasses import dataclass, field
 
-from .errors import DiagnosticSink
+from .errors import Diagnostic, DiagnosticSink, NetworkError
 from .graphs import (UnionFind, adjacency, forest_path, search_tree, tree_path,
                      tree_path_between, walk)
 from .branch_types import BRANCH_TYPES
@@ -571,6 +571,11 @@ def _cut_hook(network: Network, entry: str, hook: str, loop: tuple, scales: dict
     at_hook = [b for b in loop if hook in ends[b]]
     moved = at_hook[-1]  # this end of the loop moves to h′
     new_node = f"hook_{entry}"
+    taken = next((n for n in network.nodes if n.name == new_node), None)
+    if taken is not None:
+        raise NetworkError(Diagnostic(taken.loc, f"the node name `{new_node}` is taken by the "
+                                      f"node that opens the isolated loop of `{entry}` at its "
+                                      f"hook `{hook}` (appendix A); rename it", code="name-clash"))
     for b in loop:
         scales[b] = scales.get(b, 1) * HOOK_SCALE
     loop_set = set(loop)

@@ -12,8 +12,10 @@ side) for the common case, a planar serial chain::
            com: 0.0218, inertia: 2.83e-6, range: [-1.5708, 0]}
 
 Every number may be an expression of the file's parameters (never of the
-configuration or the inputs); a `range` needs their values.  This module is a mix-in of the model builder: it
-uses the builder's located accessors, so its errors join the file's others.
+configuration or the inputs); a `range` needs their values.  A point's `body:` names
+`base`, a link's joint or its `name`, so those must name one body each.  This module
+is a mix-in of the model builder: it uses the builder's located accessors, so its
+errors join the file's others.
 """
 
 from __future__ import annotations
@@ -21,6 +23,7 @@ from __future__ import annotations
 import math
 
 from .errors import did_you_mean
+from .loader import YMap, YScalar
 from .mechanism import Link, Mechanism
 from .printing import article
 from .section_reader import SectionReader
@@ -104,6 +107,7 @@ class MechanismSection(SectionReader):
             link = self.link(item, joints)
             if link is not None:
                 links.append(link)
+        self.check_body_names(seq)
         if self.names_incomplete or self.bad_joint:
             return None  # a missing joint would only repeat the error about the bad one
         missing = [name for name in configuration if name not in joints]
@@ -133,6 +137,35 @@ class MechanismSection(SectionReader):
                 (spec.get("range") is not None and joint_range is None):
             return None
         return Link(joint=joint, loc=spec.loc, name=name, range=joint_range, **numbers)
+
+    def check_body_names(self, seq):
+        """A point's `body:` names `base`, a link's joint or a link's `name`: one body each.
+
+        A link named `base`, two links of one name, or a link named as another link's
+        joint would make `body:` mean either: the second occurrence is an error pointing
+        to the first (two links of one joint are reported by :meth:`link_joint`).
+        """
+        written = []  # (location, link index, "joint" or "name", text), in file order
+        for index, item in enumerate(seq.items):
+            for key in ("joint", "name"):
+                value = item.get(key) if isinstance(item, YMap) else None
+                if isinstance(value, YScalar) and value.kind == "str":
+                    written.append((value.loc, index, key, value.text))
+        first = {}
+        for loc, index, key, text in sorted(written, key=lambda w: (w[0].line, w[0].col)):
+            if text == "base":
+                what = "link" if key == "name" else "link's joint"
+                self.error(loc, f"a {what} cannot be named `base`: in a point's `body:`, `base` is "
+                           "the base, the mechanism's fixed frame; rename it")
+                continue
+            earlier = first.setdefault(text, (loc, index, key))
+            if earlier[1] == index or (key, earlier[2]) == ("joint", "joint"):
+                continue  # a link named as its own joint; two links of one joint: link_joint
+            said = {("name", "name"): f"the link name `{text}` is taken by another link",
+                    ("name", "joint"): f"the link name `{text}` is the joint of another link",
+                    ("joint", "name"): f"the joint `{text}` is the name of another link"}
+            self.error(loc, f"{said[key, earlier[2]]} (line {earlier[0].line}): a point's "
+                       f"`body: {text}` would mean either; rename one of them")
 
     bad_joint = False  # a link's `joint` was reported already
 

@@ -146,8 +146,19 @@ class NodesSection(SectionReader):
                       for n, loc in zip(side, locs)]
             seen, meant = set(), set()  # meant: what a misspelt entry most likely names
             declared = getattr(self, "declared_branches", None)
+            side_of = {side: (pulley, ends) for pulley, sides in self.sides_of.items()
+                       for side, ends, _ in sides}
             for name, loc in listed:
-                if name in seen:
+                if name in side_of:  # the list would name that branch twice, or where it is not
+                    pulley, ends = side_of[name]
+                    why = f": name the pulley, `{pulley}`, which stands for its sides at " \
+                        f"`{node.name}`" if node.name in ends else f" and joins {ends[0]} and " \
+                        f"{ends[1]}, not `{node.name}`: an incidence list names a pulley, by its " \
+                        "own name, at the nodes its sides join"
+                    self.error(loc, f"`{name}` in the incidence list of `{node.name}` is a side of "
+                               f"the pulley `{pulley}`{why}")
+                    meant.add(pulley)
+                elif name in seen:
                     self.error(loc, f"branch `{name}` appears twice in the incidence list of `{node.name}`")
                 elif name not in self.branch_ends and (declared is None or name not in declared):
                     # one error for a misspelling, not also "missing branch" for the one meant

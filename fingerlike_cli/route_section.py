@@ -158,6 +158,10 @@ class RouteSection:
             branch = self.identifier(item, "a closing branch")
             if branch is None:
                 continue
+            if branch in found:
+                self.error(item.loc, f"branch `{branch}` is listed twice in `geometry.closing` "
+                           f"(line {found[branch].line})")
+                continue
             if branch not in branches:
                 if branch not in self.declared_branches:
                     self.error(item.loc, f"unknown branch `{branch}` in `geometry.closing`"
@@ -235,11 +239,12 @@ class RouteSection:
         if value is None:
             return None
         ident = self.identifier(value, "a point's `body`")
-        names = {"base": 0}
+        names = {"base": 0}  # a name given twice is an error of the mechanism: the first wins
         for index, link in enumerate(mechanism.links, start=1):
-            names[link.joint] = index
+            names.setdefault(link.joint, index)
+        for index, link in enumerate(mechanism.links, start=1):
             if link.name:
-                names[link.name] = index
+                names.setdefault(link.name, index)
         if ident is not None and ident not in names:
             self.error(value.loc, f"route `{name}` has a point on unknown body `{ident}`; the "
                        "bodies are `base` and the links, by name or joint"

@@ -9,6 +9,12 @@
   tested to grow linearly (operations after common-subexpression elimination);
   ``tests/benchmarks/bench_geometry.py`` times it.  The check that a segment never
   shrinks to nothing runs whatever the number of joints it spans.
+* Names.  Each way two things of a file could share a name (a link named `base`, two
+  links of one name, a link named as another's joint, an attachment given under two
+  hinged names, a closing branch listed twice, a pulley's side in an incidence list,
+  a node named like the one appendix A's cut adds) is a located error in the
+  bad-file corpus (tests/data/bad/), where main gave a result without a word; here,
+  that the legitimate neighbours of those cases still work.
 
 No test here times anything.
 """
@@ -208,3 +214,46 @@ def test_the_zero_length_check_spans_every_joint(tmp_path, n):
     straight = write(tmp_path, segment_network(n, lengths=lengths, near=(0, base_point),
                                                far=(n, (0.03, 0.0)), ranges=(-0.2, 0.2)), "s.yaml")
     assert cli("check", str(straight)).returncode == 0
+
+
+# -- names: one name, one thing (the clashes are in tests/data/bad/) --------------------------
+
+def test_a_link_may_be_named_as_its_own_joint(tmp_path):
+    """Not a clash: `body: q2` means link 2 either way; `tip` and `q3` both mean link 3."""
+    def length(text, name):
+        return api.load(str(write(tmp_path, text, name))).routes[0].length
+
+    plain = segment_network(3, far=(3, (0.01, -0.003)), ranges=None)
+    named = plain.replace("- {joint: q2,", "- {name: q2, joint: q2,").replace(
+        "- {joint: q3,", "- {name: tip, joint: q3,")
+    assert named != plain
+    by_name = named.replace("{body: q3, at:", "{body: tip, at:")
+    assert by_name != named
+    assert length(named, "named.yaml") == length(by_name, "tip.yaml") == length(plain, "p.yaml")
+
+
+HINGED = """fingerlike: 1
+name: hinged
+configuration: [theta]
+inputs: [F1]
+parameters: {R1: {}, K: {}, L1: {}}
+nodes:
+  base: reference
+  n1: mechanical
+  m1: mechanical
+  n3: {actuator: [[b2], [b3]]}
+  n4: {actuator: [[b3], [b4]]}
+hinge: [[n1, m1]]
+branches:
+  b2: {type: force, value: F1, between: [base, n3], cable: true}
+  b3: {type: spring, stiffness: K, between: [n3, n4]}
+  b4: {type: displacement, value: L1, between: [n4, n1]}
+geometry:
+  attachments: {m1: R1*theta}
+"""
+
+
+def test_an_attachment_may_be_given_once_by_a_hinged_name(tmp_path):
+    """`m1` is `n1`: one attachment, under either name, is the node's (twice is an error)."""
+    torques = api.solve(api.load(str(write(tmp_path, HINGED))))
+    assert str(torques.G[0, 0]) == "-R1"
