@@ -27,6 +27,7 @@ from .loader import YMap, YScalar
 from .mechanism import Link, Mechanism
 from .printing import article
 from .section_reader import SectionReader
+from .via_points import MAX_COORDINATE
 
 MECHANISM_KEYS = ("angles", "gravity", "base_angle", "links", "description")
 LINK_KEYS = ("name", "joint", "length", "mass", "com", "inertia", "range", "description")
@@ -36,6 +37,14 @@ DEFAULT_GRAVITY = ("0", "-9.81")
 # key -> (test on a numeric value, what it must be)
 _SIGNS = {"length": (lambda v: v > 0, "positive"), "mass": (lambda v: v > 0, "positive"),
           "inertia": (lambda v: v >= 0, "zero or positive")}
+
+
+def _is_number(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
 
 
 class MechanismSection(SectionReader):
@@ -69,8 +78,13 @@ class MechanismSection(SectionReader):
 
         return parse_number(text)
 
-    def mechanism_number(self, scalar, what):
-        """An expression of parameters only (the mechanism does not move with θ or u)."""
+    def mechanism_number(self, scalar, what, *, length=False):
+        """An expression of parameters only (the mechanism does not move with θ or u).
+
+        At the parameters' values (where they have them) it must be real, and a length
+        (``length``: a link's length or centre of mass, a point's coordinate, a radius)
+        at most MAX_COORDINATE in magnitude: squared, 1e200 overflows a double.
+        """
         moving = {n: role for n, (role, _) in self.declared.items()
                   if role in ("configuration variable", "input")}
         forbidden = {n: f"{what} cannot depend on the {role} `{n}`" for n, role in moving.items()}
@@ -80,6 +94,33 @@ class MechanismSection(SectionReader):
         if through:  # a definition brought θ or u in
             self.error(scalar.loc, f"{what} cannot depend on the {moving[through[0]]} "
                        f"`{through[0]}` (through a definition it uses)")
+            return None
+        return self.checked_number(value, scalar, what, length)
+
+    def checked_number(self, value, scalar, what, length):
+        if value is None:
+            return None
+        values = getattr(self, "parameter_numbers", {})
+        known = value.xreplace(values)
+        if known.free_symbols:
+            return value  # symbolic: checked where it is used with values
+        used = sorted((s for s in value.free_symbols if s in values), key=lambda s: s.name)
+        at = " at " + ", ".join(f"{s.name}={float(values[s]):g}" for s in used) if used else ""
+        shown = f" `{scalar.text}`" if used or not _is_number(scalar.text) else ""
+        try:
+            number = complex(known.evalf())
+        except (TypeError, ValueError, OverflowError, ZeroDivisionError):
+            number = complex(math.inf)
+        if abs(number.imag) > 1e-12 * max(1.0, abs(number.real)):
+            self.error(scalar.loc, (f"{what} `{scalar.text}` is not real{at}" if at else
+                                    f"{what} `{scalar.text}` is not a real number")
+                       + ": the mechanism's numbers are real (check the signs under roots and logs)")
+            return None
+        if length and not abs(number.real) <= MAX_COORDINATE:  # nan and inf too
+            said = f"{shown} is {number.real:g}{at}" if math.isfinite(number.real) else \
+                f" `{scalar.text}` is too large for a double{at}"
+            self.error(scalar.loc, f"{what}{said}: a mechanism's lengths and coordinates are in m, "
+                       f"at most {MAX_COORDINATE:g} in magnitude")
             return None
         return value
 
@@ -127,7 +168,8 @@ class MechanismSection(SectionReader):
         numbers = {}
         for key in ("length", "mass", "com", "inertia"):
             if spec.get(key) is not None:
-                numbers[key] = self.mechanism_number(spec.get(key), f"the link's `{key}`")
+                numbers[key] = self.mechanism_number(spec.get(key), f"the link's `{key}`",
+                                                     length=key in ("length", "com"))
                 self.check_sign(key, numbers[key], spec.get(key))
         joint_range = self.joint_range(spec.get("range")) if spec.get("range") is not None else None
         name = self.text(spec.get("name"), "the link's `name`") if spec.get("name") is not None else None
@@ -219,5 +261,12 @@ class MechanismSection(SectionReader):
         if not bounds[0] < bounds[1]:
             self.error(seq.loc, f"the link's `range` must be [low, high] with low < high, "
                        f"not [{bounds[0]}, {bounds[1]}]")
+            return None
+        if bounds[1] - bounds[0] > 2 * math.pi:  # a hinge of a planar chain turns at most once
+            low, high = (item.text for item in seq.items)
+            radians = ", ".join(t if b == 0 else f"{t}*pi/180" for t, b in zip((low, high), bounds))
+            self.error(seq.loc, f"the link's `range` [{low}, {high}] is {float(bounds[1] - bounds[0]):g} "
+                       f"rad wide, more than a full turn (2π): a range is in rad (degrees? write "
+                       f"[{radians}])")
             return None
         return tuple(bounds)

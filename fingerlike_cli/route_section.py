@@ -211,8 +211,8 @@ class RouteSection:
                 self.error(spec.get("pulley").loc, f"route `{name}` has a pulley on `{joint}`, "
                            f"which is not a joint of the mechanism{did_you_mean(joint, joints)}")
                 return None
-            radius = self.mechanism_number(spec.get("radius"), "the pulley's `radius`") \
-                if spec.get("radius") is not None else None
+            radius = self.mechanism_number(spec.get("radius"), "the pulley's `radius`",
+                                           length=True) if spec.get("radius") is not None else None
             turn = self.text(spec.get("turn"), "the pulley's `turn`") \
                 if spec.get("turn") is not None else None
             if turn is not None and turn not in TURNS:
@@ -229,8 +229,8 @@ class RouteSection:
             self.error(at.loc, f"a point's `at` is its [x, y] in its body's frame, not "
                        f"{len(at.items)} numbers")
             return None
-        coordinates = tuple(self.mechanism_number(c, "a point's `at`") for c in at.items) \
-            if at is not None else None
+        coordinates = tuple(self.mechanism_number(c, "a point's `at`", length=True)
+                            for c in at.items) if at is not None else None
         if body is None or coordinates is None or None in coordinates:
             return None
         return ViaPoint(body, coordinates, spec.loc)

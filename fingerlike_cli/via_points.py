@@ -22,7 +22,9 @@ frame at its joint with x along the link):
 A link-fixed via point off the joint axis gives the "variable moment arm" of
 section 4.3.  Which turn of the arc the tendon makes (w modulo 2π) is decided at
 the middle of the joint's range with the parameters' values, and w must stay in
-(0, 2π) over the whole range, or the tendon would leave the pulley.
+(0, 2π) over the whole range, or the tendon would leave the pulley.  Every length
+of the mechanism is bounded by ``MAX_COORDINATE`` (the MuJoCo import bounds a model's
+sites by it too).
 """
 
 from __future__ import annotations
@@ -31,6 +33,8 @@ import math
 from dataclasses import dataclass
 
 from .errors import SourceLocation
+
+MAX_COORDINATE = 1e6  # m: a mechanism's lengths and points (a larger one is not a finger, or in mm)
 
 
 @dataclass(frozen=True)

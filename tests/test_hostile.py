@@ -124,3 +124,50 @@ def test_default_file_size_limit_reads_in_megabytes():
     message = loader._too_big(SourceLocation("f.yaml", 1, 1), None).message
     assert message == ("the file is too large (more than 5000000 bytes; the limit is 5000000 "
                        "bytes (5 MB))")
+
+
+# -- geometry: a via point far out is bounded, never an overflow or a hang ----------------
+
+POINTS_NETWORK = """\
+fingerlike: 1
+name: far_point
+configuration: [q1, q2]
+inputs: [F]
+nodes:
+  o: reference
+  n: mechanical
+  a: {actuator: [[M], [T]]}
+branches:
+  M: {type: force, value: F, between: [o, a], cable: true}
+  T: {type: displacement, value: 0, between: [a, n]}
+geometry:
+  routes:
+    t:
+      path: [M, T]
+      points:
+        - {body: base, at: [-0.02, -0.004]}
+        - {body: two, at: [COORDINATE, -0.003]}
+mechanism:
+  links:
+    - {name: one, joint: q1, length: 0.04, mass: 0.01, com: 0.02, inertia: 1e-6, range: [-1, 0]}
+    - {name: two, joint: q2, length: 0.03, mass: 0.01, com: 0.015, inertia: 1e-6, range: [-1, 0]}
+"""
+
+
+@pytest.mark.parametrize("coordinate", ["1e300", "-1e200", "1e400"])
+def test_a_via_point_far_out_is_a_located_error(tmp_path, coordinate):
+    """At 1e200 the squared length overflowed (an internal error), at 1e300 `check` hung in
+    trigsimp: a coordinate beyond via_points.MAX_COORDINATE (m) is refused where it is."""
+    path = tmp_path / "far.yaml"
+    path.write_text(POINTS_NETWORK.replace("COORDINATE", coordinate), encoding="utf-8")
+    lines = POINTS_NETWORK.splitlines()
+    line = next(i for i, text in enumerate(lines, 1) if "COORDINATE" in text)
+    column = lines[line - 1].index("COORDINATE") + 1
+    said = f"is {float(coordinate):g}" if coordinate != "1e400" else "`1e400` is too large for a double"
+    for command in (("check",), ("solve", "--format", "json")):
+        run = cli(*command, str(path))
+        output = run.stdout + run.stderr
+        assert run.returncode == 1, output
+        assert "Traceback" not in output and "internal error" not in output, output
+        assert f"{path}:{line}:{column}: error: a point's `at` {said}: a mechanism's lengths " \
+               "and coordinates are in m, at most 1e+06 in magnitude" in output, output
