@@ -75,7 +75,7 @@ def _check_file(path: str) -> FileReport:
         torques = symbolic_torques(network)  # of the linearized network, if nonlinear
     except FingerlikeError as exc:
         return FileReport(path, tuple(exc.diagnostics))
-    problems = special_singularities(network, torques.solution)
+    problems = list(network.warnings) + special_singularities(network, torques.solution)
     problems += tellegen_problems(network, torques.solution)
     problems += compare_expectation(network, torques)
     problems += cable_warnings(network, torques.solution)

@@ -97,7 +97,7 @@ class _Builder(NamesSection, NodesSection, BranchesSection, GeometrySection, Mec
             nodes=tuple(nodes.values()), branches=tuple(branches.values()),
             reference=reference, torque_branches=torque, attachments=attachments,
             loops=loops, hinge=hinge, expect=expect, symbols=dict(self.symbols),
-            mechanism=mechanism, **self.route_fields())
+            mechanism=mechanism, warnings=self.warnings, **self.route_fields())
 
     def check_function_count(self, branches, attachments, loops):
         """At most MAX_DISTINCT_FUNCTIONS distinct sin(…), sqrt(…), … in the laws and the

@@ -90,6 +90,7 @@ class Network:
     expect: Expectation | None = None
     symbols: dict = field(default_factory=dict)  # every user name -> SymPy symbol
     mechanism: object = None  # mechanics.Mechanism: the `mechanism:` section, if any
+    warnings: tuple = ()  # Diagnostic (severity "warning"): legal, but likely a mistake
 
     @property
     def is_directed(self) -> bool:

@@ -193,8 +193,9 @@ class RouteSection:
             return None
         values = getattr(self, "parameter_numbers", {})
         try:
-            return path_length(mechanism, self.symbols, items, values, mechanism.ranges()), \
-                tuple(items)
+            return path_length(mechanism, self.symbols, items, values, mechanism.ranges(),
+                               lambda loc, message, code: self.warning(
+                                   loc, f"route `{name}`: {message}", code)), tuple(items)
         except ViaPointError as exc:
             self.error(exc.loc, f"route `{name}`: {exc.message}")
             return None

@@ -11,7 +11,7 @@ file declares, so that a broken declaration is reported once and not again as an
 
 from __future__ import annotations
 
-from .errors import DiagnosticSink, closest, did_you_mean, printable
+from .errors import Diagnostic, DiagnosticSink, closest, did_you_mean, printable
 from .expr import ExpressionError, is_identifier, parse_expression, source_of, symbol
 from .loader import YMap, YScalar, YSeq
 
@@ -50,6 +50,14 @@ class SectionReader:
     # -- small typed accessors; each reports a located error and returns None --
     def error(self, loc, message, **kwargs):
         self.sink.error(loc, message, **kwargs)
+
+    def warning(self, loc, message, code="invalid"):
+        """Legal but likely a mistake: reported with the errors, and kept on the Network."""
+        self.sink.extend([Diagnostic(loc, message, "warning", code)])
+
+    @property
+    def warnings(self) -> tuple:
+        return tuple(d for d in self.sink.diagnostics if d.severity == "warning")
 
     def mapping(self, value, what) -> YMap | None:
         if isinstance(value, YMap):

@@ -22,9 +22,10 @@ frame at its joint with x along the link):
 A link-fixed via point off the joint axis gives the "variable moment arm" of
 section 4.3.  Which turn of the arc the tendon makes (w modulo 2π) is decided at
 the middle of the joint's range with the parameters' values, and w must stay in
-(0, 2π) over the whole range, or the tendon would leave the pulley.  Every length
-of the mechanism is bounded by ``MAX_COORDINATE`` (the MuJoCo import bounds a model's
-sites by it too).
+(0, 2π) over the whole range, or the tendon would leave the pulley; more than π is
+legal but warned of (a wrong `turn`), as are a point or radius larger than the
+longest link (lengths in mm).  Every length of the mechanism is bounded by
+``MAX_COORDINATE`` (the MuJoCo import bounds a model's sites by it too).
 """
 
 from __future__ import annotations
@@ -115,11 +116,12 @@ class _Chain:
         return [(key, v) for key, v in grouped.items() if v != (0, 0)]
 
 
-def path_length(mechanism, symbols: dict, items, values: dict, ranges: dict):
+def path_length(mechanism, symbols: dict, items, values: dict, ranges: dict, warn=None):
     """ℓ(θ) of a route through ``items`` (ViaPoint and JointPulley, origin to insertion).
 
     ``values`` maps parameter symbols to numbers (for the pulley checks), ``ranges``
-    joint names to (low, high).  Raises :class:`ViaPointError` located at the item.
+    joint names to (low, high).  Raises :class:`ViaPointError` located at the item;
+    ``warn(loc, message, code)``, if given, hears what is legal but likely a mistake.
     """
     import sympy
 
@@ -128,6 +130,8 @@ def path_length(mechanism, symbols: dict, items, values: dict, ranges: dict):
         if not isinstance(end, ViaPoint):
             raise ViaPointError(end.loc, "a route's points must begin and end with a point "
                                 "(its origin and its insertion), not a pulley")
+    warn = warn or (lambda loc, message, code: None)
+    _check_scale(chain, items, values, warn)
     total = sympy.S.Zero
     for i in range(1, len(items)):
         item, before = items[i], items[i - 1]
@@ -136,10 +140,32 @@ def path_length(mechanism, symbols: dict, items, values: dict, ranges: dict):
             if not isinstance(after, ViaPoint):
                 raise ViaPointError(after.loc, "two pulleys in a row: put a via point between "
                                     "them, where the tendon leaves one for the other")
-            total += _wrap(chain, mechanism, symbols, before, item, after, values, ranges)
+            total += _wrap(chain, mechanism, symbols, before, item, after, values, ranges, warn)
         elif isinstance(before, ViaPoint):
             total += _distance(chain, mechanism, before, item, values, ranges)
     return total
+
+
+def _check_scale(chain, items, values, warn):
+    """A point on a link farther from its joint, or a pulley's radius larger, than the
+    longest link is long: the lengths are likely in mm.  (Points on the base are not
+    compared: a forearm origin may lie well beyond the finger.)"""
+    lengths = [_number(length, values) for length in chain.lengths[1:]]
+    if not lengths or None in lengths:
+        return
+    reach = max(lengths)
+    for item in items:
+        if isinstance(item, ViaPoint) and item.body > 0:
+            x, y = (_number(c, values) for c in item.at)
+            if x is not None and y is not None and math.hypot(x, y) > reach:
+                warn(item.loc, f"this point is {math.hypot(x, y):g} from its link's joint, "
+                     f"farther than the longest link is long ({reach:g}): lengths are in m "
+                     "(millimetres?)", "mechanism-scale")
+        elif isinstance(item, JointPulley):
+            radius = _number(item.radius, values)
+            if radius is not None and radius > reach:
+                warn(item.loc, f"the pulley's radius {radius:g} is larger than the longest link "
+                     f"is long ({reach:g}): lengths are in m (millimetres?)", "mechanism-scale")
 
 
 def _distance(chain, mechanism, a: ViaPoint, b: ViaPoint, values, ranges):
@@ -259,7 +285,7 @@ def _halton(count: int, dimensions: int):
     return points
 
 
-def _wrap(chain, mechanism, symbols, before, pulley, after, values, ranges):
+def _wrap(chain, mechanism, symbols, before, pulley, after, values, ranges, warn):
     """Tangent, arc, tangent round ``pulley`` from ``before`` to ``after``."""
     import sympy
 
@@ -308,7 +334,36 @@ def _wrap(chain, mechanism, symbols, before, pulley, after, values, ranges):
                                 f"`{joint}` the tendon would wrap its pulley by {angle:g} rad, "
                                 "outside (0, 2π): it leaves the pulley within the joint's range; "
                                 "check the `turn` and the points, or narrow the range")
+    _check_turn(pulley, joint, turn, rest, turns, _number(offsets, values), low, high, warn)
     return sympy.sqrt(d_p ** 2 - r ** 2) + sympy.sqrt(d_q ** 2 - r ** 2) + r * wrap
+
+
+def _check_turn(pulley, joint, turn, rest, turns, offsets, low, high, warn):
+    """Warn of a wrap that suggests the wrong `turn` (legal, but it pulls the joint the
+    other way): more than half a turn anywhere in the range, or, at the joint's straightest
+    posture (its relative angle nearest 0), the long way round, to the far side of the
+    joint from the neighbouring points.  The other turn's wrap w' makes w + w' + 2·offsets
+    a whole number of turns (the tangents are the same, the arcs complementary)."""
+    def wrap(angle):
+        return turn * angle + rest - 2 * math.pi * turns
+
+    straight = min(max(0.0, low), high)
+    widest, at = max((wrap(bound), bound) for bound in (low, high))
+    other = (-2 * offsets - wrap(straight)) % (2 * math.pi)
+    if widest > math.pi:
+        why = "more than half a turn (π)"
+    elif wrap(straight) > other:
+        widest, at = wrap(straight), straight
+        why = (f"the long way round (`{'cw' if pulley.turn > 0 else 'ccw'}` would wrap it by "
+               f"{other:.3g} rad, on the side of its neighbouring points)")
+    else:
+        return
+    written = "ccw" if pulley.turn > 0 else "cw"
+    sense = "counterclockwise" if pulley.turn > 0 else "clockwise"
+    warn(pulley.loc, f"the tendon wraps the pulley on joint `{joint}` by {widest:.3g} rad at a "
+         f"relative angle of {at:g} rad, {why}: check the `turn` (`{written}`: the route goes "
+         f"round the joint {sense}); with the wrong one, the tendon pulls the joint the other way",
+         "pulley-wrap")
 
 
 def _relative_range(mechanism, j, ranges, values) -> tuple:

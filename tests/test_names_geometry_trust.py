@@ -257,3 +257,102 @@ def test_an_attachment_may_be_given_once_by_a_hinged_name(tmp_path):
     """`m1` is `n1`: one attachment, under either name, is the node's (twice is an error)."""
     torques = api.solve(api.load(str(write(tmp_path, HINGED))))
     assert str(torques.G[0, 0]) == "-R1"
+
+
+# -- warnings: legal, but likely a mistake ------------------------------------------------
+
+FINGER = REPO_ROOT / "networks" / "via_finger.yaml"
+
+
+def finger_without_expect() -> list:
+    """via_finger.yaml's lines without its `expect:` block (which a changed turn breaks)."""
+    return FINGER.read_text(encoding="utf-8").split("\nexpect:")[0].splitlines()
+
+
+def warnings_of(done) -> list:
+    return [line for line in done.stdout.splitlines() if ": warning: " in line]
+
+
+@pytest.mark.parametrize("index", range(6), ids=lambda i: f"pulley{i + 1}")
+def test_a_wrong_turn_at_a_finger_pulley_warns(tmp_path, index):
+    """Each of via_finger's six joint pulleys, its `turn` flipped: still a legal route (the
+    wrap stays in (0, 2π)), and on main `check` passed without a word while the tendon
+    pulled the joint the other way; now `check` warns at that pulley."""
+    lines = finger_without_expect()
+    line = [i for i, text in enumerate(lines, 1) if "{pulley:" in text][index]
+    text = lines[line - 1]
+    flipped = text.replace("turn: cw", "turn: ccw") if "turn: cw" in text else \
+        text.replace("turn: ccw", "turn: cw")
+    lines[line - 1] = flipped
+    path = write(tmp_path, "\n".join(lines) + "\n")
+    done = cli("check", str(path))
+    assert done.returncode == 0, done.stdout + done.stderr
+    (warning,) = warnings_of(done)
+    column = flipped.index("{") + 1
+    assert warning.startswith(f"{path}:{line}:{column}: warning: route `"), warning
+    assert "the long way round" in warning and "check the `turn`" in warning, warning
+    assert "1 passed, 0 failed (0 errors, 1 warning)" in done.stdout
+    assert cli("check", "--strict", str(path)).returncode == 1
+
+
+def test_a_wrap_of_more_than_half_a_turn_warns(tmp_path):
+    """Points just off the rim on the dorsal side, 150° and 30° round the axis, and a route
+    under the pulley: a wrap of 3.24 rad at q1 = 0 (360° − 120° swept, less 27.3° at each
+    tangent), shrinking in flexion."""
+    text = segment_network(2, ranges=(-1.0, 0.0)).replace(
+        "        - {body: q2, at: [0.01, -0.003]}",
+        "        - {body: base, at: [-0.003897, 0.00225]}\n"
+        "        - {pulley: q1, radius: 0.004, turn: ccw}\n"
+        "        - {body: q1, at: [0.003897, 0.00225]}").replace("at: [-0.02, -0.004]",
+                                                            "at: [-0.02, 0.00225]")
+    path = write(tmp_path, text)
+    done = cli("check", str(path))
+    assert done.returncode == 0, done.stdout + done.stderr
+    (warning,) = warnings_of(done)
+    line = next(i for i, t in enumerate(text.splitlines(), 1) if "pulley: q1" in t)
+    assert warning.startswith(f"{path}:{line}:11: warning: route `t`: the tendon wraps the pulley "
+                              "on joint `q1` by 3.24 rad at a relative angle of 0 rad, more than "
+                              "half a turn (π): check the `turn` (`ccw`: the route goes round "
+                              "the joint counterclockwise)"), warning
+
+
+def test_a_point_or_radius_in_millimetres_warns(tmp_path):
+    lines = finger_without_expect()
+    point = next(i for i, t in enumerate(lines) if "{body: proximal, at: [0.0356, 0.004]}" in t)
+    lines[point] = lines[point].replace("[0.0356, 0.004]", "[35.6, 4]")
+    path = write(tmp_path, "\n".join(lines) + "\n")
+    done = cli("check", str(path))
+    assert f"{path}:{point + 1}:11: warning: route `extensor`: this point is 35.824 from its " \
+           "link's joint, farther than the longest link is long (0.0436): lengths are in m " \
+           "(millimetres?)" in done.stdout, done.stdout
+    text = segment_network(2, ranges=None).replace(
+        "        - {body: q2, at: [0.01, -0.003]}",
+        "        - {body: base, at: [-0.2, 0]}\n"
+        "        - {pulley: q1, radius: 0.05, turn: cw}\n"
+        "        - {body: q1, at: [0.03, 0.1]}")
+    path = write(tmp_path, text, "radius.yaml")
+    done = cli("check", str(path))
+    line = next(i for i, t in enumerate(text.splitlines(), 1) if "pulley: q1" in t)
+    assert f"{path}:{line}:11: warning: route `t`: the pulley's radius 0.05 is larger than the " \
+           "longest link is long (0.035): lengths are in m (millimetres?)" in done.stdout, done.stdout
+
+
+def test_no_bundled_network_warns_of_its_geometry():
+    from fingerlike_cli.resources import bundled_networks
+
+    for path in bundled_networks():
+        assert api.load(str(path)).warnings == (), path.name
+
+
+def test_warnings_reach_check_s_json(tmp_path):
+    lines = finger_without_expect()
+    line = next(i for i, t in enumerate(lines) if "{pulley: phi1" in t)
+    lines[line] = lines[line].replace("turn: cw", "turn: ccw")
+    path = write(tmp_path, "\n".join(lines) + "\n")
+    import json
+
+    report = json.loads(cli("check", "--format", "json", str(path)).stdout)
+    (diagnostic,) = report["files"][0]["diagnostics"]
+    assert (diagnostic["severity"], diagnostic["code"], diagnostic["line"]) == \
+        ("warning", "pulley-wrap", line + 1)
+    assert report["passed"] is True
