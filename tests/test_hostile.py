@@ -128,41 +128,17 @@ def test_default_file_size_limit_reads_in_megabytes():
 
 # -- geometry: a via point far out is bounded, never an overflow or a hang ----------------
 
-POINTS_NETWORK = """\
-fingerlike: 1
-name: far_point
-configuration: [q1, q2]
-inputs: [F]
-nodes:
-  o: reference
-  n: mechanical
-  a: {actuator: [[M], [T]]}
-branches:
-  M: {type: force, value: F, between: [o, a], cable: true}
-  T: {type: displacement, value: 0, between: [a, n]}
-geometry:
-  routes:
-    t:
-      path: [M, T]
-      points:
-        - {body: base, at: [-0.02, -0.004]}
-        - {body: two, at: [COORDINATE, -0.003]}
-mechanism:
-  links:
-    - {name: one, joint: q1, length: 0.04, mass: 0.01, com: 0.02, inertia: 1e-6, range: [-1, 0]}
-    - {name: two, joint: q2, length: 0.03, mass: 0.01, com: 0.015, inertia: 1e-6, range: [-1, 0]}
-"""
-
-
 @pytest.mark.parametrize("coordinate", ["1e300", "-1e200", "1e400"])
 def test_a_via_point_far_out_is_a_located_error(tmp_path, coordinate):
     """At 1e200 the squared length overflowed (an internal error), at 1e300 `check` hung in
     trigsimp: a coordinate beyond via_points.MAX_COORDINATE (m) is refused where it is."""
-    path = tmp_path / "far.yaml"
-    path.write_text(POINTS_NETWORK.replace("COORDINATE", coordinate), encoding="utf-8")
-    lines = POINTS_NETWORK.splitlines()
-    line = next(i for i, text in enumerate(lines, 1) if "COORDINATE" in text)
-    column = lines[line - 1].index("COORDINATE") + 1
+    from test_via_points import small  # its two-link network, with these points
+
+    path = small(tmp_path, f"- {{body: base, at: [-0.02, -0.004]}}\n- {{body: two, at: "
+                           f"[{coordinate}, -0.003]}}")
+    lines = path.read_text(encoding="utf-8").splitlines()
+    line = next(i for i, text in enumerate(lines, 1) if f"[{coordinate}," in text)
+    column = lines[line - 1].index(coordinate) + 1
     said = f"is {float(coordinate):g}" if coordinate != "1e400" else "`1e400` is too large for a double"
     for command in (("check",), ("solve", "--format", "json")):
         run = cli(*command, str(path))
