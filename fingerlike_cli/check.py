@@ -75,7 +75,7 @@ def _check_file(path: str) -> FileReport:
         torques = symbolic_torques(network)  # of the linearized network, if nonlinear
     except FingerlikeError as exc:
         return FileReport(path, tuple(exc.diagnostics))
-    problems = special_singularities(network, torques.solution)
+    problems = list(network.warnings) + special_singularities(network, torques.solution)
     problems += tellegen_problems(network, torques.solution)
     problems += compare_expectation(network, torques)
     problems += cable_warnings(network, torques.solution)
@@ -111,10 +111,11 @@ def mechanism_warnings(network) -> list:
         return found
     import numpy
 
-    from .mechanics import derive_dynamics, numeric_model
+    from .mechanics import mass_matrix
 
-    model = numeric_model(derive_dynamics(mechanism, network.symbols), values)
-    eigenvalues = numpy.linalg.eigvalsh(model.mass_matrix(numpy.zeros(len(mechanism.links))))
+    at_zero = {network.symbols[link.joint]: 0 for link in mechanism.links}
+    M = mass_matrix(mechanism, network.symbols).xreplace({**values, **at_zero})
+    eigenvalues = numpy.linalg.eigvalsh(numpy.array(M.tolist(), dtype=float))
     if eigenvalues.min() <= 1e-12 * max(eigenvalues.max(), 1e-300):
         found.append(Diagnostic(mechanism.loc, "the mechanism's inertia matrix M(θ) is singular "
                                 "at θ = 0: some joint moves no mass (a link with no inertia "

@@ -12,8 +12,10 @@ side) for the common case, a planar serial chain::
            com: 0.0218, inertia: 2.83e-6, range: [-1.5708, 0]}
 
 Every number may be an expression of the file's parameters (never of the
-configuration or the inputs); a `range` needs their values.  This module is a mix-in of the model builder: it
-uses the builder's located accessors, so its errors join the file's others.
+configuration or the inputs); a `range` needs their values.  A point's `body:` names
+`base`, a link's joint or its `name`, so those must name one body each.  This module
+is a mix-in of the model builder: it uses the builder's located accessors, so its
+errors join the file's others.
 """
 
 from __future__ import annotations
@@ -21,9 +23,11 @@ from __future__ import annotations
 import math
 
 from .errors import did_you_mean
+from .loader import YMap, YScalar
 from .mechanism import Link, Mechanism
 from .printing import article
 from .section_reader import SectionReader
+from .via_points import MAX_COORDINATE
 
 MECHANISM_KEYS = ("angles", "gravity", "base_angle", "links", "description")
 LINK_KEYS = ("name", "joint", "length", "mass", "com", "inertia", "range", "description")
@@ -33,6 +37,14 @@ DEFAULT_GRAVITY = ("0", "-9.81")
 # key -> (test on a numeric value, what it must be)
 _SIGNS = {"length": (lambda v: v > 0, "positive"), "mass": (lambda v: v > 0, "positive"),
           "inertia": (lambda v: v >= 0, "zero or positive")}
+
+
+def _is_number(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
 
 
 class MechanismSection(SectionReader):
@@ -66,8 +78,13 @@ class MechanismSection(SectionReader):
 
         return parse_number(text)
 
-    def mechanism_number(self, scalar, what):
-        """An expression of parameters only (the mechanism does not move with θ or u)."""
+    def mechanism_number(self, scalar, what, *, length=False):
+        """An expression of parameters only (the mechanism does not move with θ or u).
+
+        At the parameters' values (where they have them) it must be real, and a length
+        (``length``: a link's length or centre of mass, a point's coordinate, a radius)
+        at most MAX_COORDINATE in magnitude: squared, 1e200 overflows a double.
+        """
         moving = {n: role for n, (role, _) in self.declared.items()
                   if role in ("configuration variable", "input")}
         forbidden = {n: f"{what} cannot depend on the {role} `{n}`" for n, role in moving.items()}
@@ -77,6 +94,33 @@ class MechanismSection(SectionReader):
         if through:  # a definition brought θ or u in
             self.error(scalar.loc, f"{what} cannot depend on the {moving[through[0]]} "
                        f"`{through[0]}` (through a definition it uses)")
+            return None
+        return self.checked_number(value, scalar, what, length)
+
+    def checked_number(self, value, scalar, what, length):
+        if value is None:
+            return None
+        values = getattr(self, "parameter_numbers", {})
+        known = value.xreplace(values)
+        if known.free_symbols:
+            return value  # symbolic: checked where it is used with values
+        used = sorted((s for s in value.free_symbols if s in values), key=lambda s: s.name)
+        at = " at " + ", ".join(f"{s.name}={float(values[s]):g}" for s in used) if used else ""
+        shown = f" `{scalar.text}`" if used or not _is_number(scalar.text) else ""
+        try:
+            number = complex(known.evalf())
+        except (TypeError, ValueError, OverflowError, ZeroDivisionError):
+            number = complex(math.inf)
+        if abs(number.imag) > 1e-12 * max(1.0, abs(number.real)):
+            self.error(scalar.loc, (f"{what} `{scalar.text}` is not real{at}" if at else
+                                    f"{what} `{scalar.text}` is not a real number")
+                       + ": the mechanism's numbers are real (check the signs under roots and logs)")
+            return None
+        if length and not abs(number.real) <= MAX_COORDINATE:  # nan and inf too
+            said = f"{shown} is {number.real:g}{at}" if math.isfinite(number.real) else \
+                f" `{scalar.text}` is too large for a double{at}"
+            self.error(scalar.loc, f"{what}{said}: a mechanism's lengths and coordinates are in m, "
+                       f"at most {MAX_COORDINATE:g} in magnitude")
             return None
         return value
 
@@ -104,6 +148,7 @@ class MechanismSection(SectionReader):
             link = self.link(item, joints)
             if link is not None:
                 links.append(link)
+        self.check_body_names(seq)
         if self.names_incomplete or self.bad_joint:
             return None  # a missing joint would only repeat the error about the bad one
         missing = [name for name in configuration if name not in joints]
@@ -123,7 +168,8 @@ class MechanismSection(SectionReader):
         numbers = {}
         for key in ("length", "mass", "com", "inertia"):
             if spec.get(key) is not None:
-                numbers[key] = self.mechanism_number(spec.get(key), f"the link's `{key}`")
+                numbers[key] = self.mechanism_number(spec.get(key), f"the link's `{key}`",
+                                                     length=key in ("length", "com"))
                 self.check_sign(key, numbers[key], spec.get(key))
         joint_range = self.joint_range(spec.get("range")) if spec.get("range") is not None else None
         name = self.text(spec.get("name"), "the link's `name`") if spec.get("name") is not None else None
@@ -133,6 +179,35 @@ class MechanismSection(SectionReader):
                 (spec.get("range") is not None and joint_range is None):
             return None
         return Link(joint=joint, loc=spec.loc, name=name, range=joint_range, **numbers)
+
+    def check_body_names(self, seq):
+        """A point's `body:` names `base`, a link's joint or a link's `name`: one body each.
+
+        A link named `base`, two links of one name, or a link named as another link's
+        joint would make `body:` mean either: the second occurrence is an error pointing
+        to the first (two links of one joint are reported by :meth:`link_joint`).
+        """
+        written = []  # (location, link index, "joint" or "name", text), in file order
+        for index, item in enumerate(seq.items):
+            for key in ("joint", "name"):
+                value = item.get(key) if isinstance(item, YMap) else None
+                if isinstance(value, YScalar) and value.kind == "str":
+                    written.append((value.loc, index, key, value.text))
+        first = {}
+        for loc, index, key, text in sorted(written, key=lambda w: (w[0].line, w[0].col)):
+            if text == "base":
+                what = "link" if key == "name" else "link's joint"
+                self.error(loc, f"a {what} cannot be named `base`: in a point's `body:`, `base` is "
+                           "the base, the mechanism's fixed frame; rename it")
+                continue
+            earlier = first.setdefault(text, (loc, index, key))
+            if earlier[1] == index or (key, earlier[2]) == ("joint", "joint"):
+                continue  # a link named as its own joint; two links of one joint: link_joint
+            said = {("name", "name"): f"the link name `{text}` is taken by another link",
+                    ("name", "joint"): f"the link name `{text}` is the joint of another link",
+                    ("joint", "name"): f"the joint `{text}` is the name of another link"}
+            self.error(loc, f"{said[key, earlier[2]]} (line {earlier[0].line}): a point's "
+                       f"`body: {text}` would mean either; rename one of them")
 
     bad_joint = False  # a link's `joint` was reported already
 
@@ -186,5 +261,12 @@ class MechanismSection(SectionReader):
         if not bounds[0] < bounds[1]:
             self.error(seq.loc, f"the link's `range` must be [low, high] with low < high, "
                        f"not [{bounds[0]}, {bounds[1]}]")
+            return None
+        if bounds[1] - bounds[0] > 2 * math.pi:  # a hinge of a planar chain turns at most once
+            low, high = (item.text for item in seq.items)
+            radians = ", ".join(t if b == 0 else f"{t}*pi/180" for t, b in zip((low, high), bounds))
+            self.error(seq.loc, f"the link's `range` [{low}, {high}] is {float(bounds[1] - bounds[0]):g} "
+                       f"rad wide, more than a full turn (2π): a range is in rad (degrees? write "
+                       f"[{radians}])")
             return None
         return tuple(bounds)

@@ -158,6 +158,10 @@ class RouteSection:
             branch = self.identifier(item, "a closing branch")
             if branch is None:
                 continue
+            if branch in found:
+                self.error(item.loc, f"branch `{branch}` is listed twice in `geometry.closing` "
+                           f"(line {found[branch].line})")
+                continue
             if branch not in branches:
                 if branch not in self.declared_branches:
                     self.error(item.loc, f"unknown branch `{branch}` in `geometry.closing`"
@@ -189,8 +193,9 @@ class RouteSection:
             return None
         values = getattr(self, "parameter_numbers", {})
         try:
-            return path_length(mechanism, self.symbols, items, values, mechanism.ranges()), \
-                tuple(items)
+            return path_length(mechanism, self.symbols, items, values, mechanism.ranges(),
+                               lambda loc, message, code: self.warning(
+                                   loc, f"route `{name}`: {message}", code)), tuple(items)
         except ViaPointError as exc:
             self.error(exc.loc, f"route `{name}`: {exc.message}")
             return None
@@ -207,8 +212,8 @@ class RouteSection:
                 self.error(spec.get("pulley").loc, f"route `{name}` has a pulley on `{joint}`, "
                            f"which is not a joint of the mechanism{did_you_mean(joint, joints)}")
                 return None
-            radius = self.mechanism_number(spec.get("radius"), "the pulley's `radius`") \
-                if spec.get("radius") is not None else None
+            radius = self.mechanism_number(spec.get("radius"), "the pulley's `radius`",
+                                           length=True) if spec.get("radius") is not None else None
             turn = self.text(spec.get("turn"), "the pulley's `turn`") \
                 if spec.get("turn") is not None else None
             if turn is not None and turn not in TURNS:
@@ -225,8 +230,8 @@ class RouteSection:
             self.error(at.loc, f"a point's `at` is its [x, y] in its body's frame, not "
                        f"{len(at.items)} numbers")
             return None
-        coordinates = tuple(self.mechanism_number(c, "a point's `at`") for c in at.items) \
-            if at is not None else None
+        coordinates = tuple(self.mechanism_number(c, "a point's `at`", length=True)
+                            for c in at.items) if at is not None else None
         if body is None or coordinates is None or None in coordinates:
             return None
         return ViaPoint(body, coordinates, spec.loc)
@@ -235,11 +240,12 @@ class RouteSection:
         if value is None:
             return None
         ident = self.identifier(value, "a point's `body`")
-        names = {"base": 0}
+        names = {"base": 0}  # a name given twice is an error of the mechanism: the first wins
         for index, link in enumerate(mechanism.links, start=1):
-            names[link.joint] = index
+            names.setdefault(link.joint, index)
+        for index, link in enumerate(mechanism.links, start=1):
             if link.name:
-                names[link.name] = index
+                names.setdefault(link.name, index)
         if ident is not None and ident not in names:
             self.error(value.loc, f"route `{name}` has a point on unknown body `{ident}`; the "
                        "bodies are `base` and the links, by name or joint"

@@ -124,3 +124,26 @@ def test_default_file_size_limit_reads_in_megabytes():
     message = loader._too_big(SourceLocation("f.yaml", 1, 1), None).message
     assert message == ("the file is too large (more than 5000000 bytes; the limit is 5000000 "
                        "bytes (5 MB))")
+
+
+# -- geometry: a via point far out is bounded, never an overflow or a hang ----------------
+
+@pytest.mark.parametrize("coordinate", ["1e300", "-1e200", "1e400"])
+def test_a_via_point_far_out_is_a_located_error(tmp_path, coordinate):
+    """At 1e200 the squared length overflowed (an internal error), at 1e300 `check` hung in
+    trigsimp: a coordinate beyond via_points.MAX_COORDINATE (m) is refused where it is."""
+    from test_via_points import small  # its two-link network, with these points
+
+    path = small(tmp_path, f"- {{body: base, at: [-0.02, -0.004]}}\n- {{body: two, at: "
+                           f"[{coordinate}, -0.003]}}")
+    lines = path.read_text(encoding="utf-8").splitlines()
+    line = next(i for i, text in enumerate(lines, 1) if f"[{coordinate}," in text)
+    column = lines[line - 1].index(coordinate) + 1
+    said = f"is {float(coordinate):g}" if coordinate != "1e400" else "`1e400` is too large for a double"
+    for command in (("check",), ("solve", "--format", "json")):
+        run = cli(*command, str(path))
+        output = run.stdout + run.stderr
+        assert run.returncode == 1, output
+        assert "Traceback" not in output and "internal error" not in output, output
+        assert f"{path}:{line}:{column}: error: a point's `at` {said}: a mechanism's lengths " \
+               "and coordinates are in m, at most 1e+06 in magnitude" in output, output
