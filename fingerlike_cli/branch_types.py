@@ -37,6 +37,8 @@ class BranchType:
     sides: Callable | None = None  # (name, (a, b), nodes by key, exprs) -> the branches it stands for
     linear: Callable | None = None  # (x, f, exprs) -> its linear model's residual (a nonlinear law)
     between_order: bool = False  # its law is written from `between`'s first node to its second
+    value_signs: tuple = ()  # (key, "positive" or "nonnegative", why): what its law needs of
+    #                          the key's value (an absent key counts as 0), checked once known
 
     @property
     def keys(self) -> tuple:
@@ -142,7 +144,12 @@ BRANCH_TYPES = {t.name: t for t in (
                _tendon, _tendon_rule, "law",
                "a tendon with a toe region: f = 0 slack, k·s²/(2·toe_length) in the toe, "
                "k·(s − toe_length/2) beyond (s = x − slack_length); nonlinear",
-               linear=_tendon_linear, between_order=True),
+               linear=_tendon_linear, between_order=True,
+               value_signs=(("toe_length", "positive", "the quadratic toe joins the slack "
+                             "region to the linear one with a continuous slope only over a "
+                             "length"),
+                            ("slack_length", "nonnegative", "it is the length below which the "
+                             "tendon is slack"))),
     BranchType("pulley", ("axle",), ("length",), "axle", None, _pulley_rule, "pulley",
                "a frictionless pulley or hook: `between` the cable's two ends, round `axle`; "
                "sides `<name>_1`, `<name>_2` of equal tension, x₁ + x₂ = length (default 0)",

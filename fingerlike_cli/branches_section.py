@@ -15,8 +15,9 @@ import dataclasses
 from .branch_types import BRANCH_TYPES
 from .errors import did_you_mean
 from .expr import RESERVED_NAMES, parse_equation
-from .laws import (LawError, branch_law, check_configuration_use,
-                   linear_residual_of, residual_of)
+from .laws import (LawError, NonlinearLaw, branch_law, check_configuration_use,
+                   condition_problem, conditions_of, linear_residual_of, residual_of,
+                   shown_value, unreal_message, unreal_part)
 from .loader import YScalar
 from .network_data import Branch
 from .section_reader import SectionReader, typo_targets
@@ -102,6 +103,8 @@ class BranchesSection(SectionReader):
                     exprs[k] = self.parse(spec.get(k), law_names, what, branches=names, own_branch=name)
             if any((at if k in kind.node_keys else exprs).get(k) is None for k in required) or \
                     None in exprs.values() or None in at.values():
+                continue
+            if not self.values_usable(name, branch_type, exprs, spec):
                 continue
             cable = self.flag(spec.get("cable"), "`cable`")
             label = self.optional_field_text(spec, "label")
@@ -219,14 +222,45 @@ class BranchesSection(SectionReader):
         loc = spec.get(BRANCH_TYPES[branch_type].main_key).loc
         try:
             law = branch_law(own, residual, names, inputs,
-                             None if side else linear_residual_of(branch_type, name, exprs))
+                             None if side else linear_residual_of(branch_type, name, exprs),
+                             conditions_of(branch_type, exprs))
             check_configuration_use(branch_type, own, law, exprs, configuration)
         except LawError as exc:
             if exc.key is not None and spec.get(exc.key) is not None:
                 loc = spec.get(exc.key).loc
             self.error(loc, f"branch `{name}`: {exc.message}")
             return None
+        if isinstance(law, NonlinearLaw):  # its tangent at zero, where Newton's method starts
+            linear = law.linear
+            values = self.parameter_numbers
+            for part in (linear.mu, *linear.phi.values(), *linear.gamma.values(),
+                         *linear.lam.values()):
+                if unreal_part(part, values) is not None:
+                    self.error(loc, f"branch `{name}`: its tangent at x = f = 0 (where Newton's "
+                               "method starts) is not real at the file's parameter values: "
+                               + shown_value(part, part.xreplace(values), values)
+                               + "; write the law so that it is real at zero stretch and force")
+                    return None
         return law
+
+    def values_usable(self, name, branch_type, exprs, spec) -> bool:
+        """Every key's expression real at the file's parameter values, and the values its
+        type asks for (a tendon's toe length positive) where they are numbers; the errors
+        reported at the keys.  What depends on a symbol without a value is checked when
+        it has one (:mod:`nonlinear`)."""
+        values, usable = self.parameter_numbers, True
+        for key, expr in exprs.items():
+            found = unreal_part(expr, values)
+            if found is not None:
+                self.error(spec.get(key).loc, f"branch `{name}`: " + unreal_message(
+                    found, values, "at the file's parameter values"))
+                usable = False
+        for key, expr, sign in conditions_of(branch_type, exprs) if usable else ():
+            problem = condition_problem(branch_type, key, expr, sign, values)
+            if problem:
+                self.error(spec.get(key).loc, f"branch `{name}`: {problem}")
+                usable = False
+        return usable
 
     def endpoints(self, name, spec, nodes, hinge, directed):
         between, tail, head = spec.get("between"), spec.get("from"), spec.get("to")

@@ -63,6 +63,8 @@ class NonlinearLaw:
     residual: object  # SymPy expression
     linear: BranchLaw
     variables: tuple = ()  # the branch symbols x(b)/f(b) of the residual, sorted by name
+    conditions: tuple = ()  # (key, expression, sign) its type asks of its keys' values
+    #                         (BranchType.value_signs), checked where they become numbers
 
     gamma = property(lambda self: self.linear.gamma)
     lam = property(lambda self: self.linear.lam)
@@ -85,7 +87,8 @@ class NonlinearLaw:
         gamma = {c: g * scale if c in branches else g for c, g in self.linear.gamma.items()}
         lam = {c: g / scale if c in branches else g for c, g in self.linear.lam.items()}
         return NonlinearLaw(self.own, self.residual.xreplace(subs),
-                            dataclasses.replace(self.linear, gamma=gamma, lam=lam), self.variables)
+                            dataclasses.replace(self.linear, gamma=gamma, lam=lam), self.variables,
+                            self.conditions)
 
 
 class LawError(NetworkError):
@@ -152,13 +155,16 @@ def affine_law(own, residual, branch_names, input_symbols) -> BranchLaw:
     return BranchLaw(own, gamma, lam, phi, mu)
 
 
-def branch_law(own, residual, branch_names, input_symbols, linear_residual=None):
+def branch_law(own, residual, branch_names, input_symbols, linear_residual=None,
+               conditions=()):
     """The affine :class:`BranchLaw` of ``residual``, or a :class:`NonlinearLaw` when it is
     not affine in the branch variables; one not affine in the inputs stays an error.
 
     ``linear_residual``: the affine residual of the branch type's linear model (a
     tendon's linear region); without one the linearization is the tangent at
-    x = f = u = 0, which must exist and mention a branch variable.
+    x = f = u = 0, which must exist and mention a branch variable.  ``conditions``:
+    what the type asks of its keys' values (:func:`conditions_of`), kept on a
+    nonlinear law for the values given when it is solved.
     """
     try:
         return affine_law(own, residual, branch_names, input_symbols)
@@ -181,7 +187,120 @@ def branch_law(own, residual, branch_names, input_symbols, linear_residual=None)
         linear = affine_law(own, sympy.expand(linear_residual), branch_names, input_symbols)
     except LawError as exc:
         raise LawError(f"its linearization at x = f = 0 is not usable: {exc.message}") from None
-    return NonlinearLaw(own, residual, linear, tuple(sorted(present, key=str)))
+    return NonlinearLaw(own, residual, linear, tuple(sorted(present, key=str)), tuple(conditions))
+
+
+# -- the values of a law's keys ------------------------------------------------------------
+
+_SIGNS = {"positive": (lambda v: v > 0, "positive"),
+          "nonnegative": (lambda v: v >= 0, "zero or positive")}  # sign -> (test, words)
+
+
+def conditions_of(branch_type: str, exprs: dict) -> tuple:
+    """(key, expression, sign) for every key whose value the type constrains (a tendon's
+    toe and slack lengths), an absent key as its default 0."""
+    import sympy
+
+    return tuple((key, sympy.sympify(exprs.get(key, 0)), sign)
+                 for key, sign, _ in BRANCH_TYPES[branch_type].value_signs)
+
+
+def condition_problem(branch_type: str, key: str, expr, sign: str, values: dict) -> str | None:
+    """Why ``expr`` (the value of ``key``) breaks its ``sign`` at ``values`` (symbol ->
+    number), or None: also None while it still depends on a symbol without a value (it is
+    checked again when it has one).  Exact arithmetic: 0 is not positive."""
+    value = expr.xreplace(values)
+    if value.free_symbols or value.is_real is not True:
+        return None  # unknown yet, or not real (unreal_part says so)
+    test, wanted = _SIGNS[sign]
+    if test(value):
+        return None
+    why = {k: reason for k, _, reason in BRANCH_TYPES[branch_type].value_signs}[key]
+    return f"a {branch_type}'s `{key}` must be {wanted}, not {shown_value(expr, value, values)}: {why}"
+
+
+def unreal_part(expr, values: dict):
+    """The first part of ``expr`` that ``values`` (symbol -> number; {}: none) make a number
+    that is not a finite real one (``sqrt(-d)`` with d = 0.001), as (part, its value), or
+    None.  Only the parts with no other symbol are looked at: what a branch variable,
+    θ or an input is in cannot be judged before they have values.  A real sum or product
+    of such parts is not looked into (sqrt(-d)*sqrt(-d) = -d is real)."""
+    import sympy
+
+    valued = set(values)
+
+    def known(node):
+        return node.free_symbols <= valued
+
+    def bad(node):
+        number = node.xreplace(values)
+        if number.is_finite is False or number.has(sympy.nan):
+            return node, number
+        if number.is_real is True:
+            return None
+        if number.is_real is None:  # SymPy cannot tell (asin(sqrt(2) - 1)): numerically
+            real, imaginary = number.evalf(30).as_real_imag()
+            if real.is_finite and abs(imaginary) <= 1e-25 * max(1, abs(real)):
+                return None
+        return node, number
+
+    def narrowed(found):  # the smallest bad part of a bad one: sqrt(-d) of K*sqrt(-d)
+        inner = next((f for f in map(bad, found[0].args) if f is not None), None)
+        return found if inner is None else narrowed(inner)
+
+    def visit(node):
+        if isinstance(node, sympy.logic.boolalg.Boolean):  # a Piecewise's condition:
+            sides = node.args if isinstance(node, sympy.core.relational.Relational) else ()
+            return next((f for f in map(visit, sides) if f is not None), None)  # its sides
+        if known(node):
+            found = bad(node)
+            return narrowed(found) if found is not None else None
+        rest = node.args
+        if node.is_Add or node.is_Mul:  # the valued terms (factors) together, then each
+            numbers = [a for a in node.args if known(a)]
+            found = bad(node.func(*numbers)) if numbers else None
+            if found is not None:
+                return narrowed(found)
+            rest = [a for a in node.args if not known(a)]
+        return next((f for f in map(visit, rest) if f is not None), None)
+
+    return visit(sympy.sympify(expr))
+
+
+def unreal_message(found, values: dict, where: str) -> str:
+    """The words for :func:`unreal_part`'s ``found`` (part, value) ``where`` ("at the
+    file's parameter values")."""
+    import sympy
+
+    part, number = found
+    finite = number.is_finite is not False and not number.has(sympy.nan)
+    number, given = _number_and_values(part, number, values)
+    return (f"`{part}` is not a {'' if finite else 'finite '}real number {where}: it is "
+            f"{number}" + (f" ({given})" if given else "") + "; change the expression or the "
+            "values")
+
+
+def shown_value(expr, value, values) -> str:
+    """``-d` = -0.001 (d = 0.001)`` for a value the symbols' values give, ```-0.001```
+    for a number written as such."""
+    number, given = _number_and_values(expr, value, values)
+    if getattr(expr, "is_Symbol", False):
+        return f"`{expr}` = {number}"
+    return f"`{expr}` = {number} ({given})" if given else f"`{number}`"
+
+
+def _number_and_values(expr, value, values):
+    """(the value, to 6 digits; the values of the symbols of ``expr`` that made it)."""
+    import sympy
+
+    if value.is_finite is False or value.has(sympy.nan):
+        number = str(value)  # zoo, nan
+    else:
+        real, imaginary = (float(c) for c in value.evalf(20).as_real_imag())
+        number = f"{real:.6g}" if not imaginary else f"{imaginary:.6g}*I" if not real else \
+            f"{real:.6g} {'+-'[imaginary < 0]} {abs(imaginary):.6g}*I"
+    used = sorted((s for s in sympy.sympify(expr).free_symbols if s in values), key=str)
+    return number, ", ".join(f"{s} = {float(values[s]):.6g}" for s in used)
 
 
 def _branch_symbols(residual, branch_names) -> list:

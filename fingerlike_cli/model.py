@@ -72,6 +72,8 @@ class _Builder(NamesSection, NodesSection, BranchesSection, GeometrySection, Mec
         if tree.get("configuration") is not None and not configuration and not self.sink.has_errors:
             self.error(tree.get("configuration").loc, "`configuration` must name at least one variable")
         parameters = self.parameters()
+        self.parameter_numbers = {self.symbols[p.name]: p.value for p in parameters
+                                  if p.value is not None and p.name in self.symbols}
         definitions = self.definitions()
         nodes, reference, hinge = self.nodes()
         branch_entries = self.branch_entries()

@@ -16,7 +16,9 @@ implicit differentiation (J ∂z/∂u = −∂r/∂u, one linear solve with the 
 already factored), and S(θ, u) = τ − G u.
 
 What it says when it cannot be trusted, always as a located error naming branches,
-never a NaN: the linearized network or an iterate has a singular Jacobian; Newton
+never a NaN: a law is not real at the values given (``sqrt(-d)``; a tendon's toe
+length not positive: :func:`check_law_values`, for what the file's values could not
+settle); the linearized network or an iterate has a singular Jacobian; Newton
 does not converge within the cap; a law is not finite, or not differentiable where
 the solution uses it (one-sided derivatives differ: ``abs`` at its kink).  A
 converged solution is *locally* unique: the Jacobian is nonsingular there, so by the
@@ -139,8 +141,12 @@ class NewtonSystem:
             base = law.linear if isinstance(law, NonlinearLaw) else law
             linear.append(affine_residual(base, network.symbols))
         known = set(xs) | set(fs) | set(self.theta) | set(self.inputs)
-        needed = set().union(*(r.free_symbols for r in laws + linear)) - known
+        conditions = [c for b in layout.branches if isinstance(tableau.laws[b], NonlinearLaw)
+                      for _, c, _ in tableau.laws[b].conditions]
+        needed = set().union(*(sympy.sympify(r).free_symbols
+                               for r in laws + linear + conditions)) - known
         subs = substitution(network, exact, needed)
+        check_law_values(tableau, dict(zip(layout.branches, zip(laws, linear))), subs)
         laws = [sympy.sympify(r).xreplace(subs) for r in laws]
         linear = [sympy.sympify(r).xreplace(subs) for r in linear]
         self._substitution = subs
@@ -443,6 +449,36 @@ class NewtonSystem:
                               for b in layout.branches}, self, z)
 
 
+def check_law_values(tableau, expressions: dict, subs: dict) -> None:
+    """Every law real at ``subs`` (symbol -> number), and a tendon's toe and slack lengths
+    as its type needs them (what the file's values could not settle when it was read);
+    else a :class:`NonlinearSolveError` at the branch.  ``expressions``: branch -> the
+    residuals to look at (the law, its linearization)."""
+    from .laws import condition_problem, unreal_message, unreal_part
+
+    types = {b.name: b.type for b in tableau.network.branches}
+
+    def problem_of(b, residuals):
+        for key, expr, sign in getattr(tableau.laws[b], "conditions", ()):  # its keys first
+            found = unreal_part(expr, subs)
+            problem = condition_problem(types[b], key, expr, sign, subs) if found is None \
+                else f"its `{key}`: " + unreal_message(found, subs, "at these values")
+            if problem:
+                return f"branch `{b}`: {problem}"
+        for residual in residuals:
+            found = unreal_part(residual, subs)
+            if found is not None:
+                return f"the law of branch `{b}` is not usable: " + unreal_message(
+                    found, subs, "at these values")
+        return None
+
+    for b, residuals in expressions.items():
+        problem = problem_of(b, residuals)
+        if problem:
+            raise NonlinearSolveError(Diagnostic(_branch_loc(tableau, b), problem,
+                                                 code="not-usable"))
+
+
 def _column_name(layout, column):
     if column < layout.n_nodes:
         return "e", layout.nodes[column]
@@ -565,6 +601,11 @@ def _exact_at(network, tableau, exact, inputs) -> PointSolution:
 
     from .numeric import evaluate, substitution
 
+    residuals = {b: (affine_residual(law, network.symbols),) for b, law in tableau.laws.items()}
+    moving = set(network.configuration_symbols) | set(network.input_symbols)
+    needed = {s for (r,) in residuals.values() for s in r.free_symbols
+              if s not in moving and not s.name.endswith(")")}  # not x(b), f(b)
+    check_law_values(tableau, residuals, substitution(network, exact, needed))
     torques = actuator_torques(network, tableau)
     G = evaluate(torques.G, network, exact, "G")
     S = [row[0] for row in evaluate(torques.S, network, exact, "S")]

@@ -1,0 +1,151 @@
+"""Nonlinear networks, their exports and their force problems: no NaN, no crash, no hang.
+
+Each test here failed on the code before its fix (the commit that added it says how it was
+checked).  The references are hand derivations: the tendon law's values and slopes at the
+ends of its toe, the exponential law's exact stretch d·ln(1 + f/(K·d)), the linear spring.
+"""
+
+from __future__ import annotations
+
+
+import pytest
+import sympy
+
+from fingerlike_cli import api
+
+from test_nonlinear import SERIES, run, series  # noqa: F401
+
+
+def checked(path):
+    """`fingerlike check PATH`: (exit code, output)."""
+    result = run("check", str(path))
+    assert "Traceback" not in result.output and "internal error" not in result.output
+    return result.exit_code, result.output
+
+
+# -- a tendon's toe and slack lengths ------------------------------------------------------
+
+TENDON = 'stiffness: K, toe_length: {toe}, slack_length: {slack}'
+
+
+@pytest.mark.parametrize("toe, slack, key, message", [
+    ("-d", "0", "toe_length", "must be positive, not `-d` = -0.001 (d = 0.001)"),
+    ("0", "0", "toe_length", "must be positive, not `0`"),
+    ("d", "-d/2", "slack_length", "must be zero or positive, not `-d/2` = -0.0005 (d = 0.001)"),
+    ("-0.002", "0", "toe_length", "must be positive, not `-0.002`"),
+])
+def test_a_negative_toe_or_slack_length_is_refused_where_it_is_written(tmp_path, toe, slack,
+                                                                      key, message):
+    path = series(tmp_path, "tendon", ", " + TENDON.format(toe=toe, slack=slack))
+    line = open(path, encoding="utf-8").read().splitlines()[14]
+    column = line.index(f"{key}: ") + len(key) + 3
+    for command in ("check", "solve"):
+        result = run(command, path, *(("--at", "q=0.1", "--inputs", "F=2")
+                                      if command == "solve" else ()))
+        assert result.exit_code == 1, result.output
+        assert f"{path}:15:{column}: error: branch `element`: a tendon's `{key}` {message}: " \
+            in result.output
+
+
+@pytest.mark.parametrize("value, message", [
+    ("t=-0.001", "a tendon's `toe_length` must be positive, not `t` = -0.001"),
+    ("t=0", "a tendon's `toe_length` must be positive, not `t` = 0"),
+])
+def test_a_toe_length_given_when_solving_is_checked_then(tmp_path, value, message):
+    """A toe length with no value in the file is checked when it gets one (``--at``)."""
+    path = series(tmp_path, "tendon", ", stiffness: K, toe_length: t")
+    text = open(path, encoding="utf-8").read().replace("  d: {value: 0.001}\n",
+                                                       "  d: {value: 0.001}\n  t: {}\n")
+    open(path, "w", encoding="utf-8").write(text)
+    assert checked(path)[0] == 0  # nothing to say before t has a value
+    result = run("solve", path, "--at", f"q=0.1,{value}", "--inputs", "F=2")
+    assert result.exit_code == 1, result.output
+    assert f"{path}:16:3: error: branch `element`: {message}: " in result.output
+    assert run("solve", path, "--at", "q=0.1,t=0.001", "--inputs", "F=2").exit_code == 0
+
+
+D, EPS, L = sympy.Rational(1, 1000), sympy.Rational(152, 10000), sympy.Rational(3, 100)
+
+
+@pytest.mark.parametrize("toe, slack, toe_length, slack_length", [
+    ("d", "0", D, 0), ("eps*L", "L", EPS * L, L), ("2*d", "d/3", 2 * D, D / 3)])
+def test_the_tendon_law_is_continuous_with_a_continuous_slope_at_both_ends_of_its_toe(
+        tmp_path, toe, slack, toe_length, slack_length):
+    """By hand: with s = x − slack, f = 0 and f' = 0 at s = 0; f = k·toe/2 and f' = k at
+    s = toe.  The law as loaded from a file, evaluated exactly a hair on either side."""
+    path = series(tmp_path, "tendon", ", " + TENDON.format(toe=toe, slack=slack))
+    text = open(path, encoding="utf-8").read().replace(
+        "  d: {value: 0.001}\n", "  d: {value: 0.001}\n  eps: {value: 0.0152}\n"
+                                 "  L: {value: 0.03}\n")
+    open(path, "w", encoding="utf-8").write(text)
+    network = api.load(path)
+    law = network.branch("element").law
+    x, f = (next(v for v in law.variables if v.name.startswith(kind)) for kind in "xf")
+    values = {network.symbols[p.name]: p.value for p in network.parameters}
+    force = sympy.solve(law.residual, f)[0].xreplace(values)  # f = φ(x)
+    slope = sympy.diff(force, x)
+    k, h = 1000, toe_length * sympy.Rational(1, 10**9)
+    for end, value, rate in ((slack_length, 0, 0),
+                             (slack_length + toe_length, k * toe_length / 2, k)):
+        for side in (-1, 1):
+            at = {x: end + side * h}
+            assert abs(force.xreplace(at) - value) <= 2 * k * h  # continuous
+            assert abs(slope.xreplace(at) - rate) <= 2 * k * h / toe_length  # and its slope
+
+
+# -- what `check` lets through: values that are not real ----------------------------------
+
+UNREAL = {  # element type, its keys, the text the error points at, the part it names
+    "nonlinear law": ("law", ', law: "f() == K*d*(exp(x()/d) - 1) + sqrt(-d)*K*x()**2"',
+                      '"f() ==', "sqrt(-d)"),
+    "toe length": ("tendon", ", stiffness: K, toe_length: sqrt(-d)", "sqrt(-d)", "sqrt(-d)"),
+    "slack length": ("tendon", ", stiffness: K, toe_length: d, slack_length: d*log(-d)",
+                     "d*log(", "log(-d)"),
+    "rest length": ("spring", ", stiffness: K, rest_length: sqrt(-d)", "sqrt(-d)", "sqrt(-d)"),
+    "tangent at zero": ("law", ', law: "f() == K*d*sqrt(x()/d - 1) + K*x()"', '"f() ==', None),
+}
+
+
+@pytest.mark.parametrize("case", UNREAL)
+def test_a_value_that_is_not_real_at_the_files_values_is_a_located_error(tmp_path, case):
+    """`sqrt(-d)` with d = 0.001 is imaginary whatever θ, x, f and u are: `check` says so at
+    the key, and so does every command that reads the file (`solve --at --inputs` raised
+    TypeError: Cannot convert complex to float, and `check` passed)."""
+    kind, keys, text, part = UNREAL[case]
+    path = series(tmp_path, kind, keys)
+    line = open(path, encoding="utf-8").read().splitlines()[14]
+    where = f"{path}:15:{line.index(text) + 1}: error: branch `element`: "
+    if part is None:
+        words = ("its tangent at x = f = 0 (where Newton's method starts) is not real at the "
+                 "file's parameter values: `", "(K = 1000, d = 0.001)")
+    else:
+        words = (f"`{part}` is not a real number at the file's parameter values: it is ",)
+    code, output = checked(path)
+    assert code == 1 and output.startswith(where + words[0]), output
+    assert all(w in output for w in words), output
+    for command in (("solve", "--at", "q=0.1", "--inputs", "F=2"),
+                    ("forces", "--at", "q=0.1", "--torque", "0.01"),
+                    ("export", "--python", "-o", str(tmp_path / "out"))):
+        result = run(command[0], path, *command[1:])
+        assert result.exit_code == 1 and where in result.output, result.output
+        assert "Traceback" not in result.output
+    assert not (tmp_path / "out").exists()
+
+
+@pytest.mark.parametrize("kind, keys", [
+    ("law", ', law: "f() == K*x() + sqrt(-t)"'),  # affine: solved exactly
+    ("law", ', law: "f() == K*d*(exp(x()/d) - 1) + sqrt(-t)"'),  # nonlinear: by Newton
+])
+def test_a_value_given_when_solving_that_makes_a_law_not_real_is_a_located_error(
+        tmp_path, kind, keys):
+    path = series(tmp_path, kind, keys)
+    text = open(path, encoding="utf-8").read().replace("  d: {value: 0.001}\n",
+                                                       "  d: {value: 0.001}\n  t: {}\n")
+    open(path, "w", encoding="utf-8").write(text)
+    assert checked(path)[0] == 0
+    result = run("solve", path, "--at", "q=0.1,t=0.004", "--inputs", "F=2")
+    assert result.exit_code == 1, result.output
+    assert result.output.startswith(
+        f"{path}:16:3: error: the law of branch `element` is not usable: `sqrt(-t)` is not a "
+        "real number at these values: it is 0.0632456*I (t = 0.004)"), result.output
+    assert run("solve", path, "--at", "q=0.1,t=-0.004", "--inputs", "F=2").exit_code == 0
