@@ -177,10 +177,14 @@ def branch_law(own, residual, branch_names, input_symbols, linear_residual=None,
     inputs = [u for u in residual.free_symbols if u in input_symbols]
     if linear_residual is None:
         at_zero = {v: sympy.S.Zero for v in (*present, *inputs)}
+        slopes = [sympy.diff(residual, v).xreplace(at_zero) for v in (*present, *inputs)]
+        # a jump (sign) differentiates to DiracDelta: 0 away from it, none at it
+        jumps = {d for s in slopes for d in s.atoms(sympy.DiracDelta)}
         linear_residual = residual.xreplace(at_zero) + sum(
-            (sympy.diff(residual, v).xreplace(at_zero) * v for v in (*present, *inputs)),
-            sympy.S.Zero)
-        if linear_residual.has(sympy.nan, sympy.zoo, sympy.oo, -sympy.oo):
+            (s.xreplace({d: sympy.S.Zero for d in jumps}) * v
+             for s, v in zip(slopes, (*present, *inputs))), sympy.S.Zero)
+        if linear_residual.has(sympy.nan, sympy.zoo, sympy.oo, -sympy.oo) or \
+                any(d.args[0] == 0 for d in jumps):
             raise LawError("the law has no tangent at x = f = 0 (its linearization, from "
                            "which Newton's method starts): write it so it is smooth there")
     try:

@@ -168,7 +168,7 @@ class _Py:
 
 
 def _parts(network, reduced, printer):
-    import sympy
+    from .solve import derivative
 
     table = _arrays(network, reduced)
     n, m, k, nx = (len(network.configuration), len(network.inputs), len(reduced.w),
@@ -180,7 +180,7 @@ def _parts(network, reduced, printer):
     setup += _block(list(reduced.Gu), table, printer, lambda i: f"Gu[{i}]", "d")
     setup += _block(list(reduced.Gw), table, printer, lambda i: f"Gw[{i}]", "e")
     setup += _block(list(reduced.S0), table, printer, lambda i: f"S0[{i}]", "g")
-    NX = [sympy.diff(N, v) for N in reduced.N for v in reduced.variables]
+    NX = [derivative(N, v) for N in reduced.N for v in reduced.variables]  # sign: 0, no delta
     laws = _block(list(reduced.N), table, printer, lambda i: f"N[{i}]", "h")
     laws += _block(NX, table, printer, lambda i: f"dN[{i}]", "q")
     return dict(n=n, m=m, k=k, nx=nx, setup=setup, laws=laws)

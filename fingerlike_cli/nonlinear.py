@@ -120,6 +120,7 @@ class NewtonSystem:
 
         from .expr import branch_variable
         from .numeric import substitution
+        from .solve import derivative  # d sign(x)/dx = 0, not DiracDelta: jumps are found apart
 
         self.tableau, self.max_iterations = tableau, max_iterations
         network, layout = tableau.network, tableau.layout
@@ -157,28 +158,30 @@ class NewtonSystem:
         for b, r in zip(layout.branches, laws):
             row = layout.law_row(b)
             for v in sorted(r.free_symbols & set(column), key=str):
-                entries.append((row, column[v], sympy.diff(r, v)))
+                entries.append((row, column[v], derivative(r, v)))
             for j, u in enumerate(self.inputs):
                 if u in r.free_symbols:
-                    u_entries.append((row, j, sympy.diff(r, u)))
+                    u_entries.append((row, j, derivative(r, u)))
         args = [xs, fs, list(self.theta), list(self.inputs)]
         self._laws = _compiled(args, laws)
         self._linear = _compiled(args, linear)
         self._rows = numpy.array([e[0] for e in entries], dtype=int)
         self._cols = numpy.array([e[1] for e in entries], dtype=int)
         self._jacobian = _compiled(args, [e[2] for e in entries])
-        # each nonlinear law's row of derivatives on its own, for _check_smooth
+        # each nonlinear law on its own, its value and its row of derivatives, for _check_smooth
         self._law_rows = {}
-        for b in self.nonlinear:
-            row = [e for e in entries if e[0] == layout.law_row(b)]
-            self._law_rows[b] = ([e[1] for e in row], _compiled(args, [e[2] for e in row]))
+        for b, r in zip(layout.branches, laws):
+            if b in self.nonlinear:
+                row = [e for e in entries if e[0] == layout.law_row(b)]
+                self._law_rows[b] = ([e[1] for e in row],
+                                     _compiled(args, [r] + [e[2] for e in row]))
         self._urows = numpy.array([e[0] for e in u_entries], dtype=int)
         self._ucols = numpy.array([e[1] for e in u_entries], dtype=int)
         self._du = _compiled(args, [e[2] for e in u_entries])
         linear_entries = []
         for b, r in zip(layout.branches, linear):
             for v in sorted(r.free_symbols & set(column), key=str):
-                linear_entries.append((layout.law_row(b), column[v], sympy.diff(r, v)))
+                linear_entries.append((layout.law_row(b), column[v], derivative(r, v)))
         self._lrows = numpy.array([e[0] for e in linear_entries], dtype=int)
         self._lcols = numpy.array([e[1] for e in linear_entries], dtype=int)
         self._ljacobian = _compiled(args, [e[2] for e in linear_entries])
@@ -392,27 +395,32 @@ class NewtonSystem:
                             f"finite {what}{shown}: it is not usable there", "not-finite")
 
     def _check_smooth(self, z, theta, u, J):
-        """Each nonlinear law differentiable at the solution: its one-sided derivatives agree."""
+        """Each nonlinear law continuous and differentiable at the solution: a step h either
+        side changes its value by about h times its slope (not a jump: ``sign``), and its
+        one-sided derivatives agree (not a kink: ``abs``)."""
         import numpy
 
         layout = self.tableau.layout
         for b in self.nonlinear:
             row = layout.law_row(b)
-            columns, derivatives = self._law_rows[b]  # the row's only nonzeros in J
-            for c in columns:
+            columns, law = self._law_rows[b]  # value, then the row's only nonzeros in J
+            size = numpy.max(numpy.abs(J[row])) + 1e-300
+            for k, c in enumerate(columns):
                 h = 1e-7 * max(abs(z[c]), 1e-9 * max(numpy.max(numpy.abs(z)), 1e-300))
                 sides = []
                 for sign in (1, -1):
                     shifted = z.copy()
                     shifted[c] += sign * h
-                    sides.append(derivatives(*self._split(shifted), theta, u))
-                gap = numpy.max(numpy.abs(sides[0] - sides[1]))
-                size = numpy.max(numpy.abs(J[row])) + 1e-300
-                if gap > 1e-3 * size:
+                    sides.append(law(*self._split(shifted), theta, u))
+                jump = abs(sides[0][0] - sides[1][0]) - 2 * h * abs(J[row, c])
+                gap = numpy.max(numpy.abs(sides[0][1:] - sides[1][1:]))
+                if gap > 1e-3 * size or jump > 1e-3 * 2 * h * size + 1e-12 * max(
+                        abs(sides[0][0]), abs(sides[1][0])):
                     kind, name = _column_name(layout, c)
+                    what = "jumps" if gap <= 1e-3 * size else "has one-sided derivatives that differ"
                     raise self._located([b], f"the law of branch `{b}` is not differentiable "
                                         f"where the solution uses it ({kind}({name}) = "
-                                        f"{z[c]:.6g}): its one-sided derivatives differ, so "
+                                        f"{z[c]:.6g}): it {what} there, so "
                                         "the local G = ∂τ/∂u is not defined there",
                                         "not-smooth", ("a law must be smooth (continuous "
                                                        "first derivative) where it is used",))
@@ -512,13 +520,27 @@ def _compiled(args, exprs):
     if not exprs:
         return lambda *a: numpy.zeros(0)
     function = sympy.lambdify(args, exprs, modules=["math"], cse=True, dummify=True)
+    apart = []  # one function per expression, made when one of them first fails
+
+    def one_by_one(values):
+        """Each expression on its own: NaN only where it fails (the law that has no value
+        there is the one named, not the first of the vector)."""
+        if not apart:
+            apart.extend(sympy.lambdify(args, e, modules=["math"], dummify=True) for e in exprs)
+        found = numpy.empty(len(exprs))
+        for k, part in enumerate(apart):
+            try:
+                found[k] = float(part(*values))
+            except (ValueError, OverflowError, ZeroDivisionError, TypeError):
+                found[k] = numpy.nan
+        return found
 
     def evaluate(*values):
-        try:
-            with numpy.errstate(all="ignore"):  # an overflow is reported as not finite
+        with numpy.errstate(all="ignore"):  # an overflow is reported as not finite
+            try:
                 return numpy.array(function(*values), dtype=float)
-        except (ValueError, OverflowError, ZeroDivisionError):  # math's domain errors
-            return numpy.full(len(exprs), numpy.nan)
+            except (ValueError, OverflowError, ZeroDivisionError, TypeError):  # math's
+                return one_by_one(values)  # domain errors (log(-1)), a complex value
 
     return evaluate
 

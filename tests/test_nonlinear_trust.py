@@ -7,6 +7,8 @@ ends of its toe, the exponential law's exact stretch d·ln(1 + f/(K·d)), the li
 
 from __future__ import annotations
 
+import shutil
+import subprocess
 
 import pytest
 import sympy
@@ -149,3 +151,67 @@ def test_a_value_given_when_solving_that_makes_a_law_not_real_is_a_located_error
         f"{path}:16:3: error: the law of branch `element` is not usable: `sqrt(-t)` is not a "
         "real number at these values: it is 0.0632456*I (t = 0.004)"), result.output
     assert run("solve", path, "--at", "q=0.1,t=-0.004", "--inputs", "F=2").exit_code == 0
+
+
+# -- a jump (sign) in a nonlinear law --------------------------------------------------------
+
+JUMP = ', law: "f() == K*x() + K*d*sign(x() - d)"'  # K = 1000, d = 0.001: a step of ±1 N at d
+
+
+def test_a_law_with_a_jump_works_away_from_it_in_every_command(tmp_path):
+    """f = K·x + K·d·sign(x − d), by hand: at F = 3 N (past the jump) x = (F − K·d)/K =
+    0.002, τ = −R·F = −0.03 and G = −R = −0.01.  Before, the Jacobian held DiracDelta:
+    `solve` and `forces` raised NameError, the exports wrote DiracDelta into the code."""
+    import importlib.util
+
+    path = series(tmp_path, "law", JUMP)
+    assert checked(path)[0] == 0
+    point = api.solve_at(path, "q=0.1", "F=3")
+    assert point.x["element"] == pytest.approx(0.002, rel=1e-12)
+    assert point.tau == pytest.approx([-0.03], rel=1e-12)
+    assert point.G[0] == pytest.approx([-0.01], rel=1e-12)
+    assert api.forces(path, "q=0.1", "-0.03").min_norm == pytest.approx([3], rel=1e-7)
+    metrics = api.workspace(path, "q=-1:1", 3, inputs="F=3")
+    assert not metrics.unsolved.any() and metrics.G_norm == pytest.approx([0.01] * 3)
+    out = tmp_path / "out"
+    for fmt in ("--python", "--c"):
+        assert run("export", path, fmt, "-o", str(out)).exit_code == 0
+    assert "Dirac" not in (out / "series_newton.py").read_text() + \
+        (out / "series_newton.c").read_text()
+    spec = importlib.util.spec_from_file_location("series_newton", out / "series_newton.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    tau, G, S, flag, _ = module.solve([0.1], [3.0])
+    assert flag == 1 and tau == pytest.approx([-0.03]) and G[0] == pytest.approx([-0.01])
+    if shutil.which("gcc"):
+        subprocess.run(["gcc", "-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-c",
+                        "-o", str(out / "jump.o"), str(out / "series_newton.c")], check=True)
+
+
+def test_a_solution_on_the_jump_of_a_law_is_a_located_error(tmp_path):
+    """At F = K·d = 1 N the solution is x = d, where sign jumps (sign(0) = 0 makes the law
+    hold there): no local G.  A jump at zero stretch leaves the law without the tangent
+    Newton's method starts from: `check` says so at the law."""
+    path = series(tmp_path, "law", JUMP)
+    result = run("solve", path, "--at", "q=0.1", "--inputs", "F=1")
+    assert result.exit_code == 1, result.output
+    assert result.output.startswith(
+        f"{path}:15:3: error: the law of branch `element` is not differentiable where the "
+        "solution uses it (x(element) = 0.001): it jumps there"), result.output
+    at_zero = series(tmp_path, "law", ', law: "f() == K*x() + K*d*sign(x())"')
+    code, output = checked(at_zero)
+    assert code == 1 and output.startswith(
+        f"{at_zero}:15:46: error: branch `element`: the law has no tangent at x = f = 0"), output
+
+
+# -- a law that has no value is named ---------------------------------------------------------
+
+def test_a_law_with_no_value_at_an_iterate_is_named_and_not_the_first_branch(tmp_path):
+    """f = K·d·ln(1 + x/d) has no value for x ≤ −d; pushed with F = −2 N the linearized
+    network's x = F/K = −0.002 is there.  The message named `muscle` (the first branch: a
+    math domain error made every law NaN) with the muscle's x and f."""
+    path = series(tmp_path, "law", ', law: "f() == K*d*log(1 + x()/d)"')
+    result = run("solve", path, "--at", "q=0.1", "--inputs", "F=-2")
+    assert result.exit_code == 1, result.output
+    assert result.output.startswith(f"{path}:15:3: error: the law of branch `element` has no "
+                                    "finite value at x = -0.002, f = -2"), result.output
