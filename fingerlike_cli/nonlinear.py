@@ -49,6 +49,7 @@ MAX_ITERATIONS = 50
 FTOL = 1e-12  # SLSQP's goal for ½‖u‖², relative to 1 + its value at the start: past the
 # rounding of the network's solves its line search only fails, after many more of them
 SINGULAR_CONDITION = 1e12  # of the row- and column-equilibrated Jacobian
+STEP_TOLERANCE = 1e-11  # a Newton step this small, relative to the unknowns, ends the iteration
 
 
 class NonlinearSolveError(NetworkError):
@@ -253,13 +254,17 @@ class NewtonSystem:
             r0[self.n + self.nb:] = self._linear(*self._split(z), theta, u)
             z = self._step(J0, r0, z, "the linearized network (where Newton's method starts)",
                            check=True)
-        iterations, steps = 0, []
+        iterations, steps, whole = 0, [], []  # each Newton step's size, taken whole or not
         while True:
             r = self.residual(z, theta, u)
             self._check_finite(r, z, "value")
             J = self.jacobian(z, theta, u)
             self._check_finite(J, z, "derivative")
             if iterations >= self.max_iterations:
+                if _converged_linearly(steps, whole, z):  # creeping onto a singular root
+                    raise self._singular(_null(J), f"iterate {iterations} (Newton's method "
+                                         "converged only linearly, as to a root where the "
+                                         "Jacobian is singular)", _Factored(J).condition)
                 raise self._not_converged(r, iterations)
             try:
                 dz = self._step(J, r, numpy.zeros_like(z), f"Newton iterate {iterations}")
@@ -269,8 +274,9 @@ class NewtonSystem:
                                           + exc.diagnostics[0].message.split(": ", 1)[1]) from None
             iterations += 1
             steps.append(numpy.max(numpy.abs(dz)))
-            if steps[-1] <= 1e-11 * max(numpy.max(numpy.abs(z)), 1e-300):
+            if steps[-1] <= STEP_TOLERANCE * max(numpy.max(numpy.abs(z)), 1e-300):
                 z = z + dz  # converged: the step is at the rounding of z
+                whole.append(True)
                 break
             t, base = 1.0, numpy.max(numpy.abs(r))
             while True:  # backtracking: the largest residual must fall
@@ -280,6 +286,7 @@ class NewtonSystem:
                         (1 - 1e-4 * t) * base) or t < 1e-6:
                     break
                 t /= 2
+            whole.append(t == 1.0)
             z = trial
         r = self.residual(z, theta, u)
         norm = self._norm(r, z, theta, u)
@@ -287,9 +294,7 @@ class NewtonSystem:
         factored = _Factored(J)
         if factored.condition > SINGULAR_CONDITION:
             raise self._singular(_null(J), "the solution", factored.condition)
-        ratios = [b / a for a, b in zip(steps[-5:-1], steps[-4:]) if a > 0]
-        if len(steps) >= 8 and len(ratios) == 4 and all(0.2 < q < 0.95 for q in ratios):
-            # linear, not quadratic, convergence: a root where the Jacobian is singular
+        if _converged_linearly(steps, whole, z):
             raise self._singular(_null(J), "the solution (Newton's method converged only "
                                  "linearly, as at a root where the Jacobian is singular)",
                                  factored.condition)
@@ -485,6 +490,29 @@ def check_law_values(tableau, expressions: dict, subs: dict) -> None:
         if problem:
             raise NonlinearSolveError(Diagnostic(_branch_loc(tableau, b), problem,
                                                  code="not-usable"))
+
+
+def _converged_linearly(steps, whole, z) -> bool:
+    """Whether Newton's last whole steps (no backtracking) shrank by a steady factor from
+    0.2 to 0.95, four times in a row, before reaching the rounding of z (100 times the
+    step that ends the iteration): the linear convergence of a root where the Jacobian is
+    singular (a slack tendon's toe, f = k·s²/2t, halves its step each time), which the
+    equilibrated Jacobian's condition number there, about 1/slope, need not show.  At a
+    regular root the steps fall quadratically; the rounding's steps, which stall (ratios
+    near 1), are left out."""
+    import numpy
+
+    floor = 100 * STEP_TOLERANCE * max(float(numpy.max(numpy.abs(z))), 1e-300)
+    run = []
+    for size, taken in zip(reversed(steps), reversed(whole)):
+        if size <= floor:
+            continue  # the rounding's steps (backtracked or not)
+        if not taken:
+            break
+        run.append(size)
+    run.reverse()
+    ratios = [b / a for a, b in zip(run[-5:-1], run[-4:])]
+    return len(ratios) == 4 and all(0.2 < q < 0.95 for q in ratios)
 
 
 def _column_name(layout, column):

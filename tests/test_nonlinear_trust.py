@@ -7,6 +7,7 @@ ends of its toe, the exponential law's exact stretch d·ln(1 + f/(K·d)), the li
 
 from __future__ import annotations
 
+import json
 import shutil
 import subprocess
 
@@ -215,3 +216,37 @@ def test_a_law_with_no_value_at_an_iterate_is_named_and_not_the_first_branch(tmp
     assert result.exit_code == 1, result.output
     assert result.output.startswith(f"{path}:15:3: error: the law of branch `element` has no "
                                     "finite value at x = -0.002, f = -2"), result.output
+
+
+# -- design and solve agree on where the solution cannot be trusted ---------------------------
+
+@pytest.mark.parametrize("load, unsolved", [("F1=0", 27), ("F1=0.5,F2=1", 0)])
+def test_design_marks_unsolved_every_point_where_solve_reports_a_singular_jacobian(
+        tmp_path, load, unsolved):
+    """With F1 = 0 the hood's two bands carry nothing, so they are slack (or at their slack
+    length) and the hood node is not determined at any posture: `solve` must say the
+    Jacobian is singular at every grid point and `design` must leave every point null.
+    Before, Newton's method crept linearly onto a band's slack length (steps halving 30
+    times, then stalling at rounding, which hid the steady ratio) and both gave numbers
+    (metrics at 10 of the 27 points of this grid, 50 of 125 of a 5-point one).  With a load
+    both solve everywhere and ‖G‖ is that of solve's G."""
+    import numpy
+
+    from fingerlike_cli.errors import NetworkError
+
+    out = tmp_path / "design"
+    result = run("design", "buchner_toe", "--inputs", load, "--grid", "3", "-o", str(out))
+    assert result.exit_code == 0, result.output
+    data = json.loads((out / "design.json").read_text())
+    assert data["summary"]["unsolved_points"] == unsolved
+    axes = data["grid"]["axes"]
+    norms = numpy.array(data["metrics"]["G_norm"], dtype=object)
+    for index in numpy.ndindex(norms.shape):
+        at = ",".join(f"{name}={axes[name][k]!r}" for name, k in zip(axes, index))
+        try:
+            point = api.solve_at("buchner_toe", at, load)
+        except NetworkError as exc:
+            assert exc.diagnostics[0].code == "singular-jacobian", exc.diagnostics[0].message
+            assert norms[index] is None
+            continue
+        assert norms[index] == pytest.approx(numpy.linalg.norm(point.G, 2), rel=1e-9)
