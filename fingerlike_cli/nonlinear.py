@@ -95,6 +95,8 @@ class PointSolution:
     system: object = None  # the NewtonSystem that solved it (its ``monotone`` reason)
     unknowns: object = None  # Newton's method: the tableau's unknowns z (a start for a
     #                          neighbouring solve, NewtonSystem.solve(start=...))
+    history: tuple = ()  # Newton's method: the largest |r| at its start and after each step
+    backtracked: int = 0  # Newton's method: the steps its line search shortened
 
     @property
     def uniqueness(self) -> str:
@@ -255,9 +257,11 @@ class NewtonSystem:
             z = self._step(J0, r0, z, "the linearized network (where Newton's method starts)",
                            check=True)
         iterations, steps, whole = 0, [], []  # each Newton step's size, taken whole or not
+        history = []  # the largest residual at each iterate: it falls at every step
         while True:
             r = self.residual(z, theta, u)
             self._check_finite(r, z, "value")
+            history.append(float(numpy.max(numpy.abs(r))) if len(r) else 0.0)
             J = self.jacobian(z, theta, u)
             self._check_finite(J, z, "derivative")
             if iterations >= self.max_iterations:
@@ -274,20 +278,18 @@ class NewtonSystem:
                                           + exc.diagnostics[0].message.split(": ", 1)[1]) from None
             iterations += 1
             steps.append(numpy.max(numpy.abs(dz)))
+            base = numpy.max(numpy.abs(r))
             if steps[-1] <= STEP_TOLERANCE * max(numpy.max(numpy.abs(z)), 1e-300):
-                z = z + dz  # converged: the step is at the rounding of z
+                last = self.residual(z + dz, theta, u)  # converged: the step is at the
+                if numpy.all(numpy.isfinite(last)) and numpy.max(numpy.abs(last)) <= base:
+                    z = z + dz  # rounding of z; taken unless it raises the residual
                 whole.append(True)
                 break
-            t, base = 1.0, numpy.max(numpy.abs(r))
-            while True:  # backtracking: the largest residual must fall
-                trial = z + t * dz
-                rt = self.residual(trial, theta, u)
-                if (numpy.all(numpy.isfinite(rt)) and numpy.max(numpy.abs(rt)) <=
-                        (1 - 1e-4 * t) * base) or t < 1e-6:
-                    break
-                t /= 2
+            t = self._line_search(z, dz, base, theta, u, iterations, J)
+            if t == 0:
+                break  # stalled at the rounding of the residual: the checks below judge z
             whole.append(t == 1.0)
-            z = trial
+            z = z + t * dz
         r = self.residual(z, theta, u)
         norm = self._norm(r, z, theta, u)
         J = self.jacobian(z, theta, u)
@@ -299,7 +301,32 @@ class NewtonSystem:
                                  "linearly, as at a root where the Jacobian is singular)",
                                  factored.condition)
         self._check_smooth(z, theta, u, J)
-        return self._result(z, factored, theta, u, iterations, norm)
+        history.append(norm)
+        return dataclasses.replace(self._result(z, factored, theta, u, iterations, norm),
+                                   history=tuple(history),
+                                   backtracked=sum(not w for w in whole))
+
+    def _line_search(self, z, dz, base, theta, u, iterations, J) -> float:
+        """The fraction t of Newton's step dz to take: 1, halved until the largest residual
+        falls by at least 1e-4·t of ``base`` (Armijo's rule in the max norm, which a step
+        small enough always meets where the laws are smooth: r(z + t dz) ≈ (1 − t) r(z)).
+        Past t = 1e-6 no step lowers it: 0 when the residual is already at its rounding
+        (1000 ε times its rows' terms, |J|·|z|: the iteration has stalled there), else a
+        not-converged error (a law that is not smooth there), never a step that raises
+        the residual."""
+        import numpy
+
+        t = 1.0
+        while t >= 1e-6:
+            trial = self.residual(z + t * dz, theta, u)
+            if numpy.all(numpy.isfinite(trial)) and \
+                    numpy.max(numpy.abs(trial)) <= (1 - 1e-4 * t) * base:
+                return t
+            t /= 2
+        if base <= 1e3 * numpy.finfo(float).eps * numpy.max(numpy.abs(J) @ numpy.abs(z)):
+            return 0.0
+        raise self._not_converged(self.residual(z, theta, u), iterations,
+                                  "no step along Newton's direction lowers the residual there")
 
     def _arguments(self, configuration, inputs):
         import numpy

@@ -250,3 +250,29 @@ def test_design_marks_unsolved_every_point_where_solve_reports_a_singular_jacobi
             assert norms[index] is None
             continue
         assert norms[index] == pytest.approx(numpy.linalg.norm(point.G, 2), rel=1e-9)
+
+
+# -- Newton's line search --------------------------------------------------------------------
+
+def test_newtons_line_search_lowers_the_residual_at_every_iterate(tmp_path):
+    """f = K·d·(exp(x/d) − 1), solved at F = 50 N from the solution at F = −0.99 N (as a
+    motion's next sample starts from the last): there x = d·ln(0.01) = −4.6·d and the slope
+    is K/100, so a whole Newton step lands at x ≈ 5 m, where exp(x/d) overflows (worked by
+    hand below).  The line search must shorten it, every iterate must lower the largest
+    residual, and the answer is the exact d·ln(1 + F/(K·d))."""
+    import math
+
+    K, d = 1000.0, 0.001
+    path = series(tmp_path, "law", ', law: "f() == K*d*(exp(x()/d) - 1)"')
+    system = api.newton_system(path)
+    low = system.solve({"q": 0.1}, {"F": -0.99})
+    x0 = low.x["element"]
+    assert x0 == pytest.approx(d * math.log(0.01), rel=1e-12)
+    whole = x0 - (K * d * (math.exp(x0 / d) - 1) - 50) / (K * math.exp(x0 / d))  # by hand
+    assert whole / d > 700  # exp(700) is near the largest double: the undamped step overshoots
+    high = system.solve({"q": 0.1}, {"F": 50}, start=low.unknowns)
+    assert high.backtracked >= 1
+    assert len(high.history) == high.iterations + 1
+    assert all(after < before for before, after in zip(high.history, high.history[1:])), \
+        high.history
+    assert high.x["element"] == pytest.approx(d * math.log(1 + 50 / (K * d)), rel=1e-12)
