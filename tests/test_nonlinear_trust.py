@@ -276,3 +276,52 @@ def test_newtons_line_search_lowers_the_residual_at_every_iterate(tmp_path):
     assert all(after < before for before, after in zip(high.history, high.history[1:])), \
         high.history
     assert high.x["element"] == pytest.approx(d * math.log(1 + 50 / (K * d)), rel=1e-12)
+
+
+# -- the uniqueness proof's test for springs ---------------------------------------------------
+
+SPRING_IN_SERIES = """\
+fingerlike: 1
+name: spring_series
+configuration: [q]
+inputs: [F]
+parameters:
+  R: {{value: 0.01}}
+  K: {{value: 1000}}
+  d: {{value: 0.001}}
+  k: {{value: {k}}}
+nodes:
+  ground: reference
+  m: mechanical
+  a: {{actuator: [[muscle], [element]]}}
+  b: {{actuator: [[element], [spring]]}}
+branches:
+  muscle: {{type: force, value: F, between: [ground, a], cable: true}}
+  element: {{type: law, law: "f() == K*d*(exp(x()/d) - 1)", between: [a, b]}}
+  spring: {{type: spring, stiffness: k, between: [b, m]}}
+geometry:
+  attachments:
+    m: R*q
+"""
+
+
+@pytest.mark.parametrize("k, verdict", [(500, "unique: every law"), (-500, "locally unique")])
+def test_a_spring_of_either_sign_in_a_nonlinear_network_gets_its_uniqueness_verdict(
+        tmp_path, k, verdict):
+    """In series every branch carries F: by hand x(spring) = F/k, x(element) =
+    d·ln(1 + F/(K·d)), τ = −R·F.  A spring of stiffness k ≥ 0 is a nondecreasing law, so
+    Duffin's argument proves the solution unique; k < 0 is not, and the statement stays
+    local (here the series solution happens to be unique all the same: the proof only
+    does not apply).  No nonlinear test network had a spring: inverting the slope test
+    for springs (uniqueness._affine_kind) changed nothing tested."""
+    import math
+
+    path = tmp_path / "spring_series.yaml"
+    path.write_text(SPRING_IN_SERIES.format(k=k), encoding="utf-8")
+    point = api.solve_at(str(path), "q=0.2", "F=3")
+    assert point.x["spring"] == pytest.approx(3 / k, rel=1e-12)
+    assert point.x["element"] == pytest.approx(0.001 * math.log(1 + 3 / 1), rel=1e-12)
+    assert point.tau == pytest.approx([-0.03], rel=1e-12)
+    assert point.uniqueness.startswith(verdict), point.uniqueness
+    if k > 0:
+        assert "spring" in point.uniqueness.split("(")[1]  # named among the monotone laws
