@@ -196,9 +196,12 @@ def controllability(numeric: NumericNetwork, tolerance: float = 1e-9) -> Control
 class ForceDistribution:
     """Inputs that produce a torque τ at one configuration (equation 8 and its constrained form)."""
 
-    min_norm: list  # u⁺ = G⁺(τ − S)
-    nonnegative: list | None  # smallest ‖u‖ with G u = τ − S and every cable tension ≥ 0
-    cable_tensions: dict  # cable -> tension at `nonnegative` (at `min_norm` when infeasible)
+    min_norm: list | None  # u⁺ = G⁺(τ − S), never bounded; None: a nonlinear network's
+    #                        SQP found no inputs making the torque
+    nonnegative: list | None  # smallest ‖u‖ with G u = τ − S, every cable tension ≥ 0 and
+    #                           the bounds; None: infeasible
+    cable_tensions: dict  # cable -> tension at `nonnegative` (at `min_norm` when infeasible;
+    #                       empty when neither was found)
     controllable: Controllability | None  # None when not asked for
     note: str | None = None  # what the answer is not (a nonlinear network's: only local)
 

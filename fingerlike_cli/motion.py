@@ -25,7 +25,8 @@ class MotionForces:
     inputs: tuple  # input names
     cables: tuple  # cable branch names
     torque: object  # (N, n_θ), in the order of `configuration`
-    min_norm: object  # (N, n_u): u⁺ = G⁺(τ − S)
+    min_norm: object  # (N, n_u): u⁺ = G⁺(τ − S); NaN rows where a nonlinear network's
+    #                   SQP found none (never bounded: --bounds bound `nonnegative`)
     nonnegative: object  # (N, n_u): smallest u with taut cables; NaN rows where infeasible
     min_norm_tensions: object  # (N, n_c): cable tensions P_c + Q_c u⁺ (negative: pushing)
     tensions: object  # (N, n_c): cable tensions at `nonnegative`
@@ -171,8 +172,9 @@ def _solver(torques, values, bounds, step, nonlinear=False):
     else:
         def distribution(numeric, wanted, angles, previous):
             result = force_distribution(numeric, wanted, bounds, controllability_too=False)
-            return (result, numeric.P_c + numeric.Q_c @ numpy.array(result.min_norm),
-                    numeric.P_c + numeric.Q_c @ _taut_inputs(result))
+            count = len(network.inputs)
+            return (result, numeric.P_c + numeric.Q_c @ _inputs(result.min_norm, count),
+                    numeric.P_c + numeric.Q_c @ _inputs(result.nonnegative, count))
 
     def solve(trajectory):
         torque = torques_along(trajectory)
@@ -181,8 +183,9 @@ def _solver(torques, values, bounds, step, nonlinear=False):
         angles = trajectory.angles[:, columns]
         for numeric, wanted, at in zip(networks_at(angles), torque, angles):
             result, pushing, taut = distribution(numeric, wanted, at, result)
-            rows.append((result.min_norm, _taut_inputs(result), pushing, taut,
-                         result.nonnegative is not None))
+            count = len(network.inputs)
+            rows.append((_inputs(result.min_norm, count), _inputs(result.nonnegative, count),
+                         pushing, taut, result.nonnegative is not None))
             if step:
                 step()
         width = (len(network.inputs), len(network.inputs), len(numeric.cables),
@@ -193,13 +196,11 @@ def _solver(torques, values, bounds, step, nonlinear=False):
     return solve
 
 
-def _taut_inputs(result):
-    """A ForceDistribution's taut-cable inputs as an array, NaN where there are none."""
+def _inputs(values, count: int):
+    """Inputs as an array, NaN (an empty cell, null) where there are none."""
     import numpy
 
-    if result.nonnegative is None:
-        return numpy.full(len(result.min_norm), numpy.nan)
-    return numpy.array(result.nonnegative)
+    return numpy.full(count, numpy.nan) if values is None else numpy.array(values, dtype=float)
 
 
 def follow(torques, trajectory, values: dict | None = None, bounds=None,

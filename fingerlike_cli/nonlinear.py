@@ -744,8 +744,8 @@ def local_networks(network, exact: dict, inputs: dict):
 
 LOCAL_NOTE = ("nonlinear laws: these inputs are local minima of ½‖u‖² found by SQP from the "
               "linearized network's answer (along a motion, from the sample before's); "
-              "another may be smaller, and the controllability verdict is the linearized "
-              "network's")
+              "another may be smaller, none found does not prove there is none, and the "
+              "controllability verdict is the linearized network's")
 
 
 def force_distribution_at(network, exact: dict, torque, bounds=None, linearized=None):
@@ -798,7 +798,9 @@ class NonlinearForces:
     def solve(self, configuration: dict, torque, linear, bounds=None, previous=None):
         """(ForceDistribution, point at min_norm, point at nonnegative) at θ =
         ``configuration`` (names; missing ones as given when built); ``linear``: the
-        linearized network's ForceDistribution there.  The points are None when not found.
+        linearized network's ForceDistribution there.  The points, and the answers, are
+        None when not found (no inputs the SQP finds make the torque: a tendon pushed
+        slack); ``bounds`` bound the taut answer only.
         ``previous``: the ForceDistribution this gave at a neighbouring θ (the sample
         before, along a motion), whose answers, where found, are the SQP's starts instead
         of the linearized network's: they are nearer, so fewer iterations (and solves of
@@ -811,7 +813,7 @@ class NonlinearForces:
         target = numpy.asarray(torque, dtype=float)
         scale = 1 + numpy.abs(target).max(initial=0)
         cache: dict = {}
-        inputs, cables = self.network.inputs, self.cables
+        cables = self.cables
 
         def at(u):
             key = tuple(numpy.round(u, 15))
@@ -829,13 +831,15 @@ class NonlinearForces:
                 lambda u: value(u, lambda p: [p.f_u[c] for c in cables], (len(cables), len(u)), 0.0))
 
         def search(start, with_cables):
+            """SQP from ``start``; the bounds, like the cables, only for the taut answer
+            (equation 8's minimum norm is unbounded, as for an affine network)."""
             constraints = [{"type": "eq", "fun": gap[0], "jac": gap[1]}]
             if with_cables and cables:
                 constraints.append({"type": "ineq", "fun": taut[0], "jac": taut[1]})
             start = numpy.asarray(start, dtype=float)
             u = minimize(lambda u: 0.5 * u @ u, start, jac=lambda u: u,
                          constraints=constraints, method="SLSQP",
-                         bounds=bounds if bounds else None,
+                         bounds=bounds if bounds and with_cables else None,
                          options={"maxiter": 200,
                                   "ftol": FTOL * (1 + 0.5 * float(start @ start))}).x
             point = at(u)
@@ -852,9 +856,9 @@ class NonlinearForces:
                       for mine, start in zip((previous.min_norm, previous.nonnegative), starts)]
         min_norm, low = search(starts[0], False)
         nonnegative, point = search(starts[1], True)
-        if min_norm is None:
-            min_norm, low = (nonnegative, point) if nonnegative is not None else \
-                ([float("nan")] * len(inputs), None)
-        tensions = {c: float(point.f[c]) for c in cables} if point is not None else {}
+        if min_norm is None and nonnegative is not None:  # the taut answer makes the
+            min_norm, low = search(nonnegative, False)  # torque: a start that can reach it
+        shown = point if nonnegative is not None else low  # the tensions at min_norm when
+        tensions = {c: float(shown.f[c]) for c in cables} if shown is not None else {}  # infeasible
         return (ForceDistribution(min_norm, nonnegative, tensions, linear.controllable,
                                   LOCAL_NOTE), low, point if nonnegative is not None else None)

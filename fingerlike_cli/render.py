@@ -348,7 +348,8 @@ def forces_json(network, result) -> dict:
     controllable, certificate (and the reason when not controllable)."""
     return {
         "inputs": list(network.inputs),
-        "min_norm": dict(zip(network.inputs, result.min_norm)),
+        "min_norm": dict(zip(network.inputs, result.min_norm))
+        if result.min_norm is not None else None,
         "nonnegative": dict(zip(network.inputs, result.nonnegative))
         if result.nonnegative is not None else None,
         "cable_tensions": result.cable_tensions,
@@ -364,7 +365,8 @@ def forces_text(network, result) -> str:
     def row(values):
         return "  ".join(f"{name}={value:.6g}" for name, value in zip(network.inputs, values))
 
-    lines = [f"minimum norm (equation 8):  {row(result.min_norm)}"]
+    lines = ["minimum norm (equation 8):  " + (row(result.min_norm) if result.min_norm is not None
+                                               else "not found (no inputs found make this torque)")]
     if result.nonnegative is None:
         lines.append("with every cable taut:      infeasible at this configuration and torque")
     else:

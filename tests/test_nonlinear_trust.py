@@ -325,3 +325,58 @@ def test_a_spring_of_either_sign_in_a_nonlinear_network_gets_its_uniqueness_verd
     assert point.uniqueness.startswith(verdict), point.uniqueness
     if k > 0:
         assert "spring" in point.uniqueness.split("(")[1]  # named among the monotone laws
+
+
+# -- --bounds and the minimum-norm answer ----------------------------------------------------
+
+AT, TORQUE = "phi1=-0.3,phi2=-0.5,phi3=-0.2", "0.01,0.005,0.002"
+
+
+@pytest.mark.parametrize("network", ["buchner", "buchner_toe"])
+def test_bounds_bound_the_taut_answer_and_never_the_minimum_norm_one(network):
+    """One behaviour for affine and nonlinear networks: equation 8's u⁺ is the same with or
+    without --bounds; the taut answer obeys them (F1 = 0 cannot pull the extensor: it is
+    infeasible, null).  Before, the nonlinear one bounded u⁺ too and printed F1=nan ... and
+    `--format json` crashed (ValueError: Out of range float values are not JSON compliant)."""
+    answers = {}
+    for bounds in ((), ("--bounds", "F1=0:0"), ("--bounds", "F1=0:5")):
+        result = run("forces", network, "--at", AT, "--torque", TORQUE, "--format", "json",
+                     *bounds)
+        assert result.exit_code == 0 and "nan" not in result.output.lower(), result.output
+        answers[bounds[1:]] = json.loads(result.output[result.output.index("{"):])
+        text = run("forces", network, "--at", AT, "--torque", TORQUE, *bounds).output
+        assert "nan" not in text.lower(), text
+    free, zero, five = answers[()], answers[("F1=0:0",)], answers[("F1=0:5",)]
+    assert zero["min_norm"] == free["min_norm"] == five["min_norm"]
+    assert zero["nonnegative"] is None and free["nonnegative"]["F1"] > 3
+    assert five["nonnegative"]["F1"] <= 5 + 1e-9
+
+
+def test_a_minimum_norm_answer_that_is_not_found_is_null_and_said_so(tmp_path):
+    """A tendon cannot push: by hand τ = −R·f with f ≥ 0, so τ = +0.03 has no inputs at
+    all; SQP finds none and says so, no NaN (it printed F=nan)."""
+    path = series(tmp_path, "tendon", ", stiffness: K, toe_length: d")
+    result = run("forces", path, "--at", "q=0.1", "--torque", "0.03", "--format", "json")
+    assert result.exit_code == 0, result.output
+    data = json.loads(result.output)
+    assert data["min_norm"] is None and data["nonnegative"] is None
+    text = run("forces", path, "--at", "q=0.1", "--torque", "0.03").output
+    assert "minimum norm (equation 8):  not found" in text and "nan" not in text
+
+
+def test_a_nonlinear_motion_keeps_its_minimum_norm_cells_under_bounds(tmp_path):
+    """trajectory buchner_toe --bounds F1=0:0 left every min_norm_* cell empty (its SQP was
+    bounded and failed); now they are those of the unbounded run, and only the taut-cable
+    cells are empty (infeasible)."""
+    import csv
+
+    out = tmp_path / "run"
+    result = run("trajectory", "buchner_toe", "--trajectory", "flex-extend:samples=5",
+                 "--bounds", "F1=0:0", "-o", str(out))
+    assert result.exit_code == 0, result.output
+    rows = list(csv.DictReader((out / "trajectory.csv").open(encoding="utf-8")))
+    free = api.follow("buchner_toe", "flex-extend:samples=5")
+    for k, row in enumerate(rows):
+        got = [float(row[f"min_norm_{u}"]) for u in free.inputs]
+        assert got == pytest.approx(list(free.min_norm[k]), rel=1e-6, abs=1e-9)
+        assert all(row[f"nonnegative_{u}"] == "" for u in free.inputs)
