@@ -238,16 +238,17 @@ def force_distribution(numeric: NumericNetwork, torque, bounds=None, tolerance: 
     if smallest.status != 0:
         smallest = linear_programs().solve(numpy.zeros(n_inputs), *taut, G, target, lower,
                                            upper)
-    nonnegative = None
+    nonnegative, u = None, min_norm
     if smallest.status == 0:
-        u = smallest.x
-        if numpy.abs(G @ u - target).max(initial=0) <= tolerance * scale and \
-                (not len(Q) or (P + Q @ u).min() >= -tolerance * scale):
-            nonnegative = [float(v) for v in _snapped(u)]
-    chosen = numpy.array(nonnegative if nonnegative is not None else min_norm)
-    tensions = {name: float(t) for name, t in zip(numeric.cables, _snapped(P + Q @ chosen))} \
-        if len(Q) else {}
-    return ForceDistribution([float(v) for v in min_norm], nonnegative, tensions, verdict)
+        if numpy.abs(G @ smallest.x - target).max(initial=0) <= tolerance * scale and \
+                (not len(Q) or (P + Q @ smallest.x).min() >= -tolerance * scale):
+            u = smallest.x
+            nonnegative = [float(v) for v in taut_rounded(_snapped(u), tolerance * scale)]
+    tensions = _snapped(P + Q @ u) if len(Q) else []
+    if nonnegative is not None:  # taut: what is below zero is round-off, within the check's
+        tensions = taut_rounded(tensions, tolerance * scale)  # tolerance
+    return ForceDistribution([float(v) for v in min_norm], nonnegative,
+                             dict(zip(numeric.cables, map(float, tensions))), verdict)
 
 
 # -- workspace metrics (the design heuristics closing section 4.4) -----------------
@@ -403,6 +404,18 @@ def linear_programs():
 
 
 _LINEAR_PROGRAMS = None
+
+
+def taut_rounded(values, tolerance: float):
+    """A taut answer's inputs or cable tensions with what lies below zero by at most
+    ``tolerance`` (the tolerance its check accepted a cable tension by: round-off, a
+    tension of −1.27e-11 N) shown as the 0 it stands for.  A taut answer has no tension
+    below −tolerance (the check makes it infeasible), so none is printed negative; an
+    input below −tolerance (one that is not a cable's force) is kept."""
+    import numpy
+
+    values = numpy.asarray(values, dtype=float)
+    return numpy.where((values < 0) & (values >= -tolerance), 0.0, values) + 0.0
 
 
 def _snapped(values, relative: float = 1e-9):

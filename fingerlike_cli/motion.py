@@ -147,7 +147,8 @@ def _solver(torques, values, bounds, step, nonlinear=False):
     """``trajectory -> (τ, min_norm, nonnegative, min-norm tensions, tensions, feasible)``.
 
     The dynamics and G, S, P_c, Q_c are compiled once; each call solves every sample, in
-    order (a nonlinear network's SQP starts from the sample before's answer).
+    order (a nonlinear network's SQP starts from the sample before's answer).  The taut
+    tensions are the ForceDistribution's (its round-off below zero shown as 0).
     """
     import numpy
 
@@ -156,6 +157,7 @@ def _solver(torques, values, bounds, step, nonlinear=False):
     network = torques.network
     torques_along = torque_function(network, values)
     networks_at = compiled_network(torques, values)
+    cables = tuple(b.name for b in network.branches if b.cable)
     if nonlinear:
         from .nonlinear import NonlinearForces
 
@@ -164,17 +166,15 @@ def _solver(torques, values, bounds, step, nonlinear=False):
         def distribution(numeric, wanted, angles, previous):
             # the SQP starts from the sample before's answer (continuation along the motion)
             linear = force_distribution(numeric, wanted, bounds, controllability_too=False)
-            result, low, point = forces.solve(dict(zip(network.configuration, angles)),
-                                              wanted, linear, bounds, previous)
-            tensions = [numpy.array([p.f[c] for c in forces.cables]) if p is not None else
-                        numpy.full(len(forces.cables), numpy.nan) for p in (low, point)]
-            return result, tensions[0], tensions[1]
+            result, low, _ = forces.solve(dict(zip(network.configuration, angles)),
+                                          wanted, linear, bounds, previous)
+            return result, _values([low.f[c] for c in cables] if low is not None else None,
+                                   len(cables))
     else:
         def distribution(numeric, wanted, angles, previous):
             result = force_distribution(numeric, wanted, bounds, controllability_too=False)
-            count = len(network.inputs)
-            return (result, numeric.P_c + numeric.Q_c @ _inputs(result.min_norm, count),
-                    numeric.P_c + numeric.Q_c @ _inputs(result.nonnegative, count))
+            return result, numeric.P_c + numeric.Q_c @ _values(result.min_norm,
+                                                               len(network.inputs))
 
     def solve(trajectory):
         torque = torques_along(trajectory)
@@ -182,10 +182,12 @@ def _solver(torques, values, bounds, step, nonlinear=False):
         rows, result = [], None
         angles = trajectory.angles[:, columns]
         for numeric, wanted, at in zip(networks_at(angles), torque, angles):
-            result, pushing, taut = distribution(numeric, wanted, at, result)
+            result, pushing = distribution(numeric, wanted, at, result)
+            feasible = result.nonnegative is not None
             count = len(network.inputs)
-            rows.append((_inputs(result.min_norm, count), _inputs(result.nonnegative, count),
-                         pushing, taut, result.nonnegative is not None))
+            rows.append((_values(result.min_norm, count), _values(result.nonnegative, count),
+                         pushing, _values([result.cable_tensions[c] for c in cables]
+                                          if feasible else None, len(cables)), feasible))
             if step:
                 step()
         width = (len(network.inputs), len(network.inputs), len(numeric.cables),
@@ -196,8 +198,8 @@ def _solver(torques, values, bounds, step, nonlinear=False):
     return solve
 
 
-def _inputs(values, count: int):
-    """Inputs as an array, NaN (an empty cell, null) where there are none."""
+def _values(values, count: int):
+    """Inputs or tensions as an array, NaN (an empty cell, null) where there are none."""
     import numpy
 
     return numpy.full(count, numpy.nan) if values is None else numpy.array(values, dtype=float)

@@ -808,7 +808,7 @@ class NonlinearForces:
         import numpy
         from scipy.optimize import minimize
 
-        from .analysis import ForceDistribution
+        from .analysis import ForceDistribution, taut_rounded
 
         target = numpy.asarray(torque, dtype=float)
         scale = 1 + numpy.abs(target).max(initial=0)
@@ -860,5 +860,9 @@ class NonlinearForces:
             min_norm, low = search(nonnegative, False)  # torque: a start that can reach it
         shown = point if nonnegative is not None else low  # the tensions at min_norm when
         tensions = {c: float(shown.f[c]) for c in cables} if shown is not None else {}  # infeasible
+        if nonnegative is not None:  # what the check let below zero is round-off
+            nonnegative = [float(v) for v in taut_rounded(nonnegative, self.tolerance * scale)]
+            tensions = dict(zip(tensions, map(float, taut_rounded(list(tensions.values()),
+                                                                  self.tolerance * scale))))
         return (ForceDistribution(min_norm, nonnegative, tensions, linear.controllable,
                                   LOCAL_NOTE), low, point if nonnegative is not None else None)

@@ -380,3 +380,42 @@ def test_a_nonlinear_motion_keeps_its_minimum_norm_cells_under_bounds(tmp_path):
         got = [float(row[f"min_norm_{u}"]) for u in free.inputs]
         assert got == pytest.approx(list(free.min_norm[k]), rel=1e-6, abs=1e-9)
         assert all(row[f"nonnegative_{u}"] == "" for u in free.inputs)
+
+
+# -- a taut cable's force is never printed negative --------------------------------------------
+
+def test_a_nonlinear_motions_taut_forces_are_never_negative(tmp_path):
+    """trajectory buchner_toe printed taut-cable forces of −1.27e-11 N (−7.99e-15 N at 5
+    samples): SQP's round-off within the tolerance its answer was accepted by."""
+    import csv
+
+    out = tmp_path / "run"
+    result = run("trajectory", "buchner_toe", "--trajectory", "flex-extend:samples=5", "-o",
+                 str(out))
+    assert result.exit_code == 0, result.output
+    rows = list(csv.DictReader((out / "trajectory.csv").open(encoding="utf-8")))
+    taut = [float(row[k]) for row in rows for k in row
+            if k.startswith(("nonnegative_", "tension_")) and row[k] != ""]
+    assert len(taut) >= 30 and min(taut) == 0  # some cable is slack, none pushes
+    data = json.loads((out / "trajectory.json").read_text())
+    assert data["summary"]["least_cable_tension"] == 0
+
+
+@pytest.mark.parametrize("constant, feasible", [(-1e-11, True), (-5e-8, True), (-1e-6, False)])
+def test_round_off_below_zero_is_shown_as_zero_and_a_real_push_stays_infeasible(constant,
+                                                                             feasible):
+    """One input making the torque (G = 1, so u = τ = 1 by hand) and a cable whose tension
+    is the constant P_c whatever the input: −1e-11 N and −5e-8 N are round-off (the check's
+    tolerance is 1e-7·(1 + |τ|) = 2e-7 N) and shown as 0 (−5e-8 was printed); −1e-6 N is a
+    push, so no input keeps it taut."""
+    import numpy
+
+    from fingerlike_cli.analysis import NumericNetwork, force_distribution
+
+    numeric = NumericNetwork(numpy.array([[1.0]]), numpy.array([0.0]), ("c",),
+                             numpy.array([constant]), numpy.array([[0.0]]))
+    result = force_distribution(numeric, [1.0])
+    if feasible:
+        assert result.nonnegative == [1.0] and result.cable_tensions == {"c": 0.0}
+    else:
+        assert result.nonnegative is None and result.cable_tensions == {"c": constant}
