@@ -419,3 +419,79 @@ def test_round_off_below_zero_is_shown_as_zero_and_a_real_push_stays_infeasible(
         assert result.nonnegative == [1.0] and result.cable_tensions == {"c": 0.0}
     else:
         assert result.nonnegative is None and result.cable_tensions == {"c": constant}
+
+
+# -- the Newton exports: parameters without a value, names that differ only in case -----------
+
+EXPONENTIAL = ', law: "f() == K*d*(exp(x()/d) - 1)"'
+
+
+def load_module(path, name):
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location(name, path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_a_newton_python_export_with_a_parameter_without_value_asks_for_p(tmp_path):
+    """As the affine export: the module imports, solve(theta, u) without p says which
+    parameter has no value, and with p it solves (by hand τ = −R·F; G as the library's at
+    that value).  Before, P_DEFAULT held `nan`: NameError on import."""
+    import numpy
+
+    path = series(tmp_path, "law", EXPONENTIAL)
+    text = open(path, encoding="utf-8").read().replace("  d: {value: 0.001}", "  d: {}")
+    open(path, "w", encoding="utf-8").write(text)
+    out = tmp_path / "out"
+    assert run("export", path, "--python", "-o", str(out)).exit_code == 0
+    module = load_module(out / "series_newton.py", "series_newton")
+    with pytest.raises(ValueError) as info:
+        module.solve([0.1], [3.0])
+    message = "the network file gives no value for d: pass p, in the order of PARAMETERS"
+    assert str(info.value) == message
+    assert module.PARAMETERS == ("R", "K", "d") and module.P_DEFAULT is None
+    tau, G, S, flag, _ = module.solve([0.1], [3.0], [0.01, 1000, 0.001])
+    want = api.solve_at(path, "q=0.1,d=0.001", "F=3")
+    assert flag == 1 and tau == pytest.approx([-0.03], rel=1e-12)
+    assert numpy.allclose(G, want.G, rtol=1e-12) and numpy.allclose(S, want.S, atol=1e-15)
+    affine = tmp_path / "affine"  # the affine export of example1, whose parameters have none
+    assert run("export", "example1", "--python", "-o", str(affine)).exit_code == 0
+    with pytest.raises(ValueError) as info:
+        load_module(affine / "example1.py", "example1").G([0.1])
+    assert str(info.value).startswith("the network file gives no value for ")
+    assert str(info.value).endswith(": pass p, in the order of PARAMETERS")
+
+
+@pytest.mark.skipif(not shutil.which("gcc"), reason="needs gcc")
+def test_newton_c_exports_of_hand_and_HAND_share_a_program(tmp_path):
+    """Their guards and macros keep the network's case, as the affine C export's: before,
+    both headers were HAND_NEWTON_H with HAND_NEWTON_N, so the second was skipped."""
+    for name, R in (("hand", "0.01"), ("HAND", "0.02")):
+        text = SERIES.format(kind="law", keys=EXPONENTIAL).replace("name: series", f"name: {name}")
+        path = tmp_path / f"{name}.yaml"
+        path.write_text(text.replace("R: {value: 0.01}", f"R: {{value: {R}}}"), encoding="utf-8")
+        assert run("export", str(path), "--c", "-o", str(tmp_path)).exit_code == 0
+    (tmp_path / "both.c").write_text("""\
+#include <stdio.h>
+#include "hand_newton.h"
+#include "HAND_newton.h"
+int main(void)
+{
+    double theta[hand_NEWTON_N] = {0.1}, u[HAND_NEWTON_M] = {3.0}, tau[1], G[1], S[1];
+    double p1[hand_NEWTON_P] = {0.01, 1000, 0.001}, p2[HAND_NEWTON_P] = {0.02, 1000, 0.001};
+    int it, ok = hand_newton(theta, u, p1, 50, tau, G, S, &it) == 1;
+    printf("%.17g ", tau[0]);
+    ok = ok && HAND_newton(theta, u, p2, 50, tau, G, S, &it) == 1;
+    printf("%.17g\\n", tau[0]);
+    return ok ? 0 : 1;
+}
+""")
+    build = subprocess.run(["gcc", "-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic",
+                            "both.c", "hand_newton.c", "HAND_newton.c", "-o", "both", "-lm"],
+                           cwd=tmp_path, capture_output=True, text=True)
+    assert build.returncode == 0, build.stderr
+    done = subprocess.run([str(tmp_path / "both")], capture_output=True, text=True)
+    assert done.returncode == 0
+    assert [float(v) for v in done.stdout.split()] == pytest.approx([-0.03, -0.06], rel=1e-12)
