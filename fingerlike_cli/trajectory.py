@@ -14,6 +14,7 @@ numpy and scipy are imported inside the functions, so importing this module
 from __future__ import annotations
 
 import math
+import re
 from collections.abc import Mapping
 from dataclasses import dataclass
 
@@ -277,13 +278,33 @@ def _data_rows(path: str, lines, width: int, time_index: int) -> list:
     return rows
 
 
+_DECIMAL = re.compile(r"[+-]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][+-]?[0-9]+)?\Z")
+_NOT_FINITE = re.compile(r"[+-]?(?:inf|infinity|nan)\Z", re.IGNORECASE)
+
+
+def csv_number(cell: str) -> float:
+    """The number a CSV cell holds, written as numbers are in network files: ASCII digits,
+    an optional point and exponent (``inf`` and ``nan`` too: the caller refuses them as
+    not finite).  ``float`` alone would read ``1_0`` as 10 and the Arabic-Indic or
+    fullwidth digits ``١٢``, ``１２`` as 12; they are a ValueError saying why."""
+    if _DECIMAL.match(cell) or _NOT_FINITE.match(cell):
+        return float(cell)
+    if not cell:
+        raise ValueError("the cell is empty: expected a number")
+    if any(c.isdigit() and not c.isascii() for c in cell):
+        raise ValueError(f"`{cell}` is not a number: write its digits as ASCII 0-9")
+    if "_" in cell and _DECIMAL.match(cell.replace("_", "")):
+        raise ValueError(f"`{cell}` is not a number: digits are not grouped with `_` "
+                         f"(write `{cell.replace('_', '')}`)")
+    raise ValueError(f"`{cell}` is not a number")
+
+
 def _number(sink: DiagnosticSink, where: SourceLocation, cell: str):
     """The value of one cell, or None after reporting why it has none."""
     try:
-        value = float(cell)
-    except ValueError:
-        sink.error(where, f"`{cell}` is not a number" if cell
-                   else "the cell is empty: expected a number", code="not-a-number")
+        value = csv_number(cell)
+    except ValueError as exc:
+        sink.error(where, str(exc), code="not-a-number")
         return None
     if not math.isfinite(value):
         sink.error(where, f"`{cell}` is not a finite number", code="not-finite")

@@ -495,3 +495,22 @@ int main(void)
     done = subprocess.run([str(tmp_path / "both")], capture_output=True, text=True)
     assert done.returncode == 0
     assert [float(v) for v in done.stdout.split()] == pytest.approx([-0.03, -0.06], rel=1e-12)
+
+
+# -- numbers in trajectory CSVs ----------------------------------------------------------------
+
+@pytest.mark.parametrize("cell, message", [
+    ("1_0", "`1_0` is not a number: digits are not grouped with `_` (write `10`)"),
+    ("\u0661\u0662", "`\u0661\u0662` is not a number: write its digits as ASCII 0-9"),  # ١٢
+    ("\uff11", "`\uff11` is not a number: write its digits as ASCII 0-9"),  # fullwidth １
+    ("0.\u0665", "`0.\u0665` is not a number: write its digits as ASCII 0-9"),
+])
+def test_a_trajectory_csv_refuses_numbers_a_network_file_refuses(tmp_path, cell, message):
+    """Python's float reads `1_0` as 10 and `١٢` as 12: they passed as angles."""
+    path = tmp_path / "motion.csv"
+    rows = ["t,phi1,phi2,phi3"] + [f"{k / 10},0,{cell if k == 2 else 0},0" for k in range(6)]
+    path.write_text("\n".join(rows) + "\n", encoding="utf-8")
+    result = run("trajectory", "buchner", "--trajectory", str(path), "-o", str(tmp_path / "o"))
+    assert result.exit_code == 1, result.output
+    assert f"{path}:4:7: error: {message}" in result.output
+    assert not (tmp_path / "o").exists()
