@@ -68,6 +68,26 @@ class NumericNetwork:
     cables: tuple  # names of the cable branches (`cable: true`)
     P_c: object  # numpy array (n_cables,)
     Q_c: object  # numpy array (n_cables, n_inputs)
+    source: object = None  # where an error about its LPs points (the network file)
+
+
+def _limits_located(numeric):
+    """A context in which an LP that reaches HiGHS's limit is located at ``numeric.source``
+    (the callers that know the sample or the grid point say so first)."""
+    import contextlib
+
+    from .linear_programs import ProgramLimitError
+
+    @contextlib.contextmanager
+    def located():
+        try:
+            yield
+        except ProgramLimitError as exc:
+            if numeric.source is None:
+                raise
+            raise exc.at(numeric.source, "at the configuration given") from None
+
+    return located()
 
 
 def cable_matrices(torques):
@@ -105,7 +125,14 @@ def numeric_network(torques, values: dict) -> NumericNetwork:
     return NumericNetwork(G=at(torques.G, (n_theta, n_inputs), "G"),
                           S=at(torques.S, (n_theta,), "S"), cables=cables,
                           P_c=at(P, (len(cables),), "the cable tensions' P_c"),
-                          Q_c=at(Q, (len(cables), n_inputs), "the cable tensions' Q_c"))
+                          Q_c=at(Q, (len(cables), n_inputs), "the cable tensions' Q_c"),
+                          source=_file_of(network))
+
+
+def _file_of(network):
+    from .errors import SourceLocation
+
+    return SourceLocation(network.path)
 
 
 def compiled_network(torques, values: dict | None = None):
@@ -128,7 +155,8 @@ def compiled_network(torques, values: dict | None = None):
         G, S, P_c, Q_c = (f(points) for f in parts)
         found = []
         for k in range(len(points)):
-            numeric = NumericNetwork(G[k], S[k].reshape(-1), cables, P_c[k].reshape(-1), Q_c[k])
+            numeric = NumericNetwork(G[k], S[k].reshape(-1), cables, P_c[k].reshape(-1), Q_c[k],
+                                     _file_of(network))
             if not all(numpy.isfinite(a).all() for a in (numeric.G, numeric.S, numeric.P_c,
                                                           numeric.Q_c)):
                 raise _not_finite(network, variables, points[k])
@@ -184,8 +212,9 @@ def controllability(numeric: NumericNetwork, tolerance: float = 1e-9) -> Control
                                f"so no cable can be kept taut; {n_theta} joints need at least "
                                f"{n_theta + 1} tendons")
     free = numpy.full(n_inputs, numpy.inf)
-    result = linear_programs().solve(numpy.zeros(n_inputs), -Q, -numpy.ones(len(Q)), G,
-                                     numpy.zeros(n_theta), -free, free)
+    with _limits_located(numeric):
+        result = linear_programs().solve(numpy.zeros(n_inputs), -Q, -numpy.ones(len(Q)), G,
+                                         numpy.zeros(n_theta), -free, free)
     if result.status != 0:
         return Controllability(False, None, "no input in ker G pulls every cable taut: the "
                                "tendons' sign pattern cannot be balanced")
@@ -234,10 +263,11 @@ def force_distribution(numeric: NumericNetwork, torque, bounds=None, tolerance: 
     lower = numpy.array([-numpy.inf if low is None else low for low, _ in box], dtype=float)
     upper = numpy.array([numpy.inf if high is None else high for _, high in box], dtype=float)
     taut = (-Q.reshape(len(Q), n_inputs), P)  # P_c + Q_c u ≥ 0 as A_ub u ≤ b_ub
-    smallest = linear_programs().least_norm(*taut, G, target, lower, upper)
-    if smallest.status != 0:
-        smallest = linear_programs().solve(numpy.zeros(n_inputs), *taut, G, target, lower,
-                                           upper)
+    with _limits_located(numeric):
+        smallest = linear_programs().least_norm(*taut, G, target, lower, upper)
+        if smallest.status != 0:
+            smallest = linear_programs().solve(numpy.zeros(n_inputs), *taut, G, target, lower,
+                                               upper)
     nonnegative, u = None, min_norm
     if smallest.status == 0:
         if numpy.abs(G @ smallest.x - target).max(initial=0) <= tolerance * scale and \
@@ -313,8 +343,9 @@ def controllability_margin(numeric: NumericNetwork, tolerance: float = 1e-9) -> 
     A_ub = numpy.hstack([-Q_unit, numpy.ones((len(Q), 1))])  # t − q̂·u ≤ 0
     A_eq = numpy.hstack([G, numpy.zeros((n_theta, 1))])
     upper = numpy.append(numpy.ones(n_inputs), numpy.inf)
-    result = linear_programs().solve(objective, A_ub, numpy.zeros(len(Q)), A_eq,
-                                     numpy.zeros(n_theta), -upper, upper, warm=True)
+    with _limits_located(numeric):
+        result = linear_programs().solve(objective, A_ub, numpy.zeros(len(Q)), A_eq,
+                                         numpy.zeros(n_theta), -upper, upper, warm=True)
     return max(0.0, float(-result.fun)) if result.status == 0 else 0.0
 
 
@@ -356,6 +387,8 @@ def workspace_metrics(torques, ranges, points: int = 9, values: dict | None = No
 
     import numpy
 
+    from .linear_programs import ProgramLimitError
+
     network = torques.network
     total = check_grid_size(points, len(ranges))
     axes = grid_axes(ranges, points)
@@ -380,7 +413,12 @@ def workspace_metrics(torques, ranges, points: int = 9, values: dict | None = No
         arrays["G_norm"][index] = singular.max(initial=0.0)
         full = rank[index] == numeric.G.shape[0]
         arrays["condition"][index] = singular[0] / singular[-1] if full else numpy.inf
-        arrays["margin"][index] = controllability_margin(numeric, tolerance)
+        try:
+            arrays["margin"][index] = controllability_margin(numeric, tolerance)
+        except ProgramLimitError as exc:
+            where = ", ".join(f"{name}={axis[k]:g}" for name, axis, k in
+                              zip(network.configuration, axes, index))
+            raise exc.at(_file_of(network), f"the grid point {where}") from None
         controllable[index] = bool(full and (arrays["margin"][index] > tolerance
                                              or numpy.isnan(arrays["margin"][index])))
         if progress:

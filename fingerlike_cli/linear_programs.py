@@ -23,7 +23,33 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from .errors import EvaluationError
+
 CHECK_TOLERANCE = 10 * 1e-9 ** 0.5  # scipy's check of a solution: sqrt(tol) * 10, tol 1e-9
+# every HiGHS run is bounded: the problems here have a handful of rows and columns and take
+# tens of iterations; one holding 1e12-N torques (a CSV's 1e-9 s steps) ran for ever in its
+# QP.  Past the limit the run is a ProgramLimitError; the time limit is a backstop only
+ITERATION_LIMIT = 100_000  # simplex, QP and interior-point iterations of one run
+TIME_LIMIT = 60.0  # seconds of one run
+
+
+class ProgramLimitError(EvaluationError):
+    """HiGHS stopped a problem at its iteration or time limit; unlocated until a caller
+    says where (:meth:`at`: the sample of a motion, the grid point, the configuration)."""
+
+    def __init__(self, message: str, location=None, what: str | None = None):
+        from .errors import Diagnostic
+
+        super().__init__(Diagnostic(location, f"{what}: {message}" if what else message,
+                                    code="lp-limit", notes=(
+            "the numbers are likely out of scale (a motion too fast: torques of 1e12 N m); "
+            "check the input that led here",)))
+        self.message = message  # without the where
+
+    def at(self, location, what: str) -> ProgramLimitError:
+        """The error located at ``location``, its message saying ``what`` stuck (in place
+        of where a caller further in located it)."""
+        return ProgramLimitError(self.message, location, what)
 
 
 @dataclass(frozen=True)
@@ -41,7 +67,9 @@ class LinearPrograms:
 
     Dense NumPy arrays in; A_ub may have no rows.  Status 0 when HiGHS finds an optimum
     that satisfies every constraint within linprog's tolerance; 2 when infeasible, 3 when
-    unbounded, 4 otherwise (linprog's codes).
+    unbounded, 4 otherwise (linprog's codes).  A run that reaches ITERATION_LIMIT or
+    TIME_LIMIT (read when the instance is made) is a :class:`ProgramLimitError`: it
+    decides nothing, so it is neither infeasible nor an answer.
     """
 
     def __init__(self):
@@ -54,7 +82,9 @@ class LinearPrograms:
         self._bases = {}  # solve(warm=True): a problem shape -> the last final basis
         for name, value in (("output_flag", False), ("log_to_console", False),
                             ("presolve", "on"), ("simplex_strategy", 1),  # dual simplex
-                            ("highs_debug_level", 0)):
+                            ("highs_debug_level", 0), ("time_limit", float(TIME_LIMIT)),
+                            *((f"{kind}_iteration_limit", int(ITERATION_LIMIT))
+                              for kind in ("simplex", "qp", "ipm"))):
             self._highs.setOptionValue(name, value)
 
     def solve(self, c, A_ub, b_ub, A_eq, b_eq, lower, upper,
@@ -163,6 +193,11 @@ class LinearPrograms:
         if highs.run() == highspy.HighsStatus.kError:
             return LinearProgramResult(4, None, None)
         status = highs.getModelStatus()
+        if status.name in ("kIterationLimit", "kTimeLimit"):
+            kind = "QP" if isinstance(model, highspy.HighsModel) else "LP"
+            raise ProgramLimitError(f"HiGHS stopped its {kind} at the limit of "
+                                    f"{ITERATION_LIMIT} iterations or {TIME_LIMIT:g} s, "
+                                    "without an answer")
         if bases is not None:
             bases[shape] = highs.getBasis()
         if status != highspy.HighsModelStatus.kOptimal:

@@ -153,6 +153,7 @@ def _solver(torques, values, bounds, step, nonlinear=False):
     import numpy
 
     from .analysis import compiled_network, force_distribution
+    from .linear_programs import ProgramLimitError
 
     network = torques.network
     torques_along = torque_function(network, values)
@@ -181,8 +182,11 @@ def _solver(torques, values, bounds, step, nonlinear=False):
         columns = [trajectory.names.index(name) for name in network.configuration]
         rows, result = [], None
         angles = trajectory.angles[:, columns]
-        for numeric, wanted, at in zip(networks_at(angles), torque, angles):
-            result, pushing = distribution(numeric, wanted, at, result)
+        for k, (numeric, wanted, at) in enumerate(zip(networks_at(angles), torque, angles)):
+            try:
+                result, pushing = distribution(numeric, wanted, at, result)
+            except ProgramLimitError as exc:
+                raise exc.at(*_sample(network, trajectory, k)) from None
             feasible = result.nonnegative is not None
             count = len(network.inputs)
             rows.append((_values(result.min_norm, count), _values(result.nonnegative, count),
@@ -196,6 +200,15 @@ def _solver(torques, values, bounds, step, nonlinear=False):
                           for k in range(4)), numpy.array([row[4] for row in rows], dtype=bool))
 
     return solve
+
+
+def _sample(network, trajectory, k: int):
+    """(location, words) of sample ``k``: its CSV line, or the network file."""
+    from .errors import SourceLocation
+
+    where = trajectory.locations[k] if trajectory.locations else SourceLocation(network.path)
+    return where, (f"sample {k + 1} of {len(trajectory.time)} (t = "
+                   f"{float(trajectory.time[k]):.10g} s) of {trajectory.source}")
 
 
 def _values(values, count: int):

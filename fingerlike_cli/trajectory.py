@@ -29,6 +29,7 @@ DEFAULT_SAMPLES = 201
 MAX_SAMPLES = 100_000  # of the analytic trajectory (each sample is three small QPs)
 MAX_SEGMENTS = 200  # knot intervals of the smoothing spline (cost grows as their cube)
 TIME_COLUMNS = ("t", "time")
+MIN_STEP_SPACINGS = 2 ** 20  # a CSV's time step, in spacings of the doubles at its times
 
 
 class TrajectoryError(UsageError):
@@ -48,6 +49,7 @@ class Trajectory:
     velocities: object
     accelerations: object
     source: str  # "cosine flex-extend, 1 s" or the CSV file's path
+    locations: tuple | None = None  # a CSV's SourceLocation of each sample's row
 
     def __post_init__(self):
         import numpy
@@ -169,7 +171,8 @@ def load_csv(path, names) -> Trajectory:
     header_line, header = lines[0]
     column_of = _header_columns(path, header_line, header, names)
     rows = _data_rows(path, lines, len(header), column_of[None])
-    return _fitted(path, header_line, names, rows, column_of)
+    return _fitted(path, header_line, names, rows, column_of,
+                   tuple(SourceLocation(path, n, 1) for n, _ in lines[1:]))
 
 
 def _csv_lines(path: str, text: str, names) -> list:
@@ -266,6 +269,12 @@ def _data_rows(path: str, lines, width: int, time_index: int) -> list:
                 sink.error(SourceLocation(path, line, col), f"the time {cell} is not after "
                            f"{previous[0]:g} (line {previous[1]}): time must increase strictly",
                            code="time-not-increasing")
+            elif previous is not None and t - previous[0] < shortest_step(t, previous[0]):
+                sink.error(SourceLocation(path, line, col), f"the time {cell} is only "
+                           f"{t - previous[0]:.3g} s after {previous[0]!r} (line {previous[1]}): "
+                           f"times near {max(abs(t), abs(previous[0])):g} s resolve steps of "
+                           f"{shortest_step(t, previous[0]):.3g} s or more; count the times "
+                           "from the motion's start, or resample it", code="time-step-too-small")
             previous = (t, line)
         rows.append(row)
     header_line = lines[0][0]
@@ -299,6 +308,14 @@ def csv_number(cell: str) -> float:
     raise ValueError(f"`{cell}` is not a number")
 
 
+def shortest_step(t: float, before: float) -> float:
+    """The shortest time step from ``before`` to ``t`` that their doubles resolve: 2^20 of
+    their spacing there, so the step is known to 1e-6 of itself (at t ≈ 1e6 s, 1.2e-4 s).
+    A step of a few spacings (1e-9 s at 1e6 s) is mostly rounding: velocities and
+    accelerations from it are noise of 1e16 rad/s², and HiGHS never finished the forces."""
+    return MIN_STEP_SPACINGS * math.ulp(max(abs(t), abs(before)))
+
+
 def _number(sink: DiagnosticSink, where: SourceLocation, cell: str):
     """The value of one cell, or None after reporting why it has none."""
     try:
@@ -316,7 +333,7 @@ def _number(sink: DiagnosticSink, where: SourceLocation, cell: str):
     return value
 
 
-def _fitted(path: str, header_line: int, names, rows, column_of) -> Trajectory:
+def _fitted(path: str, header_line: int, names, rows, column_of, locations) -> Trajectory:
     """The trajectory through the rows' samples, θ̇ and θ̈ from the smoothing spline."""
     import numpy
 
@@ -332,7 +349,7 @@ def _fitted(path: str, header_line: int, names, rows, column_of) -> Trajectory:
                                        + (", ".join(f"`{n}`" for n in unusable) or "`t`")
                                        + " are too large to differentiate in floating point",
                                        "not-finite"))
-    return Trajectory(names, time, smooth, velocities, accelerations, path)
+    return Trajectory(names, time, smooth, velocities, accelerations, path, locations)
 
 
 def _diagnostic(location, message, code):

@@ -124,3 +124,29 @@ def test_default_file_size_limit_reads_in_megabytes():
     message = loader._too_big(SourceLocation("f.yaml", 1, 1), None).message
     assert message == ("the file is too large (more than 5000000 bytes; the limit is 5000000 "
                        "bytes (5 MB))")
+
+
+# -- case 10: a motion HiGHS cannot finish ------------------------------------------------------
+
+def test_time_steps_below_the_resolution_of_the_times_are_refused(tmp_path):
+    """1e-9 s steps at t ≈ 1e6 s are a few spacings of the doubles: their accelerations
+    were noise of 1e16 rad/s² and `trajectory` never finished (stuck in HiGHS's QP)."""
+    path = tmp_path / "late.csv"
+    rows = [f"{999999 + k * 1e-9!r},{-0.01 * k},{-0.02 * k},0" for k in range(11)]
+    path.write_text("t,phi1,phi2,phi3\n" + "\n".join(rows) + "\n", encoding="utf-8")
+    run = cli("trajectory", "buchner", "--trajectory", str(path), "-o", str(tmp_path / "out"))
+    assert run.returncode == 1, run.stdout + run.stderr
+    assert (f"{path}:3:1: error: the time 999999.000000001 is only 1.05e-09 s after 999999.0 "
+            "(line 2): times near 999999 s resolve steps of 0.000122 s or more") in run.stderr
+    assert "Traceback" not in run.stderr and not (tmp_path / "out").exists()
+
+
+def test_a_motion_too_fast_for_highs_ends_at_its_limit_naming_the_sample(tmp_path):
+    """A 1e-9 s flex-extend asks for torques near 1e13 N·m; HiGHS's QP never finished
+    (over 90 s); its iteration limit ends it, an error naming the sample."""
+    run = cli("trajectory", "buchner", "--trajectory", "flex-extend:duration=1e-9,samples=11",
+              "-o", str(tmp_path / "out"))
+    assert run.returncode == 1, run.stdout + run.stderr
+    assert (": error: sample 1 of 11 (t = 0 s) of cosine flex-extend, 1e-09 s: HiGHS stopped its "
+            "QP at the limit of 100000 iterations or 60 s, without an answer") in run.stderr
+    assert "Traceback" not in run.stderr and not (tmp_path / "out").exists()

@@ -514,3 +514,48 @@ def test_a_trajectory_csv_refuses_numbers_a_network_file_refuses(tmp_path, cell,
     assert result.exit_code == 1, result.output
     assert f"{path}:4:7: error: {message}" in result.output
     assert not (tmp_path / "o").exists()
+
+
+# -- every HiGHS run is bounded ----------------------------------------------------------------
+
+@pytest.fixture
+def no_iterations(monkeypatch):
+    """HiGHS's iteration limit lowered to 0 (a fresh instance reads it): every LP and QP
+    that needs HiGHS stops at once, as a stuck one stops at the real limit."""
+    from fingerlike_cli import analysis, linear_programs
+
+    monkeypatch.setattr(linear_programs, "ITERATION_LIMIT", 0)
+    monkeypatch.setattr(analysis, "_LINEAR_PROGRAMS", None)
+
+
+LIMIT = "HiGHS stopped its {} at the limit of 0 iterations or 60 s, without an answer"
+
+
+def test_a_stuck_lp_is_an_error_naming_the_sample_the_grid_point_or_the_configuration(
+        tmp_path, no_iterations):
+    """Before, a run at HiGHS's limit was status 1, read as infeasible (no taut answer, no
+    certificate, a zero margin); with no limit at all, a 1e-9 s flex-extend never ended."""
+    from fingerlike_cli.errors import EvaluationError
+
+    path = api.load("buchner").path
+    csv = tmp_path / "motion.csv"
+    csv.write_text("t,phi1,phi2,phi3\n" + "".join(f"{k / 10},{-k / 20},{-k / 10},{-k / 30}\n"
+                                                   for k in range(6)), encoding="utf-8")
+    cases = [
+        (lambda: api.follow("buchner", "flex-extend:samples=5"),
+         f"{path}: error: sample 1 of 5 (t = 0 s) of cosine flex-extend, 1 s: " + LIMIT.format("QP")),
+        (lambda: api.follow("buchner", str(csv)),
+         f"{csv}:2:1: error: sample 1 of 6 (t = 0 s) of {csv}: " + LIMIT.format("QP")),
+        (lambda: api.workspace("buchner", None, 3),
+         f"{path}: error: the grid point phi1=-1.5708, phi2=-1.74533, phi3=-1.39626: "
+         + LIMIT.format("LP")),
+        (lambda: api.forces("buchner", AT, TORQUE),
+         f"{path}: error: at the configuration given: " + LIMIT.format("QP")),
+        (lambda: api.forces("buchner_toe", AT, TORQUE),
+         f"{api.load('buchner_toe').path}: error: at the configuration given: "
+         + LIMIT.format("QP")),
+    ]
+    for call, message in cases:
+        with pytest.raises(EvaluationError) as info:
+            call()
+        assert info.value.diagnostics[0].format().splitlines()[0] == message
