@@ -280,29 +280,21 @@ def test_newtons_line_search_lowers_the_residual_at_every_iterate(tmp_path):
 
 # -- the uniqueness proof's test for springs ---------------------------------------------------
 
-SPRING_IN_SERIES = """\
-fingerlike: 1
-name: spring_series
-configuration: [q]
-inputs: [F]
-parameters:
-  R: {{value: 0.01}}
-  K: {{value: 1000}}
-  d: {{value: 0.001}}
-  k: {{value: {k}}}
-nodes:
-  ground: reference
-  m: mechanical
-  a: {{actuator: [[muscle], [element]]}}
-  b: {{actuator: [[element], [spring]]}}
-branches:
-  muscle: {{type: force, value: F, between: [ground, a], cable: true}}
-  element: {{type: law, law: "f() == K*d*(exp(x()/d) - 1)", between: [a, b]}}
-  spring: {{type: spring, stiffness: k, between: [b, m]}}
-geometry:
-  attachments:
-    m: R*q
-"""
+def spring_in_series(k) -> str:
+    """SERIES with a spring of stiffness ``k`` after its exponential element:
+    muscle → a → element → b → spring → m."""
+    text = SERIES.format(kind="law", keys=', law: "f() == K*d*(exp(x()/d) - 1)"')
+    element = next(line for line in text.splitlines() if line.startswith("  element:"))
+    for old, new in (("name: series", "name: spring_series"),
+                     ("  d: {value: 0.001}\n", f"  d: {{value: 0.001}}\n  k: {{value: {k}}}\n"),
+                     ("  a: {actuator: [[muscle], [element]]}\n",
+                      "  a: {actuator: [[muscle], [element]]}\n"
+                      "  b: {actuator: [[element], [spring]]}\n"),
+                     (element, element.replace("[a, m]", "[a, b]")
+                      + "\n  spring: {type: spring, stiffness: k, between: [b, m]}")):
+        assert old in text
+        text = text.replace(old, new)
+    return text
 
 
 @pytest.mark.parametrize("k, verdict", [(500, "unique: every law"), (-500, "locally unique")])
@@ -317,7 +309,7 @@ def test_a_spring_of_either_sign_in_a_nonlinear_network_gets_its_uniqueness_verd
     import math
 
     path = tmp_path / "spring_series.yaml"
-    path.write_text(SPRING_IN_SERIES.format(k=k), encoding="utf-8")
+    path.write_text(spring_in_series(k), encoding="utf-8")
     point = api.solve_at(str(path), "q=0.2", "F=3")
     assert point.x["spring"] == pytest.approx(3 / k, rel=1e-12)
     assert point.x["element"] == pytest.approx(0.001 * math.log(1 + 3 / 1), rel=1e-12)
