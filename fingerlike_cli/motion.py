@@ -25,7 +25,8 @@ class MotionForces:
     inputs: tuple  # input names
     cables: tuple  # cable branch names
     torque: object  # (N, n_θ), in the order of `configuration`
-    min_norm: object  # (N, n_u): u⁺ = G⁺(τ − S)
+    min_norm: object  # (N, n_u): u⁺ = G⁺(τ − S); NaN rows where a nonlinear network's
+    #                   SQP found none (never bounded: --bounds bound `nonnegative`)
     nonnegative: object  # (N, n_u): smallest u with taut cables; NaN rows where infeasible
     min_norm_tensions: object  # (N, n_c): cable tensions P_c + Q_c u⁺ (negative: pushing)
     tensions: object  # (N, n_c): cable tensions at `nonnegative`
@@ -146,15 +147,18 @@ def _solver(torques, values, bounds, step, nonlinear=False):
     """``trajectory -> (τ, min_norm, nonnegative, min-norm tensions, tensions, feasible)``.
 
     The dynamics and G, S, P_c, Q_c are compiled once; each call solves every sample, in
-    order (a nonlinear network's SQP starts from the sample before's answer).
+    order (a nonlinear network's SQP starts from the sample before's answer).  The taut
+    tensions are the ForceDistribution's (its round-off below zero shown as 0).
     """
     import numpy
 
     from .analysis import compiled_network, force_distribution
+    from .linear_programs import ProgramLimitError
 
     network = torques.network
     torques_along = torque_function(network, values)
     networks_at = compiled_network(torques, values)
+    cables = tuple(b.name for b in network.branches if b.cable)
     if nonlinear:
         from .nonlinear import NonlinearForces
 
@@ -163,26 +167,31 @@ def _solver(torques, values, bounds, step, nonlinear=False):
         def distribution(numeric, wanted, angles, previous):
             # the SQP starts from the sample before's answer (continuation along the motion)
             linear = force_distribution(numeric, wanted, bounds, controllability_too=False)
-            result, low, point = forces.solve(dict(zip(network.configuration, angles)),
-                                              wanted, linear, bounds, previous)
-            tensions = [numpy.array([p.f[c] for c in forces.cables]) if p is not None else
-                        numpy.full(len(forces.cables), numpy.nan) for p in (low, point)]
-            return result, tensions[0], tensions[1]
+            result, low, _ = forces.solve(dict(zip(network.configuration, angles)),
+                                          wanted, linear, bounds, previous)
+            return result, _values([low.f[c] for c in cables] if low is not None else None,
+                                   len(cables))
     else:
         def distribution(numeric, wanted, angles, previous):
             result = force_distribution(numeric, wanted, bounds, controllability_too=False)
-            return (result, numeric.P_c + numeric.Q_c @ numpy.array(result.min_norm),
-                    numeric.P_c + numeric.Q_c @ _taut_inputs(result))
+            return result, numeric.P_c + numeric.Q_c @ _values(result.min_norm,
+                                                               len(network.inputs))
 
     def solve(trajectory):
         torque = torques_along(trajectory)
         columns = [trajectory.names.index(name) for name in network.configuration]
         rows, result = [], None
         angles = trajectory.angles[:, columns]
-        for numeric, wanted, at in zip(networks_at(angles), torque, angles):
-            result, pushing, taut = distribution(numeric, wanted, at, result)
-            rows.append((result.min_norm, _taut_inputs(result), pushing, taut,
-                         result.nonnegative is not None))
+        for k, (numeric, wanted, at) in enumerate(zip(networks_at(angles), torque, angles)):
+            try:
+                result, pushing = distribution(numeric, wanted, at, result)
+            except ProgramLimitError as exc:
+                raise exc.at(*_sample(network, trajectory, k)) from None
+            feasible = result.nonnegative is not None
+            count = len(network.inputs)
+            rows.append((_values(result.min_norm, count), _values(result.nonnegative, count),
+                         pushing, _values([result.cable_tensions[c] for c in cables]
+                                          if feasible else None, len(cables)), feasible))
             if step:
                 step()
         width = (len(network.inputs), len(network.inputs), len(numeric.cables),
@@ -193,13 +202,20 @@ def _solver(torques, values, bounds, step, nonlinear=False):
     return solve
 
 
-def _taut_inputs(result):
-    """A ForceDistribution's taut-cable inputs as an array, NaN where there are none."""
+def _sample(network, trajectory, k: int):
+    """(location, words) of sample ``k``: its CSV line, or the network file."""
+    from .errors import SourceLocation
+
+    where = trajectory.locations[k] if trajectory.locations else SourceLocation(network.path)
+    return where, (f"sample {k + 1} of {len(trajectory.time)} (t = "
+                   f"{float(trajectory.time[k]):.10g} s) of {trajectory.source}")
+
+
+def _values(values, count: int):
+    """Inputs or tensions as an array, NaN (an empty cell, null) where there are none."""
     import numpy
 
-    if result.nonnegative is None:
-        return numpy.full(len(result.min_norm), numpy.nan)
-    return numpy.array(result.nonnegative)
+    return numpy.full(count, numpy.nan) if values is None else numpy.array(values, dtype=float)
 
 
 def follow(torques, trajectory, values: dict | None = None, bounds=None,

@@ -16,7 +16,9 @@ implicit differentiation (J ∂z/∂u = −∂r/∂u, one linear solve with the 
 already factored), and S(θ, u) = τ − G u.
 
 What it says when it cannot be trusted, always as a located error naming branches,
-never a NaN: the linearized network or an iterate has a singular Jacobian; Newton
+never a NaN: a law is not real at the values given (``sqrt(-d)``; a tendon's toe
+length not positive: :func:`check_law_values`, for what the file's values could not
+settle); the linearized network or an iterate has a singular Jacobian; Newton
 does not converge within the cap; a law is not finite, or not differentiable where
 the solution uses it (one-sided derivatives differ: ``abs`` at its kink).  A
 converged solution is *locally* unique: the Jacobian is nonsingular there, so by the
@@ -47,6 +49,7 @@ MAX_ITERATIONS = 50
 FTOL = 1e-12  # SLSQP's goal for ½‖u‖², relative to 1 + its value at the start: past the
 # rounding of the network's solves its line search only fails, after many more of them
 SINGULAR_CONDITION = 1e12  # of the row- and column-equilibrated Jacobian
+STEP_TOLERANCE = 1e-11  # a Newton step this small, relative to the unknowns, ends the iteration
 
 
 class NonlinearSolveError(NetworkError):
@@ -92,6 +95,8 @@ class PointSolution:
     system: object = None  # the NewtonSystem that solved it (its ``monotone`` reason)
     unknowns: object = None  # Newton's method: the tableau's unknowns z (a start for a
     #                          neighbouring solve, NewtonSystem.solve(start=...))
+    history: tuple = ()  # Newton's method: the largest |r| at its start and after each step
+    backtracked: int = 0  # Newton's method: the steps its line search shortened
 
     @property
     def uniqueness(self) -> str:
@@ -118,6 +123,7 @@ class NewtonSystem:
 
         from .expr import branch_variable
         from .numeric import substitution
+        from .solve import derivative  # d sign(x)/dx = 0, not DiracDelta: jumps are found apart
 
         self.tableau, self.max_iterations = tableau, max_iterations
         network, layout = tableau.network, tableau.layout
@@ -139,8 +145,12 @@ class NewtonSystem:
             base = law.linear if isinstance(law, NonlinearLaw) else law
             linear.append(affine_residual(base, network.symbols))
         known = set(xs) | set(fs) | set(self.theta) | set(self.inputs)
-        needed = set().union(*(r.free_symbols for r in laws + linear)) - known
+        conditions = [c for b in layout.branches if isinstance(tableau.laws[b], NonlinearLaw)
+                      for _, c, _ in tableau.laws[b].conditions]
+        needed = set().union(*(sympy.sympify(r).free_symbols
+                               for r in laws + linear + conditions)) - known
         subs = substitution(network, exact, needed)
+        check_law_values(tableau, dict(zip(layout.branches, zip(laws, linear))), subs)
         laws = [sympy.sympify(r).xreplace(subs) for r in laws]
         linear = [sympy.sympify(r).xreplace(subs) for r in linear]
         self._substitution = subs
@@ -151,28 +161,30 @@ class NewtonSystem:
         for b, r in zip(layout.branches, laws):
             row = layout.law_row(b)
             for v in sorted(r.free_symbols & set(column), key=str):
-                entries.append((row, column[v], sympy.diff(r, v)))
+                entries.append((row, column[v], derivative(r, v)))
             for j, u in enumerate(self.inputs):
                 if u in r.free_symbols:
-                    u_entries.append((row, j, sympy.diff(r, u)))
+                    u_entries.append((row, j, derivative(r, u)))
         args = [xs, fs, list(self.theta), list(self.inputs)]
         self._laws = _compiled(args, laws)
         self._linear = _compiled(args, linear)
         self._rows = numpy.array([e[0] for e in entries], dtype=int)
         self._cols = numpy.array([e[1] for e in entries], dtype=int)
         self._jacobian = _compiled(args, [e[2] for e in entries])
-        # each nonlinear law's row of derivatives on its own, for _check_smooth
+        # each nonlinear law on its own, its value and its row of derivatives, for _check_smooth
         self._law_rows = {}
-        for b in self.nonlinear:
-            row = [e for e in entries if e[0] == layout.law_row(b)]
-            self._law_rows[b] = ([e[1] for e in row], _compiled(args, [e[2] for e in row]))
+        for b, r in zip(layout.branches, laws):
+            if b in self.nonlinear:
+                row = [e for e in entries if e[0] == layout.law_row(b)]
+                self._law_rows[b] = ([e[1] for e in row],
+                                     _compiled(args, [r] + [e[2] for e in row]))
         self._urows = numpy.array([e[0] for e in u_entries], dtype=int)
         self._ucols = numpy.array([e[1] for e in u_entries], dtype=int)
         self._du = _compiled(args, [e[2] for e in u_entries])
         linear_entries = []
         for b, r in zip(layout.branches, linear):
             for v in sorted(r.free_symbols & set(column), key=str):
-                linear_entries.append((layout.law_row(b), column[v], sympy.diff(r, v)))
+                linear_entries.append((layout.law_row(b), column[v], derivative(r, v)))
         self._lrows = numpy.array([e[0] for e in linear_entries], dtype=int)
         self._lcols = numpy.array([e[1] for e in linear_entries], dtype=int)
         self._ljacobian = _compiled(args, [e[2] for e in linear_entries])
@@ -244,13 +256,19 @@ class NewtonSystem:
             r0[self.n + self.nb:] = self._linear(*self._split(z), theta, u)
             z = self._step(J0, r0, z, "the linearized network (where Newton's method starts)",
                            check=True)
-        iterations, steps = 0, []
+        iterations, steps, whole = 0, [], []  # each Newton step's size, taken whole or not
+        history = []  # the largest residual at each iterate: it falls at every step
         while True:
             r = self.residual(z, theta, u)
             self._check_finite(r, z, "value")
+            history.append(float(numpy.max(numpy.abs(r))) if len(r) else 0.0)
             J = self.jacobian(z, theta, u)
             self._check_finite(J, z, "derivative")
             if iterations >= self.max_iterations:
+                if _converged_linearly(steps, whole, z):  # creeping onto a singular root
+                    raise self._singular(_null(J), f"iterate {iterations} (Newton's method "
+                                         "converged only linearly, as to a root where the "
+                                         "Jacobian is singular)", _Factored(J).condition)
                 raise self._not_converged(r, iterations)
             try:
                 dz = self._step(J, r, numpy.zeros_like(z), f"Newton iterate {iterations}")
@@ -260,32 +278,55 @@ class NewtonSystem:
                                           + exc.diagnostics[0].message.split(": ", 1)[1]) from None
             iterations += 1
             steps.append(numpy.max(numpy.abs(dz)))
-            if steps[-1] <= 1e-11 * max(numpy.max(numpy.abs(z)), 1e-300):
-                z = z + dz  # converged: the step is at the rounding of z
+            base = numpy.max(numpy.abs(r))
+            if steps[-1] <= STEP_TOLERANCE * max(numpy.max(numpy.abs(z)), 1e-300):
+                last = self.residual(z + dz, theta, u)  # converged: the step is at the
+                if numpy.all(numpy.isfinite(last)) and numpy.max(numpy.abs(last)) <= base:
+                    z = z + dz  # rounding of z; taken unless it raises the residual
+                whole.append(True)
                 break
-            t, base = 1.0, numpy.max(numpy.abs(r))
-            while True:  # backtracking: the largest residual must fall
-                trial = z + t * dz
-                rt = self.residual(trial, theta, u)
-                if (numpy.all(numpy.isfinite(rt)) and numpy.max(numpy.abs(rt)) <=
-                        (1 - 1e-4 * t) * base) or t < 1e-6:
-                    break
-                t /= 2
-            z = trial
+            t = self._line_search(z, dz, base, theta, u, iterations, J)
+            if t == 0:
+                break  # stalled at the rounding of the residual: the checks below judge z
+            whole.append(t == 1.0)
+            z = z + t * dz
         r = self.residual(z, theta, u)
         norm = self._norm(r, z, theta, u)
         J = self.jacobian(z, theta, u)
         factored = _Factored(J)
         if factored.condition > SINGULAR_CONDITION:
             raise self._singular(_null(J), "the solution", factored.condition)
-        ratios = [b / a for a, b in zip(steps[-5:-1], steps[-4:]) if a > 0]
-        if len(steps) >= 8 and len(ratios) == 4 and all(0.2 < q < 0.95 for q in ratios):
-            # linear, not quadratic, convergence: a root where the Jacobian is singular
+        if _converged_linearly(steps, whole, z):
             raise self._singular(_null(J), "the solution (Newton's method converged only "
                                  "linearly, as at a root where the Jacobian is singular)",
                                  factored.condition)
         self._check_smooth(z, theta, u, J)
-        return self._result(z, factored, theta, u, iterations, norm)
+        history.append(norm)
+        return dataclasses.replace(self._result(z, factored, theta, u, iterations, norm),
+                                   history=tuple(history),
+                                   backtracked=sum(not w for w in whole))
+
+    def _line_search(self, z, dz, base, theta, u, iterations, J) -> float:
+        """The fraction t of Newton's step dz to take: 1, halved until the largest residual
+        falls by at least 1e-4·t of ``base`` (Armijo's rule in the max norm, which a step
+        small enough always meets where the laws are smooth: r(z + t dz) ≈ (1 − t) r(z)).
+        Past t = 1e-6 no step lowers it: 0 when the residual is already at its rounding
+        (1000 ε times its rows' terms, |J|·|z|: the iteration has stalled there), else a
+        not-converged error (a law that is not smooth there), never a step that raises
+        the residual."""
+        import numpy
+
+        t = 1.0
+        while t >= 1e-6:
+            trial = self.residual(z + t * dz, theta, u)
+            if numpy.all(numpy.isfinite(trial)) and \
+                    numpy.max(numpy.abs(trial)) <= (1 - 1e-4 * t) * base:
+                return t
+            t /= 2
+        if base <= 1e3 * numpy.finfo(float).eps * numpy.max(numpy.abs(J) @ numpy.abs(z)):
+            return 0.0
+        raise self._not_converged(self.residual(z, theta, u), iterations,
+                                  "no step along Newton's direction lowers the residual there")
 
     def _arguments(self, configuration, inputs):
         import numpy
@@ -386,27 +427,32 @@ class NewtonSystem:
                             f"finite {what}{shown}: it is not usable there", "not-finite")
 
     def _check_smooth(self, z, theta, u, J):
-        """Each nonlinear law differentiable at the solution: its one-sided derivatives agree."""
+        """Each nonlinear law continuous and differentiable at the solution: a step h either
+        side changes its value by about h times its slope (not a jump: ``sign``), and its
+        one-sided derivatives agree (not a kink: ``abs``)."""
         import numpy
 
         layout = self.tableau.layout
         for b in self.nonlinear:
             row = layout.law_row(b)
-            columns, derivatives = self._law_rows[b]  # the row's only nonzeros in J
-            for c in columns:
+            columns, law = self._law_rows[b]  # value, then the row's only nonzeros in J
+            size = numpy.max(numpy.abs(J[row])) + 1e-300
+            for k, c in enumerate(columns):
                 h = 1e-7 * max(abs(z[c]), 1e-9 * max(numpy.max(numpy.abs(z)), 1e-300))
                 sides = []
                 for sign in (1, -1):
                     shifted = z.copy()
                     shifted[c] += sign * h
-                    sides.append(derivatives(*self._split(shifted), theta, u))
-                gap = numpy.max(numpy.abs(sides[0] - sides[1]))
-                size = numpy.max(numpy.abs(J[row])) + 1e-300
-                if gap > 1e-3 * size:
+                    sides.append(law(*self._split(shifted), theta, u))
+                jump = abs(sides[0][0] - sides[1][0]) - 2 * h * abs(J[row, c])
+                gap = numpy.max(numpy.abs(sides[0][1:] - sides[1][1:]))
+                if gap > 1e-3 * size or jump > 1e-3 * 2 * h * size + 1e-12 * max(
+                        abs(sides[0][0]), abs(sides[1][0])):
                     kind, name = _column_name(layout, c)
+                    what = "jumps" if gap <= 1e-3 * size else "has one-sided derivatives that differ"
                     raise self._located([b], f"the law of branch `{b}` is not differentiable "
                                         f"where the solution uses it ({kind}({name}) = "
-                                        f"{z[c]:.6g}): its one-sided derivatives differ, so "
+                                        f"{z[c]:.6g}): it {what} there, so "
                                         "the local G = ∂τ/∂u is not defined there",
                                         "not-smooth", ("a law must be smooth (continuous "
                                                        "first derivative) where it is used",))
@@ -443,6 +489,59 @@ class NewtonSystem:
                               for b in layout.branches}, self, z)
 
 
+def check_law_values(tableau, expressions: dict, subs: dict) -> None:
+    """Every law real at ``subs`` (symbol -> number), and a tendon's toe and slack lengths
+    as its type needs them (what the file's values could not settle when it was read);
+    else a :class:`NonlinearSolveError` at the branch.  ``expressions``: branch -> the
+    residuals to look at (the law, its linearization)."""
+    from .laws import condition_problem, unreal_message, unreal_part
+
+    types = {b.name: b.type for b in tableau.network.branches}
+
+    def problem_of(b, residuals):
+        for key, expr, sign in getattr(tableau.laws[b], "conditions", ()):  # its keys first
+            found = unreal_part(expr, subs)
+            problem = condition_problem(types[b], key, expr, sign, subs) if found is None \
+                else f"its `{key}`: " + unreal_message(found, subs, "at these values")
+            if problem:
+                return f"branch `{b}`: {problem}"
+        for residual in residuals:
+            found = unreal_part(residual, subs)
+            if found is not None:
+                return f"the law of branch `{b}` is not usable: " + unreal_message(
+                    found, subs, "at these values")
+        return None
+
+    for b, residuals in expressions.items():
+        problem = problem_of(b, residuals)
+        if problem:
+            raise NonlinearSolveError(Diagnostic(_branch_loc(tableau, b), problem,
+                                                 code="not-usable"))
+
+
+def _converged_linearly(steps, whole, z) -> bool:
+    """Whether Newton's last whole steps (no backtracking) shrank by a steady factor from
+    0.2 to 0.95, four times in a row, before reaching the rounding of z (100 times the
+    step that ends the iteration): the linear convergence of a root where the Jacobian is
+    singular (a slack tendon's toe, f = k·s²/2t, halves its step each time), which the
+    equilibrated Jacobian's condition number there, about 1/slope, need not show.  At a
+    regular root the steps fall quadratically; the rounding's steps, which stall (ratios
+    near 1), are left out."""
+    import numpy
+
+    floor = 100 * STEP_TOLERANCE * max(float(numpy.max(numpy.abs(z))), 1e-300)
+    run = []
+    for size, taken in zip(reversed(steps), reversed(whole)):
+        if size <= floor:
+            continue  # the rounding's steps (backtracked or not)
+        if not taken:
+            break
+        run.append(size)
+    run.reverse()
+    ratios = [b / a for a, b in zip(run[-5:-1], run[-4:])]
+    return len(ratios) == 4 and all(0.2 < q < 0.95 for q in ratios)
+
+
 def _column_name(layout, column):
     if column < layout.n_nodes:
         return "e", layout.nodes[column]
@@ -476,13 +575,27 @@ def _compiled(args, exprs):
     if not exprs:
         return lambda *a: numpy.zeros(0)
     function = sympy.lambdify(args, exprs, modules=["math"], cse=True, dummify=True)
+    apart = []  # one function per expression, made when one of them first fails
+
+    def one_by_one(values):
+        """Each expression on its own: NaN only where it fails (the law that has no value
+        there is the one named, not the first of the vector)."""
+        if not apart:
+            apart.extend(sympy.lambdify(args, e, modules=["math"], dummify=True) for e in exprs)
+        found = numpy.empty(len(exprs))
+        for k, part in enumerate(apart):
+            try:
+                found[k] = float(part(*values))
+            except (ValueError, OverflowError, ZeroDivisionError, TypeError):
+                found[k] = numpy.nan
+        return found
 
     def evaluate(*values):
-        try:
-            with numpy.errstate(all="ignore"):  # an overflow is reported as not finite
+        with numpy.errstate(all="ignore"):  # an overflow is reported as not finite
+            try:
                 return numpy.array(function(*values), dtype=float)
-        except (ValueError, OverflowError, ZeroDivisionError):  # math's domain errors
-            return numpy.full(len(exprs), numpy.nan)
+            except (ValueError, OverflowError, ZeroDivisionError, TypeError):  # math's
+                return one_by_one(values)  # domain errors (log(-1)), a complex value
 
     return evaluate
 
@@ -565,6 +678,11 @@ def _exact_at(network, tableau, exact, inputs) -> PointSolution:
 
     from .numeric import evaluate, substitution
 
+    residuals = {b: (affine_residual(law, network.symbols),) for b, law in tableau.laws.items()}
+    moving = set(network.configuration_symbols) | set(network.input_symbols)
+    needed = {s for (r,) in residuals.values() for s in r.free_symbols
+              if s not in moving and not s.name.endswith(")")}  # not x(b), f(b)
+    check_law_values(tableau, residuals, substitution(network, exact, needed))
     torques = actuator_torques(network, tableau)
     G = evaluate(torques.G, network, exact, "G")
     S = [row[0] for row in evaluate(torques.S, network, exact, "S")]
@@ -626,8 +744,8 @@ def local_networks(network, exact: dict, inputs: dict):
 
 LOCAL_NOTE = ("nonlinear laws: these inputs are local minima of ½‖u‖² found by SQP from the "
               "linearized network's answer (along a motion, from the sample before's); "
-              "another may be smaller, and the controllability verdict is the linearized "
-              "network's")
+              "another may be smaller, none found does not prove there is none, and the "
+              "controllability verdict is the linearized network's")
 
 
 def force_distribution_at(network, exact: dict, torque, bounds=None, linearized=None):
@@ -680,7 +798,9 @@ class NonlinearForces:
     def solve(self, configuration: dict, torque, linear, bounds=None, previous=None):
         """(ForceDistribution, point at min_norm, point at nonnegative) at θ =
         ``configuration`` (names; missing ones as given when built); ``linear``: the
-        linearized network's ForceDistribution there.  The points are None when not found.
+        linearized network's ForceDistribution there.  The points, and the answers, are
+        None when not found (no inputs the SQP finds make the torque: a tendon pushed
+        slack); ``bounds`` bound the taut answer only.
         ``previous``: the ForceDistribution this gave at a neighbouring θ (the sample
         before, along a motion), whose answers, where found, are the SQP's starts instead
         of the linearized network's: they are nearer, so fewer iterations (and solves of
@@ -688,12 +808,12 @@ class NonlinearForces:
         import numpy
         from scipy.optimize import minimize
 
-        from .analysis import ForceDistribution
+        from .analysis import ForceDistribution, taut_rounded
 
         target = numpy.asarray(torque, dtype=float)
         scale = 1 + numpy.abs(target).max(initial=0)
         cache: dict = {}
-        inputs, cables = self.network.inputs, self.cables
+        cables = self.cables
 
         def at(u):
             key = tuple(numpy.round(u, 15))
@@ -711,13 +831,15 @@ class NonlinearForces:
                 lambda u: value(u, lambda p: [p.f_u[c] for c in cables], (len(cables), len(u)), 0.0))
 
         def search(start, with_cables):
+            """SQP from ``start``; the bounds, like the cables, only for the taut answer
+            (equation 8's minimum norm is unbounded, as for an affine network)."""
             constraints = [{"type": "eq", "fun": gap[0], "jac": gap[1]}]
             if with_cables and cables:
                 constraints.append({"type": "ineq", "fun": taut[0], "jac": taut[1]})
             start = numpy.asarray(start, dtype=float)
             u = minimize(lambda u: 0.5 * u @ u, start, jac=lambda u: u,
                          constraints=constraints, method="SLSQP",
-                         bounds=bounds if bounds else None,
+                         bounds=bounds if bounds and with_cables else None,
                          options={"maxiter": 200,
                                   "ftol": FTOL * (1 + 0.5 * float(start @ start))}).x
             point = at(u)
@@ -734,9 +856,13 @@ class NonlinearForces:
                       for mine, start in zip((previous.min_norm, previous.nonnegative), starts)]
         min_norm, low = search(starts[0], False)
         nonnegative, point = search(starts[1], True)
-        if min_norm is None:
-            min_norm, low = (nonnegative, point) if nonnegative is not None else \
-                ([float("nan")] * len(inputs), None)
-        tensions = {c: float(point.f[c]) for c in cables} if point is not None else {}
+        if min_norm is None and nonnegative is not None:  # the taut answer makes the
+            min_norm, low = search(nonnegative, False)  # torque: a start that can reach it
+        shown = point if nonnegative is not None else low  # the tensions at min_norm when
+        tensions = {c: float(shown.f[c]) for c in cables} if shown is not None else {}  # infeasible
+        if nonnegative is not None:  # what the check let below zero is round-off
+            nonnegative = [float(v) for v in taut_rounded(nonnegative, self.tolerance * scale)]
+            tensions = dict(zip(tensions, map(float, taut_rounded(list(tensions.values()),
+                                                                  self.tolerance * scale))))
         return (ForceDistribution(min_norm, nonnegative, tensions, linear.controllable,
                                   LOCAL_NOTE), low, point if nonnegative is not None else None)
