@@ -251,9 +251,10 @@ def test_hostile_link_names_stay_body_names(tmp_path, names):
 
 
 @pytest.mark.parametrize("names, message", [
-    (("proximal", "proximal", "distal"), "names the body of the link of `phi1` too"),
+    # two links of one name are refused when the file is read, before any export
+    (("proximal", "proximal", "distal"), "the link name `proximal` is taken by another link (line"),
     (("world", "middle", "distal"), "`world`, MuJoCo's name for the base"),
-    (("phi2", None, "distal"), "names the body of the link of `phi1` too"),
+    (("phi2", None, "distal"), "the joint `phi2` is the name of another link (line"),
     (("''", "middle", "distal"), "is empty"),
     (('"pro\\nx"', "middle", "distal"), "named `pro\\nx`, which holds the unprintable character U+000A"),
 ])
@@ -263,7 +264,9 @@ def test_body_names_mujoco_cannot_hold_are_refused_at_the_link(tmp_path, names, 
         text = text.replace(f"body: {old},", f"body: {joint},")
         text = text.replace(f"{{name: {old}, joint:", "{joint:" if new is None else f"{{name: {new}, joint:")
     output = refused(tmp_path, text)
-    assert message in output and "give the link a `name` of its own" in output
+    assert message in output
+    assert "rename one of them" in output if "another link" in message else \
+        "give the link a `name` of its own" in output
     assert len(output.strip().splitlines()) == 1  # one line: the name shown escaped
 
 
