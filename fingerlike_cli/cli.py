@@ -81,12 +81,20 @@ def _load(argument: str):
 
 
 class _Progress:
-    """A progress bar on stderr, started when the library first says how much there is."""
+    """A progress bar on stderr, started when the library first says how much there is.
+
+    Only on a terminal: without one (a pipe, a CI log) it prints nothing, since a bar
+    that cannot redraw itself would leave a bare label line in the log; the summary
+    the command prints says what was done.
+    """
 
     def __init__(self, label: str):
         self.label, self.bar = label, None
+        self.shown = sys.stderr.isatty()
 
     def __call__(self, done: int, total: int) -> None:
+        if not self.shown:
+            return
         if self.bar is None:
             self.bar = click.progressbar(length=total, label=self.label, file=sys.stderr)
             self.bar.__enter__()

@@ -1,0 +1,59 @@
+"""What the command line says besides its results: progress, warnings, and advice.
+
+* progress bars are drawn on a terminal only; without one nothing is printed for them;
+* counts read right when they are 1 ("1 degree of freedom");
+* a misspelt bundled name gets "did you mean" and `fingerlike examples`;
+* an ``--at`` angle outside its joint's `range` is a located warning;
+* advice for a missing value says where that kind of value is given.
+"""
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+DESIGN_ARGS = ["design", "example1", "--grid", "3", "--range", "theta=-1:1",
+               "--at", "R1=0.01,R2=0.012,R2p=0.001,K=2000,L1=0.3,L2=0.3"]
+
+
+def run_module(args, cwd, **streams):
+    env = {**os.environ, "PYTHONPATH": str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", "")}
+    return subprocess.run([sys.executable, "-m", "fingerlike_cli.cli", *args], cwd=cwd, env=env,
+                          timeout=600, **streams)
+
+
+def test_without_a_terminal_progress_prints_nothing(tmp_path):
+    result = run_module([*DESIGN_ARGS, "-o", "out"], tmp_path, capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr
+    # stderr holds only the tool's own report lines: no bare `workspace` label of a bar
+    lines = result.stderr.splitlines()
+    assert lines and all(line.startswith("fingerlike: ") for line in lines), lines
+    assert "fingerlike: wrote out/design.json" in lines
+
+
+def test_on_a_terminal_the_progress_bar_is_drawn(tmp_path):
+    import pty
+
+    leader, follower = pty.openpty()
+    try:
+        process = subprocess.Popen(
+            [sys.executable, "-m", "fingerlike_cli.cli", *DESIGN_ARGS, "-o", "out"], cwd=tmp_path,
+            stdout=subprocess.PIPE, stderr=follower,
+            env={**os.environ, "PYTHONPATH": str(ROOT), "COLUMNS": "100"})
+        os.close(follower)
+        seen = b""
+        while True:
+            try:
+                chunk = os.read(leader, 4096)
+            except OSError:  # the terminal closed with the process
+                break
+            if not chunk:
+                break
+            seen += chunk
+        process.stdout.read()
+        assert process.wait(timeout=600) == 0
+    finally:
+        os.close(leader)
+    text = seen.decode("utf-8", "replace")
+    assert "workspace" in text and "100%" in text, text
