@@ -1,18 +1,31 @@
 """The README and the pages in docs/ say what the tool does: every example is run.
 
-* ``console`` blocks: each ``$ fingerlike ...`` runs, exits 0, and prints every line
-  shown after it (a line with ``…`` stands for what is left out);
+* ``console`` blocks: each ``$ fingerlike ...`` runs, exits 0, and prints exactly the
+  lines shown after it, in order, except where they are elided (the rule below);
 * ``sh`` blocks: each ``fingerlike ...`` line runs and exits 0 (globs expand in the
-  repository, as a shell would there);
+  folder the command runs in, as a shell would);
 * ``python`` blocks run;
 * ``yaml`` blocks that are whole network files (``fingerlike: 1``) solve to their
-  own ``expect:``;
+  own ``expect:``; a block that claims to be a bundled file (by its ``name:``, or
+  by the sentence before it naming ``networks/NAME.yaml``) holds what that file holds;
 * every relative link points at a file that exists.
 
-Commands run in a fresh folder with the repository's ``networks/`` beside them, so
-``-o out/`` writes there and bundled names resolve as anywhere.
+**Elision.**  The lines shown after a ``$`` command are compared with everything the
+command prints (stdout and stderr, as a terminal shows them), line by line, with
+trailing spaces and trailing blank lines ignored.  A line that is ``…`` alone stands
+for any number of printed lines (none too); a ``…`` inside a line stands for any
+text within that one line (``…/networks/buchner.yaml``, where the folder depends on
+the machine).  Nothing else is elided: every other shown line must be the printed
+line at its place, and a block that does not end with a ``…`` line shows the end of
+the output.
+
+**Where commands run.**  In a fresh, empty folder, as a user who installed the
+package runs them: bundled networks are named, not given by a path.  A block whose
+preceding sentence says it runs "in a clone" of the repository runs in a folder that
+has the repository's ``networks/`` beside it, as a clone has.
 """
 
+import difflib
 import glob
 import re
 import shlex
@@ -30,13 +43,48 @@ NEEDS_DOT = re.compile(r"\bdraw\b.*-o\s+\S+\.(svg|png|pdf)\b")
 SKIPPED = {  # commands that need what only the reader has
     "--template-dir my_templates/": "the reader's own templates",
 }
+ELISION = "…"
+IN_A_CLONE = re.compile(r"\bin a clone\b", flags=re.I)
+
+
+def page_blocks(page: Path):
+    """(kind, body, the paragraph before it) of every fenced block of ``page``."""
+    text = page.read_text(encoding="utf-8")
+    for match in BLOCK.finditer(text):
+        before = text[:match.start()].rstrip().split("\n\n")[-1]
+        yield match.group(1), match.group(2), before
 
 
 def blocks(kind: str):
     for page in PAGES:
-        for lang, body in BLOCK.findall(page.read_text(encoding="utf-8")):
+        for lang, body, _ in page_blocks(page):
             if lang == kind:
                 yield page, body
+
+
+def shown_pattern(shown: list) -> re.Pattern:
+    """The printed text the ``shown`` lines stand for, under the elision rule above."""
+    parts = []
+    for line in shown:
+        if line.strip() == ELISION:
+            parts.append(r"(?:[^\n]*\n)*?")  # any number of whole lines
+        else:
+            parts.append("[^\n]*".join(re.escape(piece) for piece in line.split(ELISION)) + "\n")
+    return re.compile("".join(parts))
+
+
+def _lines(text: str) -> list:
+    lines = [line.rstrip() for line in text.split("\n")]
+    while lines and not lines[-1]:
+        lines.pop()
+    return lines
+
+
+def shows(shown: list, printed_text: str) -> bool:
+    """Whether the ``shown`` lines are what was printed, but for their elisions."""
+    printed = _lines(printed_text)
+    text = "".join(line + "\n" for line in printed)
+    return shown_pattern(_lines("\n".join(shown))).fullmatch(text) is not None
 
 
 def page_id(page: Path) -> str:
@@ -44,52 +92,100 @@ def page_id(page: Path) -> str:
 
 
 def commands():
-    """(page, command, expected output lines) of every console and sh block."""
-    for page, body in blocks("console"):
-        for chunk in re.split(r"^\$ ", body, flags=re.M)[1:]:
-            command, *shown = chunk.rstrip("\n").split("\n")
-            yield page, command, [line for line in shown if line.strip() and "…" not in line]
-    for page, body in blocks("sh"):
-        for line in body.splitlines():
-            if line.startswith("fingerlike "):
-                yield page, line.split("  #")[0].split(" # ")[0].strip(), []
+    """(page, command, shown lines or None, in a clone) of every console and sh command."""
+    for page in PAGES:
+        for kind, body, before in page_blocks(page):
+            clone = bool(IN_A_CLONE.search(before))
+            if kind == "console":
+                for chunk in re.split(r"^\$ ", body, flags=re.M)[1:]:
+                    command, *shown = chunk.rstrip("\n").split("\n")
+                    yield page, command, shown, clone
+            elif kind == "sh":
+                for line in body.splitlines():
+                    if line.startswith("fingerlike "):
+                        yield page, line.split("  #")[0].split(" # ")[0].strip(), None, clone
 
 
 COMMANDS = list(commands())
 
 
 @pytest.fixture
-def folder(tmp_path, monkeypatch):
-    (tmp_path / "networks").symlink_to(ROOT / "networks")
+def empty_folder(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     return tmp_path
 
 
-@pytest.mark.parametrize("page, command, shown", COMMANDS,
-                         ids=[f"{page_id(p)}:{c[:50]}" for p, c, _ in COMMANDS])
-def test_every_command_runs_and_prints_what_the_page_shows(folder, page, command, shown):
+def run_shown(command: str):
     from fingerlike_cli.cli import main
 
+    args = []
+    for word in shlex.split(command)[1:]:
+        expanded = sorted(glob.glob(word)) if any(c in word for c in "*?[") else [word]
+        args += expanded or [word]
+    return CliRunner().invoke(main, args)
+
+
+@pytest.mark.parametrize("page, command, shown, clone", COMMANDS,
+                         ids=[f"{page_id(p)}:{c[:50]}" for p, c, _, _ in COMMANDS])
+def test_every_command_runs_and_prints_what_the_page_shows(empty_folder, page, command, shown,
+                                                           clone):
     for marker, reason in SKIPPED.items():
         if marker in command:
             pytest.skip(reason)
     if NEEDS_DOT.search(command) and shutil.which("dot") is None:
         pytest.skip("Graphviz `dot` is not installed")
-    args = []
-    for word in shlex.split(command)[1:]:
-        expanded = sorted(glob.glob(word)) if any(c in word for c in "*?[") else [word]
-        args += expanded or [word]
-    result = CliRunner().invoke(main, args)
-    assert result.exit_code == 0, f"{page_id(page)}: `{command}` exited {result.exit_code}:\n" \
-                                  f"{result.output}"
-    printed = [line.rstrip() for line in result.output.splitlines()]
-    for line in shown:
-        assert line.rstrip() in printed, f"{page_id(page)}: `{command}` no longer prints\n{line}"
+    if clone:
+        (empty_folder / "networks").symlink_to(ROOT / "networks")
+    result = run_shown(command)
+    assert result.exit_code == 0, f"{page_id(page)}: `{command}` exited {result.exit_code}" \
+                                  f"{'' if clone else ' (run outside a clone)'}:\n{result.output}"
+    if shown is not None:
+        diff = "\n".join(difflib.unified_diff(_lines("\n".join(shown)), _lines(result.output),
+                                              "shown", "printed", lineterm=""))
+        assert shows(shown, result.output), \
+            f"{page_id(page)}: `{command}` prints other lines than the page shows:\n{diff}"
+
+
+@pytest.mark.parametrize("shown, printed, same", [
+    (["a", "b"], "a\nb\n", True),
+    (["a", "b"], "a\nb  \n\n\n", True),  # trailing spaces and blank lines
+    (["a", "b"], "a\nc\n", False),  # a line that differs
+    (["a", "b"], "a\nb\nc\n", False),  # more output than shown, none elided
+    (["a", "b", "c"], "a\nb\n", False),  # a shown line no longer printed
+    (["a", "", "b"], "a\nb\n", False),  # a blank line is a line
+    (["a", "…", "d"], "a\nb\nc\nd\n", True),
+    (["a", "…", "d"], "a\nd\n", True),  # `…` may stand for no line
+    (["a", "…"], "a\nb\nc\n", True),
+    (["a", "…", "d"], "a\nb\nc\n", False),  # d is not there
+    (["b", "…"], "a\nb\n", False),  # lines before the first shown are not elided
+    (["x: …/networks/b.yaml"], "x: /some/where/networks/b.yaml\n", True),
+    (["x: …/networks/b.yaml"], "x: /some/where/networks/c.yaml\n", False),
+    (["x: …/networks/b.yaml"], "x: a\n/networks/b.yaml\n", False),  # within one line
+])
+def test_the_elision_rule(shown, printed, same):
+    assert shows(shown, printed) is same
+
+
+INLINE_COMMAND = re.compile(r"`((?:fingerlike|python) [^`]*)`")
+REPOSITORY_PATH = re.compile(r"(?:^|[\s=])(?:networks|docs|tests)/")
+
+
+@pytest.mark.parametrize("page", PAGES, ids=page_id)
+def test_a_command_in_the_text_that_needs_a_clone_says_so(page):
+    """Commands in the prose are not run; one naming a file of the repository (a bundled
+    network by its path, a script in docs/) must say that it runs in a clone."""
+    text = BLOCK.sub("", page.read_text(encoding="utf-8"))
+    for paragraph in text.split("\n\n"):
+        for command in INLINE_COMMAND.findall(paragraph.replace("\n", " ")):
+            if REPOSITORY_PATH.search(command):
+                assert IN_A_CLONE.search(paragraph), \
+                    f"{page_id(page)}: `{command}` needs a clone of the repository: say so, " \
+                    "or name the bundled network instead of its path"
 
 
 @pytest.mark.parametrize("page, body", list(blocks("python")),
                          ids=[page_id(p) for p, _ in blocks("python")])
-def test_every_python_example_runs(folder, page, body):
+def test_every_python_example_runs(empty_folder, page, body):
     exec(compile(body, str(page), "exec"), {"__name__": "docs_example"})
 
 
