@@ -15,8 +15,8 @@ inputs: [F1, F2, F3, F4, F5]
 # springs of figure 5 (Ka = K/(1 - alpha), Kb = K/alpha).
 #
 # Numeric values.  Buchner et al.'s own table (J. Biomech. 21(6):459-468, 1988) is
-# not available; the moment arms are public substitutes from
-# /work/shared/data/finger-parameters.md: the MyoHand MuJoCo model (MyoHub/myo_sim,
+# not available; the moment arms are public substitutes (docs/finger-data.md tables
+# them): MyoSuite's MyoHand MuJoCo model (github.com/MyoHub/myo_sim, the files
 # hand/assets/myohand_assets.xml, myohand_body.xml), index finger, r = -dL/dq
 # fitted as r = a + b*q over 0-90 degrees of flexion of one joint, the others at 0
 # (q = flexion angle in rad, r > 0: the tendon flexes the joint; a in mm, b in mm/rad).
@@ -51,7 +51,7 @@ inputs: [F1, F2, F3, F4, F5]
 # while the ED's at the PIP (R12 - 2*R12p*phi2 in P1's printed form) shrinks.  (Had
 # Buchner's own primes been positive, the curvature would be the other way.)
 #
-# Springs: Ka, Kb are not published (the data file says so); they are CHOSEN.
+# Springs: Ka, Kb are not published (docs/finger-data.md); they are CHOSEN.
 # The solution splits the ED force F1 at the hood in the ratio Ka : Kb between the
 # lateral bands/terminal tendon (b8, to n1 on the distal phalanx; G31 = Ka*R13/(Ka + Kb))
 # and the central slip (b9-b10, to n4 on the middle phalanx).  Ratio: Ka/Kb = 1.7, the
@@ -140,9 +140,9 @@ geometry:
     b13: P5             # Lum-ED loop
 # The finger's segments (Corollary 1's left-hand side), for `fingerlike trajectory`.
 # Lengths: An et al. 1983; masses and inertias (about the centre of mass, flexion axis):
-# Wu et al., J. Biomech. 41:668 (2008), via the AnyBody model repository
-# (Application/Beta/IndexFinger_JohnWu/Model/Index_parameters.any); all from
-# /work/shared/data/finger-parameters.md.  CHOSEN, not published there: each centre
+# Wu et al., J. Biomech. 41:668 (2008); both as the AnyBody model repository gives
+# them (github.com/AnyBody/ammr, Application/Beta/IndexFinger_JohnWu/Model/
+# Index_parameters.any; docs/finger-data.md tables them).  CHOSEN, not published: each centre
 # of mass at half its segment's length, and the joint ranges (MCP 0-90, PIP 0-100,
 # DIP 0-80 degrees of flexion, typical active ranges).  The hinge angles are the
 # memo's phi (positive in extension, counterclockwise), so with the finger pointing

@@ -14,8 +14,8 @@
 # loops.b7).  A flexor (FDP, cable Lp) palmar to both joints inserts on the
 # distal phalanx (n3).  Method: memo sections 3.2 (directions, augmentation),
 # 3.3 (Theorem 2) and 4.3 (the Buchner spring divider b8/b9 and the loop
-# displacement generators b19/b20); DESIGN.md "Direction assignment and
-# augmentation" for the loop entry.
+# displacement generators b19/b20); docs/network-file.md ("From G° to G*",
+# augmentation) for the loop entry.
 #
 # Angles q1 (PIP) and q2 (DIP) are positive in FLEXION.  Origin-to-insertion
 # lengths (definitions): Pc (ED via the central slip), Pl (ED via the lateral

@@ -35,8 +35,8 @@
 #
 # Numbers.  Link lengths, masses, inertias and joint ranges: as in buchner.yaml (An
 # et al. 1983; Wu et al., J. Biomech. 41:668, 2008; ranges CHOSEN there).  Moment
-# arms at full extension: MyoHand MuJoCo model (MyoHub/myo_sim), index finger, from
-# /work/shared/data/finger-parameters.md, r = a + b*q (q = flexion, rad, a in mm):
+# arms at full extension: MyoSuite's MyoHand MuJoCo model (github.com/MyoHub/myo_sim),
+# index finger, as docs/finger-data.md tables it, r = a + b*q (q = flexion, rad, a in mm):
 #   FDP  MCP 8.78 + 3.95q, PIP 7.31 + 2.31q, DIP 4.89 + 0.93q
 #   EDC  MCP -8.26,        PIP -5.18,        DIP -3.65   (slopes dropped: pulleys)
 #   LU   MCP 3.77,         PIP -3.32

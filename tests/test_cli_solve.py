@@ -1,4 +1,4 @@
-"""`fingerlike solve` and friends: the CLI contract of DESIGN.md.
+"""`fingerlike solve` and friends: the CLI contract (README, docs/network-file.md).
 
 Most tests run the click command in-process (click.testing.CliRunner); the ones
 about start-up (bundled names from another folder, `--help` without SymPy) run a

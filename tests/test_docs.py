@@ -30,6 +30,7 @@ import glob
 import re
 import shlex
 import shutil
+import subprocess
 from pathlib import Path
 
 import pytest
@@ -252,3 +253,42 @@ def test_the_layout_names_every_module():
     modules = [p.stem for p in (ROOT / "fingerlike_cli").glob("*.py") if not p.stem.startswith("_")]
     missing = [m for m in modules if not re.search(rf"\b{m}\b", layout)]
     assert not missing, f"docs/development.md's layout does not name {missing}"
+
+
+# What would point a reader outside the project: the builders' shared folder and its
+# design notes, and paths of one machine (checkouts, scratch folders, home folders).
+OUTSIDE = re.compile(r"(?<![\w.-])shared/|DESIGN\.md|/work/|/tmp/|/home/|/Users/|/root/"
+                     r"|\b[A-Z]:\\(?:Users|work)\b")
+NOT_PROJECT = {".git", ".venv", ".venv-ci", "__pycache__", ".pytest_cache", ".hypothesis",
+               ".ruff_cache", ".benchmarks", "build", "dist"}
+
+
+def project_files() -> list:
+    """Every file of the project: git's tracked and new files, or, without git, the tree."""
+    try:
+        listed = subprocess.run(["git", "ls-files", "-z", "--cached", "--others",
+                                 "--exclude-standard"], cwd=ROOT, capture_output=True,
+                                check=True, timeout=60).stdout.decode().split("\0")
+        return sorted(ROOT / name for name in listed if name and (ROOT / name).is_file())
+    except (OSError, subprocess.SubprocessError):
+        return sorted(path for path in ROOT.rglob("*") if path.is_file()
+                      and not NOT_PROJECT & set(path.relative_to(ROOT).parts)
+                      and not any(part.endswith(".egg-info") for part in path.parts))
+
+
+def test_nothing_in_the_project_points_outside_it():
+    """No page, network, test or script names a path users do not have: the project stands
+    alone (this file, which holds the patterns, is the one exception)."""
+    found = []
+    for path in project_files():
+        if path == Path(__file__).resolve():
+            continue
+        try:
+            text = path.read_text(encoding="utf-8")
+        except (UnicodeDecodeError, OSError):
+            continue  # a figure: binary
+        for number, line in enumerate(text.splitlines(), 1):
+            if OUTSIDE.search(line):
+                found.append(f"{path.relative_to(ROOT)}:{number}: {line.strip()}")
+    assert len(project_files()) > 100  # the listing worked
+    assert not found, "pointing outside the project:\n" + "\n".join(found)

@@ -1,7 +1,7 @@
 """The package's import graph: modules import along the data path, never in a circle.
 
 Data flows load → graph → tableau → solve → torques → analysis/export (see
-DESIGN.md), so a module imports only modules upstream of it.  Every import counts,
+docs/development.md), so a module imports only modules upstream of it.  Every import counts,
 at the top of a module and inside its functions alike: a deferred import keeps
 start-up cheap, but it is still a dependency, and a circle of them means two
 modules own one concern.

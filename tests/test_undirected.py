@@ -2,8 +2,8 @@
 
 * They reproduce the memo's printed G and S and agree with their directed
   listings (networks/listings/*.yaml, appendix C).
-* G and S do not depend on arbitrary choices (DESIGN.md, "Direction assignment and
-  augmentation", last paragraph): names, the order of every list and mapping of
+* G and S do not depend on arbitrary choices (docs/network-file.md, "From G° to G*":
+  any tree gives the same G and S): names, the order of every list and mapping of
   the file, the order of the two sides of an incidence list, and `between` pairs
   that the rules orient anyway.  Each transformed file is compared with the result
   of the unmodified file, after the names (and the order of configuration and

@@ -30,9 +30,9 @@ the same run: the batch and the single calls agree entrywise to 1e-12
 and compilation are not timed.  The operation counts (``sympy.count_ops``)
 of the two ways are printed too.
 
-Usage::
+Usage, from the root of a clone of the repository::
 
-    cd /work/main && PYTHONPATH=. python3 tests/benchmarks/bench_batch.py \\
+    PYTHONPATH=. python3 tests/benchmarks/bench_batch.py \\
         [--points 1000 200000] [--repeat 7] [--cflags "-O2 -std=c99"] [--json]
 """
 

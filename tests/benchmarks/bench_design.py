@@ -4,7 +4,7 @@ What is measured
 ----------------
 The CPU time (user + system, from ``getrusage`` of the finished child) of each
 command from the command line, as a user runs it, with ``PYTHONPATH`` pointing at an
-old checkout (``--old``, e.g. a ``git worktree add /tmp/design-base <commit>``) and
+old checkout (``--old``, e.g. a ``git worktree add ../design-base <commit>``) and
 at this one (``--new``, the default), each byte-compiled first (``compileall``), as pip
 leaves an installed package: without that, a machine with ``PYTHONDONTWRITEBYTECODE``
 set compiles every module of the package from source on every run.  Old and new runs alternate, ``--rounds`` of
@@ -19,10 +19,10 @@ they may differ in the last digits (the largest difference is printed).  The fig
 are compared too and reported, not required.  The exit status is 1 if a result
 differs beyond that.
 
-Usage::
+Usage, from the root of a clone of the repository::
 
-    git worktree add /tmp/design-base 7ea2ee6
-    cd /work/main && python3 tests/benchmarks/bench_design.py --old /tmp/design-base \\
+    git worktree add ../design-base 7ea2ee6
+    python3 tests/benchmarks/bench_design.py --old ../design-base \\
         [--new .] [--rounds 5] [--network buchner]
 """
 

@@ -24,9 +24,9 @@ batched Python ≥ 10×.  Correctness is checked in the same run: all three
 agree entrywise (relative difference below 1e-12, absolute near zero); the
 exit status is 1 if they do not.  Export and compilation are not timed.
 
-Usage::
+Usage, from the root of a clone of the repository::
 
-    cd /work/main && PYTHONPATH=. python3 tests/benchmarks/bench_export.py \\
+    PYTHONPATH=. python3 tests/benchmarks/bench_export.py \\
         [--points 200000] [--lambdify-points 20000] [--repeat 3] [--json]
 """
 

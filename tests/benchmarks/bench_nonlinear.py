@@ -28,9 +28,9 @@ BLAS threads are limited to one (``OPENBLAS_NUM_THREADS=1`` is set before NumPy 
 unless already set): on a shared 2-core machine OpenBLAS's threads cost more than
 the 54×54 solves they would split.
 
-Usage::
+Usage, from the root of a clone of the repository::
 
-    cd /work/main && PYTHONPATH=. python3 tests/benchmarks/bench_nonlinear.py \\
+    PYTHONPATH=. python3 tests/benchmarks/bench_nonlinear.py \\
         [--points 200] [--repeat 5] [--json]
 """
 

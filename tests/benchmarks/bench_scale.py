@@ -27,9 +27,9 @@ through n springs in series, a single independent part of about n branches, whos
 elimination is one long sweep; load and solve per chain, their growth exponent in n,
 and G = r, S = 0 checked on each.
 
-Usage::
+Usage, from the root of a clone of the repository::
 
-    cd /work/wt-scale && PYTHONPATH=. python tests/benchmarks/bench_scale.py \\
+    PYTHONPATH=. python tests/benchmarks/bench_scale.py \\
         [--fingers 1,5,20,40,100] [--chains 250,500,1000,2000,4000] [--repeat 3]
         [--max-dense 5] [--max-linsolve 5] [--json]
 """

@@ -25,9 +25,9 @@ entrywise (``sympy.cancel(a - b) == 0``), and, for every N, ours must equal the
 block-diagonal assembly of the one-finger result (renamed per copy).  The exit
 status is 1 if any check fails.
 
-Usage::
+Usage, from the root of a clone of the repository::
 
-    cd /work/main && PYTHONPATH=. python3 tests/benchmarks/bench_solver.py \
+    PYTHONPATH=. python3 tests/benchmarks/bench_solver.py \
         [--fingers 1,2,3,4,5] [--max-dense 5] [--repeat 3] [--json]
 """
 

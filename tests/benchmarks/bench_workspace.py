@@ -12,9 +12,9 @@ What is measured
 
 Best of ``--repeat`` runs; SymPy's start-up and the symbolic solve are not timed.
 
-Usage::
+Usage, from the root of a clone of the repository::
 
-    cd /work/main && PYTHONPATH=. python3 tests/benchmarks/bench_workspace.py \\
+    PYTHONPATH=. python3 tests/benchmarks/bench_workspace.py \\
         [--naive-points 60] [--repeat 3]
 """
 

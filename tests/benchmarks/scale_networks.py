@@ -13,11 +13,11 @@
 The loader accepts at most ``model.MAX_BRANCHES`` branches; ``--branches`` picks the
 largest hand (or chain) within a branch budget.
 
-Usage::
+Usage, from the root of a clone of the repository::
 
-    PYTHONPATH=. python tests/benchmarks/scale_networks.py hand 40 -o /tmp/hand40.yaml
-    PYTHONPATH=. python tests/benchmarks/scale_networks.py hand --branches 5000 -o /tmp/hand5000.yaml
-    PYTHONPATH=. python tests/benchmarks/scale_networks.py chain --branches 5000 -o /tmp/chain.yaml
+    PYTHONPATH=. python tests/benchmarks/scale_networks.py hand 40 -o hand40.yaml
+    PYTHONPATH=. python tests/benchmarks/scale_networks.py hand --branches 5000 -o hand5000.yaml
+    PYTHONPATH=. python tests/benchmarks/scale_networks.py chain --branches 5000 -o chain.yaml
 
 Not a test (pytest does not collect ``tests/benchmarks``); the tests import it.
 """

@@ -14,8 +14,8 @@
 # motor 2 (the same side as motor 2): the loop is directable (memo section 3.2;
 # a spring reversing round an idler instead would make it undirectable,
 # appendix A, figure 10).  Method: memo sections 3.2, 3.3 (Theorem 2), 3.4
-# (constant radii -> constant G), 4.1 (example 1's signs); DESIGN.md for the
-# loop entry.
+# (constant radii -> constant G), 4.1 (example 1's signs); docs/network-file.md
+# (augmentation) for the loop entry.
 #
 # q is positive in FLEXION.  Rail positions: motor 1 is anchored at 0, motor 2
 # at d further along the rail; carriage a1 sits at s1, a2 at s2 (s1 < s2).

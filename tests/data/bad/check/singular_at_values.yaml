@@ -4,7 +4,7 @@
 # (section 4.2, figure 4).  Both muscles are written outward from the reference;
 # the mass at n3 sits between them, at theta from the reference along the
 # agonist's side and at -theta along the antagonist's, so the loop they close
-# through the mass has c = theta - (-theta) = 2 theta (DESIGN.md, augmentation).
+# through the mass has c = theta - (-theta) = 2 theta (docs/network-file.md, augmentation).
 fingerlike: 1
 name: example3
 title: Nonreciprocal stretch reflex (section 4.2, figure 4)
