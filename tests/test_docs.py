@@ -34,6 +34,7 @@ import subprocess
 from pathlib import Path
 
 import pytest
+import yaml
 from click.testing import CliRunner
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -205,6 +206,86 @@ def test_every_network_shown_solves_to_its_expectation(page, body):
     network = build_network(load_text(body, page_id(page)), page_id(page))
     assert network.expect is not None
     assert compare_expectation(network, actuator_torques(network)) == []
+
+
+def bundled_file(name: str):
+    from fingerlike_cli.resources import find_network
+
+    path, bundled = find_network(name)
+    return Path(path) if bundled else None
+
+
+def claimed_files():
+    """(page, block, bundled file) of every yaml block that claims to be (part of) a bundled
+    file: a whole network named as one, or a block whose introducing sentence names
+    `networks/NAME.yaml` and ends with a colon."""
+    for page in PAGES:
+        for kind, body, before in page_blocks(page):
+            if kind != "yaml":
+                continue
+            name = re.search(r"^name: *(\S+)", body, flags=re.M)
+            sentence = re.split(r"(?<=[.!?])\s+", before)[-1]
+            named = re.findall(r"`networks/([\w/]+)\.yaml`", sentence)
+            if body.startswith("fingerlike: 1") and name and bundled_file(name.group(1)):
+                yield page, body, bundled_file(name.group(1))
+            elif named and sentence.endswith(":"):
+                yield page, body, ROOT / "networks" / f"{named[-1]}.yaml"
+
+
+CLAIMED = list(claimed_files())
+
+
+def test_the_pages_claim_bundled_files():  # the test below must have something to check
+    assert {(page.name, path.name) for page, _, path in CLAIMED} >= {
+        ("network-file.md", "buchner_routes.yaml"), ("network-file.md", "buchner.yaml")}
+
+
+@pytest.mark.parametrize("page, body, path", CLAIMED,
+                         ids=[f"{page_id(p)}:{f.name}" for p, _, f in CLAIMED])
+def test_a_block_that_claims_to_be_a_bundled_file_holds_what_it_holds(page, body, path):
+    """Every scalar as written (YAML's base loader: no numbers, no booleans), comments and
+    layout aside; a part of a file holds each of its top-level keys as the file does."""
+    shown = yaml.load(body, Loader=yaml.BaseLoader)
+    bundled = yaml.load(path.read_text(encoding="utf-8"), Loader=yaml.BaseLoader)
+    assert isinstance(shown, dict), f"{page_id(page)}: the block for {path.name} is not a mapping"
+    if body.startswith("fingerlike: 1"):
+        assert shown == bundled, f"{page_id(page)} shows another {path.name} than the bundled one"
+    for key, value in shown.items():
+        assert bundled.get(key) == value, \
+            f"{page_id(page)}: `{key}` is not what networks/{path.name} has"
+
+
+def test_the_file_format_pages_first_network_is_the_bundled_example1():
+    """It says so: the same G and S as `networks/example1.yaml`, which gives attachments."""
+    from fingerlike_cli.loader import load_text
+    from fingerlike_cli.model import build_network, load_network
+    from fingerlike_cli.torques import actuator_torques
+
+    page = ROOT / "docs" / "network-file.md"
+    body = next(b for p, b in network_blocks() if p == page and "name: example1_routes" in b)
+    shown = actuator_torques(build_network(load_text(body, page_id(page)), page_id(page)))
+    bundled = actuator_torques(load_network(str(ROOT / "networks" / "example1.yaml")))
+    by_name = {s.name: s for s in bundled.G.free_symbols | bundled.S.free_symbols}
+    rename = {s: by_name.get(s.name, s) for s in shown.G.free_symbols | shown.S.free_symbols}
+    assert shown.G.xreplace(rename) == bundled.G and shown.S.xreplace(rename) == bundled.S
+
+
+def test_the_file_format_page_documents_every_mechanism_key():
+    """Each key of `mechanism:` and of a link, in the tables of its section, with its unit."""
+    from fingerlike_cli.mechanism_section import LINK_KEYS, MECHANISM_KEYS
+
+    text = (ROOT / "docs" / "network-file.md").read_text(encoding="utf-8")
+    section = text.split("### The mechanism\n", 1)[1].split("\n### ", 1)[0]
+    tables = re.findall(r"((?:^\|.*\|\n)+)", section, flags=re.M)
+    assert len(tables) == 2, "the section has a table of the section's keys and one of a link's"
+    units = {"gravity": "m/s²", "base_angle": "rad", "length": "m", "mass": "kg", "com": "m",
+             "inertia": "kg·m²", "range": "rad"}
+    for table, keys in zip(tables, (MECHANISM_KEYS, LINK_KEYS)):
+        rows = {row.split("|")[1].strip(" `"): row.split("|")[2].strip()
+                for row in table.splitlines()[2:]}
+        assert sorted(rows) == sorted(keys)
+        for key in keys:
+            assert rows[key] == units.get(key, ""), f"`{key}` is in {rows[key] or 'no unit'}"
 
 
 def test_the_file_format_page_shows_a_whole_network():
