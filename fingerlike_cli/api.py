@@ -180,20 +180,28 @@ def dynamics(network: Network | str):
     """M(θ), C(θ, θ̇), N(θ) of the network's `mechanism:` (:class:`~fingerlike_cli.mechanics.Dynamics`).
 
     Rows and columns follow the file's `configuration` (the rows of G and S);
-    ``velocities`` are the θ̇ symbols of C.  A network without a `mechanism:` section
-    raises :class:`~fingerlike_cli.errors.EvaluationError`, located at the file.
+    ``velocities`` are the θ̇ symbols of C, real Symbols named as ``fingerlike dynamics``
+    names them (``phi1_dot``, with underscores added should the file use that name), so
+    ``C.subs(Symbol("phi1_dot", real=True), 1)`` substitutes.  A network without a
+    `mechanism:` section raises :class:`~fingerlike_cli.errors.EvaluationError`, located
+    at the file.
     """
+    from .dynamics import named_dynamics as named
     from .dynamics import network_dynamics
+    from .mechanics import Dynamics
 
-    return network_dynamics(_network(network))
+    network = _network(network)
+    derived = network_dynamics(network)  # θ̇ as Dummies: no name of the file can be one
+    shown = named(network, derived)
+    return Dynamics(derived.coordinates, tuple(shown.symbols[n] for n in shown.velocities),
+                    shown.M, shown.C, shown.N, derived.potential)
 
 
 def named_dynamics(network: Network | str):
     """:func:`dynamics` with θ̇ as symbols named ``<joint>_dot`` (:class:`~dynamics.NamedDynamics`)."""
     from .dynamics import named_dynamics as named
 
-    network = _network(network)
-    return named(network, dynamics(network))
+    return named(_network(network))
 
 
 def evaluate_dynamics(named, exact: dict) -> dict:

@@ -57,3 +57,25 @@ def test_on_a_terminal_the_progress_bar_is_drawn(tmp_path):
         os.close(leader)
     text = seen.decode("utf-8", "replace")
     assert "workspace" in text and "100%" in text, text
+
+
+def test_api_dynamics_velocities_are_the_users_symbols():
+    """`api.dynamics` names θ̇ as `fingerlike dynamics` does: a user's own
+    Symbol("phi1_dot", real=True) substitutes (it used to be a Dummy, `_phi1_dot`)."""
+    import sympy
+
+    from fingerlike_cli import api
+
+    dynamics = api.dynamics("buchner")
+    mine = [sympy.Symbol(f"phi{k}_dot", real=True) for k in (1, 2, 3)]
+    assert list(dynamics.velocities) == mine
+    at = dict(zip(mine, (sympy.Rational(3, 2), -2, sympy.Rational(1, 2))))
+    moved = dynamics.C.subs(at)
+    assert moved != dynamics.C
+    assert not moved.free_symbols & set(mine)
+    assert moved.free_symbols <= set(dynamics.coordinates)  # the file gives every other value
+    # C q̇ is the Coriolis and centrifugal torque: zero at rest, quadratic in q̇
+    rate = sympy.Matrix(mine)
+    assert (dynamics.C * rate).subs({s: 0 for s in mine}) == sympy.zeros(3, 1)
+    doubled = (dynamics.C * rate).subs({s: 2 * v for s, v in at.items()})
+    assert sympy.simplify(doubled - 4 * (dynamics.C * rate).subs(at)) == sympy.zeros(3, 1)
