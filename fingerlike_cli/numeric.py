@@ -177,10 +177,25 @@ def substitution(network, assignments: dict, needed) -> dict:
         roles = ["configuration variable" if m in network.configuration else
                  "parameter" if m in parameters else "velocity" for m in missing]
         listed = ", ".join(f"`{m}` ({r})" for m, r in zip(missing, roles))
-        raise EvaluationError(Diagnostic(
-            SourceLocation(network.path), f"no value for {listed}: give it a `value` in "
-            f"`parameters`, or one when calling ({missing[0]}=...)", code="no-value"))
+        raise EvaluationError(Diagnostic(SourceLocation(network.path),
+                                         f"no value for {listed}: {_advice(missing, roles)}",
+                                         code="no-value"))
     return result
+
+
+def _advice(missing: list, roles: list) -> str:
+    """Where each missing value is given: a parameter in the file or when calling; the
+    configuration and its velocities only when calling (the file has no place for them)."""
+    moving = [m for m, r in zip(missing, roles) if r != "parameter"]
+    fixed = [m for m, r in zip(missing, roles) if r == "parameter"]
+    if not moving:
+        return f"give it a `value` in `parameters`, or one when calling ({fixed[0]}=...)"
+    kinds = " and ".join(dict.fromkeys(r for r in roles if r != "parameter"))
+    if not fixed:
+        return (f"give it when calling ({moving[0]}=...); a {kinds} has no value in the file, "
+                "only parameters do")
+    return (f"give the {kinds} when calling ({moving[0]}=...), and the parameter a `value` in "
+            f"`parameters` or one when calling ({fixed[0]}=...)")
 
 
 def evaluate(matrix, network, assignments: dict, name: str):

@@ -79,3 +79,36 @@ def test_api_dynamics_velocities_are_the_users_symbols():
     assert (dynamics.C * rate).subs({s: 0 for s in mine}) == sympy.zeros(3, 1)
     doubled = (dynamics.C * rate).subs({s: 2 * v for s, v in at.items()})
     assert sympy.simplify(doubled - 4 * (dynamics.C * rate).subs(at)) == sympy.zeros(3, 1)
+
+
+def test_a_missing_configuration_variable_is_not_sent_to_parameters():
+    """The configuration is given when calling (keyword, --at), never in `parameters`."""
+    import pytest
+
+    from fingerlike_cli import api
+    from fingerlike_cli.errors import EvaluationError
+
+    example1 = api.solve("example1")
+    values = {"R1": 0.01, "R2": 0.012, "R2p": 0.001}
+    with pytest.raises(EvaluationError) as info:
+        api.evaluate(example1, **values)
+    (message,) = [d.message for d in info.value.diagnostics]
+    assert message == ("no value for `theta` (configuration variable): give it when calling "
+                       "(theta=...); a configuration variable has no value in the file, only "
+                       "parameters do")
+    with pytest.raises(EvaluationError) as info:
+        api.evaluate(example1, R1=0.01)
+    (message,) = [d.message for d in info.value.diagnostics]
+    assert message == ("no value for `R2` (parameter), `R2p` (parameter), `theta` (configuration "
+                       "variable): give the configuration variable when calling (theta=...), and "
+                       "the parameter a `value` in `parameters` or one when calling (R2=...)")
+
+
+def test_a_missing_velocity_is_given_when_calling_too(tmp_path):
+    result = run_module(["dynamics", "buchner", "--at", "phi1=0,phi2=0,phi3=0"], tmp_path,
+                        capture_output=True, text=True)
+    assert result.returncode == 1
+    assert "`phi1_dot` (velocity), `phi2_dot` (velocity), `phi3_dot` (velocity): give it when " \
+           "calling (phi1_dot=...); a velocity has no value in the file" in result.stderr
+    assert "note: on the command line, values are given with --at NAME=VALUE" in result.stderr
+    assert "`parameters`" not in result.stderr
