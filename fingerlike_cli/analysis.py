@@ -179,10 +179,13 @@ def controllability(numeric: NumericNetwork, tolerance: float = 1e-9) -> Control
     if not len(numeric.cables):
         return Controllability(True, [0.0] * n_inputs, None)
     if n_inputs == n_theta:  # G square and invertible: ker G = {0}, no internal tension
-        return Controllability(False, None, f"{n_inputs} actuators for {n_theta} joints: with "
-                               "as many as joints, the only input making no torque is zero, "
-                               f"so no cable can be kept taut; {n_theta} joints need at least "
-                               f"{n_theta + 1} tendons")
+        from .printing import counted
+
+        return Controllability(False, None, f"{counted(n_inputs, 'actuator')} for "
+                               f"{counted(n_theta, 'joint')}: with as many as joints, the only "
+                               "input making no torque is zero, so no cable can be kept taut; "
+                               f"{counted(n_theta, 'joint')} {'needs' if n_theta == 1 else 'need'}"
+                               f" at least {n_theta + 1} tendons")
     free = numpy.full(n_inputs, numpy.inf)
     result = linear_programs().solve(numpy.zeros(n_inputs), -Q, -numpy.ones(len(Q)), G,
                                      numpy.zeros(n_theta), -free, free)

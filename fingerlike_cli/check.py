@@ -17,6 +17,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from .errors import Diagnostic, FingerlikeError, SourceLocation
+from .printing import counted
 
 
 @dataclass(frozen=True)
@@ -223,11 +224,8 @@ def summary_line(reports, strict: bool = False) -> str:
     errors = sum(len(r.errors) for r in reports)
     warnings = sum(len(r.warnings) for r in reports)
 
-    def count(n, word):
-        return f"{n} {word}{'' if n == 1 else 's'}"
-
-    return (f"checked {count(len(reports), 'file')}: {len(reports) - failed} passed, {failed} "
-            f"failed ({count(errors, 'error')}, {count(warnings, 'warning')})")
+    return (f"checked {counted(len(reports), 'file')}: {len(reports) - failed} passed, {failed} "
+            f"failed ({counted(errors, 'error')}, {counted(warnings, 'warning')})")
 
 
 def format_text(reports, strict: bool = False) -> str:

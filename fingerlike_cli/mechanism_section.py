@@ -22,7 +22,7 @@ import math
 
 from .errors import did_you_mean
 from .mechanism import Link, Mechanism
-from .printing import article
+from .printing import article, counted
 from .section_reader import SectionReader
 
 MECHANISM_KEYS = ("angles", "gravity", "base_angle", "links", "description")
@@ -173,7 +173,7 @@ class MechanismSection(SectionReader):
             return None
         if len(seq.items) != 2:
             self.error(seq.loc, f"the link's `range` must be [low, high], not "
-                       f"{len(seq.items)} entries")
+                       f"{counted(len(seq.items), 'entry', 'entries')}")
             return None
         bounds = [self.mechanism_number(b, "the link's `range`") for b in seq.items]
         if None in bounds:

@@ -22,6 +22,8 @@ import itertools
 import math
 from dataclasses import dataclass
 
+from .printing import counted
+
 
 def monomials(n: int, degree: int) -> list:
     """Exponent tuples of every monomial of total degree ≤ ``degree`` in ``n`` variables,
@@ -260,8 +262,8 @@ def read_arms(path, joints, tendons) -> MeasuredArms:
         cells = csv_cells(path, number, text)
         if len(cells) != len(header):
             col = cells[len(header)][0] if len(cells) > len(header) else len(text) + 1
-            sink.error(SourceLocation(path, number, col), f"this row has {len(cells)} cells, the "
-                       f"header {len(header)}", code="cell-count")
+            sink.error(SourceLocation(path, number, col), f"this row has "
+                       f"{counted(len(cells), 'cell')}, the header {len(header)}", code="cell-count")
             continue
         for role, (col, cell) in zip(meaning, cells):
             value = _arm_value(sink, SourceLocation(path, number, col), cell, role[0])

@@ -35,6 +35,7 @@ from dataclasses import dataclass, field
 from . import __version__
 from .errors import Diagnostic, FingerlikeError, NetworkError, SourceLocation, UsageError
 from .moment_fit import ArmErrors, arm_errors, find_jump, fit, polynomial_text
+from .printing import counted
 
 SEED = 20240611  # poses are drawn the same way on every run: the file is reproducible
 HELD_OUT = 200  # poses for the figures (never used in the fit)
@@ -679,7 +680,7 @@ def import_arms(path, joints, tendons, degree: int = 3, expect: bool = False,
     for c, (given, input_name) in enumerate(zip(tendons, inputs)):
         exponents, coefficients = fit(data.angles[used], None, data.arms[used, c, :], degree)
         item = TendonImport(input_name, given, "", c, label=f"{given} (measured moment arms)",
-                            reason=f"degree {degree} on {len(used)} rows' moment arms",
+                            reason=f"degree {degree} on the moment arms of {counted(len(used), 'row')}",
                             fit_poses=len(used))
         item.routes = [(input_name, polynomial_text(exponents, coefficients, configuration))]
         items.append(item)
@@ -692,7 +693,7 @@ def import_arms(path, joints, tendons, degree: int = 3, expect: bool = False,
         header = _arms_header(data, shown, command, joints, tendons, items, degree)
         summary = "; ".join(f"{t.given} degree {degree}, moment-arm RMS error "
                             f"{100 * t.errors.rms_fraction:.2f}%" for t in items if t.errors)
-        description = (f"Fitted to the measured moment arms of {shown} ({k} rows) by fingerlike "
+        description = (f"Fitted to the measured moment arms of {shown} ({counted(k, 'row')}) by fingerlike "
                        f"{__version__}" + (f": {summary} ({sample.split(' (')[0]})." if summary
                                            else "."))
         title = (f"{len(items)} tendon{'s' * (len(items) > 1)} over {n} joint{'s' * (n > 1)} "
@@ -714,7 +715,9 @@ def _arms_header(data, shown, command, joints, tendons, items, degree) -> list:
 
     k = len(data.lines)
     lines = [f"Fitted to measured moment arms by `fingerlike import` (fingerlike {__version__}):",
-             f"  file: {shown} ({k} rows, lines {data.lines[0]}-{data.lines[-1]})", "  command:",
+             f"  file: {shown} ({counted(k, 'row')}, "
+             + (f"line {data.lines[0]})" if k == 1 else f"lines {data.lines[0]}-{data.lines[-1]})"),
+             "  command:",
              f"    {command}", "Configuration: the file's joint angles (rad), measured over:"]
     for i, joint in enumerate(joints):
         lines.append(f"  {joint}: [{data.angles[:, i].min():.6g}, {data.angles[:, i].max():.6g}]")
@@ -727,7 +730,8 @@ def _arms_header(data, shown, command, joints, tendons, items, degree) -> list:
     for t in items:
         columns = ", ".join(arm_column(t.given, j, joints) for j in joints)
         lines.append(f"  {t.given} (column{'s' * (len(joints) > 1)} {columns}): polynomial of total "
-                     f"degree {degree}, least squares on {t.fit_poses} rows' moment arms")
+                     f"degree {degree}, least squares on the moment arms of "
+                     f"{counted(t.fit_poses, 'row')}")
         if t.errors is not None:
             lines.append(f"    {t.errors.text()}")
     return lines

@@ -33,6 +33,12 @@ def article(noun: str) -> str:
     return ("an " if noun[:1] in "aeiou" else "a ") + noun
 
 
+def counted(n: int, singular: str, plural: str | None = None) -> str:
+    """'1 cable', '2 cables', '1 degree of freedom': a count with its noun in the right number
+    (``plural`` where it is not the singular with an s)."""
+    return f"{n} {singular if n == 1 else plural or singular + 's'}"
+
+
 def subscript(number: int) -> str:
     """``21`` -> ``₂₁``."""
     return str(number).translate(_SUBSCRIPT)

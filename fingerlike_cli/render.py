@@ -10,6 +10,7 @@ With ``--at`` G and S are numbers.  ``dynamics --format json`` has the same styl
 
 from __future__ import annotations
 
+from .printing import counted
 from .routes import combination_text
 
 COLUMNS = ("S", "N")  # printed as vectors: one index per entry
@@ -132,7 +133,7 @@ def point_text(network, point) -> str:
                  + ", ".join(summary["torque_branches"]))
     if point.nonlinear:
         lines.append(f"  nonlinear laws: {', '.join(point.nonlinear)}")
-        lines.append(f"  Newton's method: {point.iterations} iterations, largest residual "
+        lines.append(f"  Newton's method: {counted(point.iterations, 'iteration')}, largest residual "
                      f"{point.residual:.3g}")
     lines.append(f"  {point.uniqueness}")
     lines.append("")
@@ -205,7 +206,8 @@ def solve_text(network, torques, expectation_problems=(), numeric=None) -> str:
     lines.append("  well-posed: yes")
     if network.expect is not None:
         if expectation_problems:
-            lines.append(f"  expect: {len(expectation_problems)} entries differ")
+            lines.append(f"  expect: {counted(len(expectation_problems), 'entry', 'entries')} "
+                         f"{'differs' if len(expectation_problems) == 1 else 'differ'}")
             lines += [f"    {d.message}" for d in expectation_problems]
         else:
             lines.append("  expect: G and S match the file's `expect:` block")
@@ -244,8 +246,10 @@ def _matrix_lines(matrices, numeric=None, names=None) -> list[str]:
             lines.append(_entry(name, indices, expr, names))
             listed += 1
         if size > EVERY_ENTRY:
-            lines.append(f"({name} is {matrix.rows}×{matrix.cols}: the {size - listed} entries "
-                         "not listed are 0)")
+            rest = size - listed
+            lines.append(f"({name} is {matrix.rows}×{matrix.cols}: the "
+                         f"{counted(rest, 'entry', 'entries')} not listed "
+                         f"{'is' if rest == 1 else 'are'} 0)")
     return lines
 
 
@@ -305,7 +309,7 @@ def dynamics_text(named, numeric=None) -> str:
     gravity = ", ".join(expression_text(g) if g.free_symbols else f"{float(g):g}"
                         for g in mechanism.gravity)
     lines = [f"{network.name}: {network.title}" if network.title else network.name,
-             f"  mechanism: planar serial chain of {len(mechanism.links)} links ({links}), "
+             f"  mechanism: planar serial chain of {counted(len(mechanism.links), 'link')} ({links}), "
              f"{mechanism.angles} angles, gravity ({gravity}) m/s²",
              f"  configuration: {', '.join(network.configuration)}; velocities: "
              f"{', '.join(named.velocities)}",
@@ -455,10 +459,11 @@ def design_text(summary: dict) -> str:
         return ", ".join(f"{unicode_name(n)}={v:.3g}" for n, v in entry["worst_at"].items())
 
     s = summary["summary"]
-    lines = [f"{summary['actuators']} actuators for {summary['degrees_of_freedom']} degrees of "
-             f"freedom (redundancy {summary['redundancy']}), {summary['cables']} cables, "
-             f"{summary['augmenting_sources']} augmenting sources; "
-             f"{summary['grid']['points']} configurations"]
+    lines = [f"{counted(summary['actuators'], 'actuator')} for "
+             f"{counted(summary['degrees_of_freedom'], 'degree of freedom', 'degrees of freedom')} "
+             f"(redundancy {summary['redundancy']}), {counted(summary['cables'], 'cable')}, "
+             f"{counted(summary['augmenting_sources'], 'augmenting source')}; "
+             f"{counted(summary['grid']['points'], 'configuration')}"]
     if summary["augmenting_sources"] < summary["degrees_of_freedom"]:
         lines.append("fewer augmenting sources than joints: no motion can be matched "
                      "instantaneously (section 4.4)")
@@ -469,7 +474,7 @@ def design_text(summary: dict) -> str:
     if s["condition"]:
         lines.append(f"{'condition of G':<24}{s['condition']['min']:.4g} to "
                      f"{s['condition']['max']:.4g} (worst at {at(s['condition'])})"
-                     + (f"; singular at {s['singular_points']} points" if s["singular_points"]
+                     + (f"; singular at {counted(s['singular_points'], 'point')}" if s["singular_points"]
                         else ""))
     lines.append(f"{'tendon controllable':<24}at {100 * s['controllable_fraction']:.1f}% of the "
                  "configurations")
@@ -480,7 +485,7 @@ def design_text(summary: dict) -> str:
         load = ", ".join(f"{unicode_name(n)}={v:g}" for n, v in summary["load"]["inputs"].items())
         lines.append(f"local to the load {load}: each point solved by Newton's method and "
                      "linearized there"
-                     + (f"; Newton's method failed at {s['unsolved_points']} points (null in "
+                     + (f"; Newton's method failed at {counted(s['unsolved_points'], 'point')} (null in "
                         "design.json)" if s["unsolved_points"] else ""))
     return "\n".join(lines) + "\n"
 
@@ -576,13 +581,13 @@ def motion_text(summary: dict) -> str:
         return "none" if pair is None else f"{pair[0]:.4g} to {pair[1]:.4g} {unit}"
 
     lines = [
-        f"trajectory: {summary['trajectory']['source']} ({summary['trajectory']['samples']} "
-        "samples)",
+        f"trajectory: {summary['trajectory']['source']} "
+        f"({counted(summary['trajectory']['samples'], 'sample')})",
         f"{'joint torques':<28}{span(s['torque_range'], 'N·m')}",
         f"{'minimum-norm inputs':<28}{span(s['min_norm_range'], 'N')}"
-        f" (some cable pushes at {s['min_norm_pushes_at']} samples)",
+        f" (some cable pushes at {counted(s['min_norm_pushes_at'], 'sample')})",
         f"{'inputs with taut cables':<28}{span(s['nonnegative_range'], 'N')}"
-        + (f" (infeasible at {s['infeasible_samples']} samples)" if s["infeasible_samples"]
+        + (f" (infeasible at {counted(s['infeasible_samples'], 'sample')})" if s["infeasible_samples"]
            else ""),
     ]
     worst = s["most_sensitive"]

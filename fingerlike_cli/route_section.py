@@ -27,6 +27,7 @@ is a mix-in of the model builder (see :mod:`model`), like :mod:`mechanism_sectio
 from __future__ import annotations
 
 from .errors import did_you_mean
+from .printing import counted
 from .routes import Route
 from .via_points import JointPulley, ViaPoint, ViaPointError, path_length
 
@@ -223,7 +224,7 @@ class RouteSection:
         at = self.sequence(spec.get("at"), "a point's `at`") if spec.get("at") is not None else None
         if at is not None and len(at.items) != 2:
             self.error(at.loc, f"a point's `at` is its [x, y] in its body's frame, not "
-                       f"{len(at.items)} numbers")
+                       f"{counted(len(at.items), 'number')}")
             return None
         coordinates = tuple(self.mechanism_number(c, "a point's `at`") for c in at.items) \
             if at is not None else None

@@ -18,6 +18,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 
 from .errors import DiagnosticSink, NetworkError, SourceLocation, UsageError, did_you_mean
+from .printing import counted
 
 MIN_ROWS = 5  # data rows of a CSV trajectory
 MAX_ROWS = 100_000  # as many as the analytic trajectory's samples: each is three small QPs
@@ -58,7 +59,8 @@ class Trajectory:
             array = numpy.array(getattr(self, field), dtype=float)  # a copy: frozen all the way down
             if array.ndim != len(shape) or array.shape[1:] != shape[1:] or len(array) != len(self.time):
                 raise ValueError(f"{field} must have shape (N{', n' if len(shape) == 2 else ''}) with "
-                                 f"N = {len(self.time)} samples and n = {len(self.names)} joints, "
+                                 f"N = {counted(len(self.time), 'sample')} and n = "
+                                 f"{counted(len(self.names), 'joint')}, "
                                  f"not {array.shape}")
             array.setflags(write=False)
             object.__setattr__(self, field, array)

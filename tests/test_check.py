@@ -89,7 +89,7 @@ def test_a_wrong_S_entry_alone_is_reported_by_check_and_solve(tmp_path):
     assert "G[" not in checked.output and "S[1]" not in checked.output
     solved = run_cli("solve", str(path))
     assert solved.exit_code == 0  # solve shows the difference; `check` is the gate
-    assert "  expect: 1 entries differ\n    S[2] differs from `expect`" in solved.output
+    assert "  expect: 1 entry differs\n    S[2] differs from `expect`" in solved.output
 
 
 @pytest.mark.parametrize("network, branch", [

@@ -112,3 +112,77 @@ def test_a_missing_velocity_is_given_when_calling_too(tmp_path):
            "calling (phi1_dot=...); a velocity has no value in the file" in result.stderr
     assert "note: on the command line, values are given with --at NAME=VALUE" in result.stderr
     assert "`parameters`" not in result.stderr
+
+
+ONE_JOINT = """fingerlike: 1
+name: one_tendon
+configuration: [theta]
+inputs: [F]
+parameters: {R: 0.01}
+nodes:
+  base: reference
+  n1: mechanical
+branches:
+  b1: {type: force, value: F, between: [base, n1], cable: true}
+geometry:
+  routes:
+    tendon: {path: [b1], length: R*theta}
+mechanism:
+  links:
+    - {joint: theta, length: 0.05, mass: 0.01, com: 0.025, inertia: 1e-6, range: [-1, 1]}
+expect: {G: [[-R]], S: [1]}
+"""
+
+
+def one_joint(tmp_path, text=ONE_JOINT):
+    path = tmp_path / "one_tendon.yaml"
+    path.write_text(text, encoding="utf-8")
+    return str(path)
+
+
+def cli(*args):
+    from click.testing import CliRunner
+
+    from fingerlike_cli.cli import main
+
+    return CliRunner().invoke(main, [str(a) for a in args])
+
+
+def test_a_count_of_one_takes_the_singular(tmp_path):
+    """One joint, one tendon, one cable: every count the commands print reads right at 1."""
+    import re
+
+    path = one_joint(tmp_path)
+    design = cli("design", path, "--grid", "2", "-o", tmp_path / "design")
+    assert design.exit_code == 0, design.output
+    assert ("1 actuator for 1 degree of freedom (redundancy 0), 1 cable, 1 augmenting source; "
+            "2 configurations") in design.output
+    forces = cli("forces", path, "--at", "theta=0.2", "--torque", "0.01")
+    assert forces.exit_code == 0, forces.output
+    assert "1 actuator for 1 joint: " in forces.output
+    assert "1 joint needs at least 2 tendons" in forces.output
+    solved = cli("solve", path)  # S is 0, not the file's 1: one entry differs
+    assert "  expect: 1 entry differs" in solved.output
+    dynamics = cli("dynamics", path)
+    assert dynamics.exit_code == 0, dynamics.output
+    assert "planar serial chain of 1 link (theta)" in dynamics.output
+    printed = design.output + forces.output + solved.output + dynamics.output
+    assert not re.findall(r"\b1 (?:degrees|actuators|cables|sources|joints|links|entries)\b",
+                          printed)
+
+
+def test_a_count_of_one_in_an_error_takes_the_singular(tmp_path):
+    bad_range = ONE_JOINT.replace("range: [-1, 1]", "range: [1]")
+    result = cli("check", one_joint(tmp_path, bad_range))
+    assert "error: the link's `range` must be [low, high], not 1 entry" in result.output
+    table = tmp_path / "arms.csv"
+    table.write_text("mcp,FDP\n0.1\n", encoding="utf-8")
+    result = cli("import", table, "--joints", "mcp", "--tendons", "FDP")
+    assert "arms.csv:2:4: error: this row has 1 cell, the header 2" in result.output
+
+
+def test_counted():
+    from fingerlike_cli.printing import counted
+
+    assert counted(1, "cable") == "1 cable" and counted(0, "cable") == "0 cables"
+    assert counted(2, "entry", "entries") == "2 entries" and counted(1, "entry", "entries") == "1 entry"
