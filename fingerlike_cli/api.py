@@ -60,17 +60,16 @@ def examples() -> list[tuple[str, str]]:
     """(name, title) of every bundled network, usable by name from any folder."""
     from .errors import printable
     from .loader import load_file
-    from .resources import bundled_directory, bundled_networks
+    from .resources import bundled_names, bundled_networks
 
-    root = bundled_directory("networks")
     found = []
-    for path in bundled_networks():
+    for name, path in zip(bundled_names(), bundled_networks()):
         try:
             title = load_file(str(path)).get("title")
             text = printable(title.text) if title is not None else ""
         except Exception:  # a broken bundled file must not hide the others
             text = "(unreadable)"
-        found.append((str(path.relative_to(root).with_suffix("")), text))
+        found.append((name, text))
     return found
 
 

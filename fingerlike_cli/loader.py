@@ -185,6 +185,7 @@ def _has_empty_value(node) -> bool:
 
 def load_file(path: str) -> YMap:
     """Read and load a network file; a missing or unreadable file is a :class:`NetworkError`."""
+    import errno
     import os
 
     from .files import read_bounded
@@ -196,6 +197,10 @@ def load_file(path: str) -> YMap:
             raise NetworkError(_too_big(SourceLocation(path, 1, 1),
                                         size if size > MAX_FILE_BYTES else None))
     except OSError as exc:
+        if exc.errno == errno.ENOENT:  # perhaps a misspelt bundled name
+            from .resources import missing_network
+
+            raise NetworkError(_diag(SourceLocation(path), missing_network(path))) from None
         raise NetworkError(_diag(SourceLocation(path), f"cannot read the file: {exc.strerror}")) from None
     return load_text(data, path)
 

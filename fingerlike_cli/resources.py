@@ -44,3 +44,27 @@ def find_network(argument: str) -> tuple[str, bool]:
         if is_file(candidate) and candidate.resolve().is_relative_to(root.resolve()):
             return str(candidate), True
     return argument, False
+
+
+def bundled_names() -> list[str]:
+    """The names of the bundled networks, as `fingerlike examples` lists them."""
+    root = bundled_directory("networks")
+    return [path.relative_to(root).with_suffix("").as_posix() for path in bundled_networks()]
+
+
+def missing_network(argument: str) -> str:
+    """What to say about a NETWORK that is neither a file nor a bundled network's name.
+
+    An argument that could be a name (``exampel1``, ``listings/exampel1.yaml``) is
+    answered with the closest bundled name and `fingerlike examples`; a path elsewhere
+    only with the system's "no such file".
+    """
+    from .errors import closest
+
+    name = argument[:-5] if argument.endswith(".yaml") else argument
+    if "/" in name.removeprefix("listings/") or "\\" in name:
+        return "cannot read the file: No such file or directory"
+    match = closest(name, bundled_names())
+    guess = f"; did you mean `{match}`?" if match else ""
+    return (f"no such file, and no bundled network is called `{name}`{guess} "
+            "(`fingerlike examples` lists the bundled networks)")

@@ -186,3 +186,30 @@ def test_counted():
 
     assert counted(1, "cable") == "1 cable" and counted(0, "cable") == "0 cables"
     assert counted(2, "entry", "entries") == "2 entries" and counted(1, "entry", "entries") == "1 entry"
+
+
+def test_a_misspelt_bundled_name_gets_did_you_mean_and_the_examples_command(tmp_path):
+    import pytest
+
+    from fingerlike_cli import api
+    from fingerlike_cli.errors import NetworkError
+
+    result = run_module(["solve", "exampel1"], tmp_path, capture_output=True, text=True)
+    assert result.returncode == 1 and result.stdout == ""
+    assert result.stderr == ("exampel1: error: no such file, and no bundled network is called "
+                             "`exampel1`; did you mean `example1`? (`fingerlike examples` lists "
+                             "the bundled networks)\n")
+    listed = run_module(["examples"], tmp_path, capture_output=True, text=True).stdout
+    assert "example1 " in listed  # what the message points to does list it
+    checked = cli("check", "listings/exmaple2.yaml", "buchnr")
+    assert "did you mean `listings/example2`?" in checked.output
+    assert "did you mean `buchner`?" in checked.output
+    with pytest.raises(NetworkError, match="did you mean `via_finger`"):
+        api.load("via_fingr")
+
+
+def test_a_missing_path_elsewhere_is_only_a_missing_file(tmp_path):
+    result = cli("solve", "nets/exampel1.yaml")
+    assert result.exit_code == 1
+    assert result.output == ("nets/exampel1.yaml: error: cannot read the file: No such file or "
+                             "directory\n")
