@@ -121,6 +121,14 @@ def values(network: Network, given=None, *, fixed_by: str | None = None,
     return exact
 
 
+def outside_ranges(network: Network, exact: dict) -> list:
+    """Warnings (:class:`~fingerlike_cli.errors.Diagnostic`) for the joint angles of
+    ``exact`` (from :func:`values`) outside their links' `range`, located at the range."""
+    from .numeric import outside_ranges as outside
+
+    return outside(network, exact)
+
+
 def evaluate(torques, **given) -> dict:
     """G and S as floats at ``given`` (names to numbers); missing ones come from the file."""
     result = evaluate_at(torques, values(torques.network, given))

@@ -80,6 +80,14 @@ def _load(argument: str):
     return api.load(_locate(argument))
 
 
+def _values(model, at, velocities: bool = False) -> dict:
+    """``--at`` as exact values, with a warning on stderr for each angle outside its range."""
+    values = api.values(model, at, velocities=velocities)
+    for warning in api.outside_ranges(model, values):
+        click.echo(warning.format(), err=True)
+    return values
+
+
 class _Progress:
     """A progress bar on stderr, started when the library first says how much there is.
 
@@ -161,16 +169,16 @@ def solve(network, output_format, at, inputs):
     _numeric_only_in_text(at, output_format)
     _numeric_only_in_text(inputs, output_format, "--inputs")
     model = _load(network)
+    values = _values(model, at)
     if inputs is not None:
-        point = api.solve_at(model, at, inputs)
+        point = api.solve_at(model, values, inputs)
         click.echo(json_text(point_json(model, point)) if output_format == "json"
                    else point_text(model, point), nl=output_format == "json")
         return
-    _solve_symbolic(model, at, output_format)
+    _solve_symbolic(model, at, values, output_format)
 
 
-def _solve_symbolic(model, at, output_format) -> None:
-    values = api.values(model, at)
+def _solve_symbolic(model, at, values, output_format) -> None:
     try:
         torques = api.solve(model)
     except IllPosedError as exc:
@@ -198,7 +206,7 @@ def dynamics(network, output_format, at):
     """M(θ), C(θ, θ̇) and N(θ) of NETWORK's `mechanism:` (Corollary 1's left-hand side)."""
     _numeric_only_in_text(at, output_format)
     model = _load(network)
-    values = api.values(model, at, velocities=True)
+    values = _values(model, at, velocities=True)
     named = api.named_dynamics(model)
     numeric = api.evaluate_dynamics(named, values) if at is not None else None
     if output_format == "json":
@@ -297,7 +305,7 @@ def check(networks, output_format, strict):
 def forces(network, at, torque, bounds, output_format):
     """Inputs that produce a torque: minimum-norm (equation 8) and with every cable taut."""
     model = _load(network)
-    result = api.forces(model, at, torque, bounds)
+    result = api.forces(model, _values(model, at), torque, bounds)
     if output_format == "json":
         click.echo(json_text(forces_json(model, result)))
     else:

@@ -25,6 +25,7 @@ class Link:
     loc: SourceLocation
     name: str | None = None  # "proximal", ...
     range: tuple | None = None  # (low, high) joint limits, SymPy numbers, or None
+    range_loc: SourceLocation | None = None  # where the file gives `range`
 
 
 @dataclass(frozen=True)

@@ -132,7 +132,8 @@ class MechanismSection(SectionReader):
         if joint is None or len(numbers) < 4 or None in numbers.values() or \
                 (spec.get("range") is not None and joint_range is None):
             return None
-        return Link(joint=joint, loc=spec.loc, name=name, range=joint_range, **numbers)
+        return Link(joint=joint, loc=spec.loc, name=name, range=joint_range,
+                    range_loc=spec.get("range").loc if joint_range is not None else None, **numbers)
 
     bad_joint = False  # a link's `joint` was reported already
 

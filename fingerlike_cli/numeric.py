@@ -117,6 +117,27 @@ def _check_names(names, network, velocities) -> None:
                                   f"`{network.name}`{did_you_mean(name, known)}")
 
 
+def outside_ranges(network, values: dict) -> list:
+    """A warning (:class:`Diagnostic`, at the link's `range` in the file) for each joint
+    angle in ``values`` outside its link's `range`, naming the range; an angle larger
+    than 2π in size was probably meant in degrees, and the warning asks so."""
+    mechanism = network.mechanism
+    found = []
+    for link in mechanism.links if mechanism is not None else ():
+        if link.range is None or link.joint not in values:
+            continue
+        value, (low, high) = float(values[link.joint]), (float(b) for b in link.range)
+        if low <= value <= high:
+            continue
+        degrees = (f" (degrees? its size passes 2π; angles are in radians: {value:g}° is "
+                   f"{math.radians(value):.4g} rad, and the range is {math.degrees(low):.4g}° "
+                   f"to {math.degrees(high):.4g}°)" if abs(value) > 2 * math.pi else "")
+        found.append(Diagnostic(
+            link.range_loc or link.loc, f"`{link.joint}` = {value:g} is outside its joint's "
+            f"range [{low:.4g}, {high:.4g}] rad{degrees}", severity="warning", code="outside-range"))
+    return found
+
+
 def exact_number(value, what: str = "the value"):
     """A real number (Python, NumPy or SymPy) as an exact SymPy number; else AssignmentError.
 

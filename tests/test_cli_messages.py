@@ -213,3 +213,71 @@ def test_a_missing_path_elsewhere_is_only_a_missing_file(tmp_path):
     assert result.exit_code == 1
     assert result.output == ("nets/exampel1.yaml: error: cannot read the file: No such file or "
                              "directory\n")
+
+
+def range_location(path: Path, joint: str) -> str:
+    """path:line:col of the `[` of `range:` on the link of ``joint``, found in the text."""
+    lines = path.read_text(encoding="utf-8").splitlines()
+    start = next(i for i, line in enumerate(lines) if f"joint: {joint}," in line)
+    for number in range(start, len(lines)):
+        if "range: [" in lines[number]:
+            return f"{path}:{number + 1}:{lines[number].index('range: [') + len('range: ') + 1}"
+    raise AssertionError(f"no range for {joint}")
+
+
+VIA_FINGER = ROOT / "networks" / "via_finger.yaml"
+BUCHNER = ROOT / "networks" / "buchner.yaml"
+
+
+def warnings_of(result) -> list:
+    return [line for line in result.stderr.splitlines() if ": warning: " in line]
+
+
+def test_an_angle_outside_its_range_is_a_located_warning_naming_the_range():
+    result = cli("solve", VIA_FINGER, "--at", "phi1=0.5,phi2=-0.1,phi3=0")
+    assert result.exit_code == 0, result.output
+    assert warnings_of(result) == [f"{range_location(VIA_FINGER, 'phi1')}: warning: `phi1` = 0.5 "
+                                   "is outside its joint's range [-1.571, 0] rad"]
+    assert "G =" in result.stdout  # evaluated all the same
+
+
+def test_an_angle_past_two_pi_asks_whether_it_is_in_degrees():
+    result = cli("solve", VIA_FINGER, "--at", "phi1=20,phi2=0,phi3=0")
+    assert result.exit_code == 0, result.output
+    assert warnings_of(result) == [
+        f"{range_location(VIA_FINGER, 'phi1')}: warning: `phi1` = 20 is outside its joint's range "
+        "[-1.571, 0] rad (degrees? its size passes 2π; angles are in radians: 20° is 0.3491 rad, "
+        "and the range is -90° to 0°)"]
+    dynamics = cli("dynamics", BUCHNER, "--at",
+                   "phi1=-0.5,phi2=-0.5,phi3=-90,phi1_dot=1,phi2_dot=0,phi3_dot=0")
+    assert dynamics.exit_code == 0, dynamics.output
+    (warning,) = warnings_of(dynamics)
+    assert warning.startswith(f"{range_location(BUCHNER, 'phi3')}: warning: `phi3` = -90 is "
+                              "outside its joint's range [-1.396, 0] rad (degrees?")
+
+
+def test_the_degrees_question_starts_past_two_pi():
+    # phi2's range is [-100°, 0]: 6.2 and 6.3 are both outside it, only 6.3 past 2π
+    below, above = (warnings_of(cli("solve", BUCHNER, "--at", f"phi1=0,phi2={v},phi3=0"))
+                    for v in (6.2, 6.3))
+    assert len(below) == len(above) == 1
+    assert "(degrees?" not in below[0] and "(degrees?" in above[0]
+
+
+def test_angles_within_their_ranges_and_on_their_ends_are_not_warned_about():
+    for at in ("phi1=-0.5,phi2=-0.5,phi3=-0.3", "phi1=0,phi2=-100*pi/180,phi3=-80*pi/180"):
+        result = cli("solve", BUCHNER, "--at", at)
+        assert result.exit_code == 0 and warnings_of(result) == [], result.output
+
+
+def test_forces_and_a_point_solve_warn_too():
+    forces = cli("forces", BUCHNER, "--at", "phi1=0.1,phi2=-0.5,phi3=-0.3", "--torque",
+                 "0.01,0.005,0.002")
+    assert forces.exit_code == 0, forces.output
+    assert [w.split(" warning: ")[1] for w in warnings_of(forces)] == [
+        "`phi1` = 0.1 is outside its joint's range [-1.571, 0] rad"]
+    toe = ROOT / "networks" / "buchner_toe.yaml"
+    point = cli("solve", toe, "--at", "phi1=-0.3,phi2=-0.5,phi3=2", "--inputs", "F1=0.5,F2=2")
+    assert point.exit_code == 0, point.output
+    assert warnings_of(point) == [f"{range_location(toe, 'phi3')}: warning: `phi3` = 2 is outside "
+                                  "its joint's range [-1.396, 0] rad"]
