@@ -3,7 +3,8 @@
 Exit codes: 0 success; 1 the network is invalid, ill-posed or fails a check;
 2 the command line is wrong; 3 an internal error (a bug); 4 the output was written
 only in part because a tool is missing (`draw` without Graphviz `dot` writes the
-DOT file, not the picture).  Errors go to stderr as ``path:line:col: error:
+DOT file, not the picture); 141, with nothing printed, when the reader of stdout stops
+(``| head``).  Errors go to stderr as ``path:line:col: error:
 message``; every file written is reported on stderr as ``fingerlike: wrote PATH``,
 one line each.  Nothing here imports SymPy at start-up, so ``fingerlike --help``
 is quick.
@@ -57,6 +58,9 @@ def _report_errors(command):
         except KeyboardInterrupt:
             click.echo("interrupted", err=True)
             sys.exit(130)
+        except BrokenPipeError:  # the reader stopped (`| head`): not a bug, and nothing to say
+            _silence_stdout()
+            sys.exit(141)  # 128 + SIGPIPE, what a shell reports for a process a pipe closed on
         except Exception as exc:  # a bug: say so, with what a report needs
             import traceback
 
@@ -66,6 +70,16 @@ def _report_errors(command):
             sys.exit(3)
 
     return wrapper
+
+
+def _silence_stdout() -> None:
+    """Point stdout at the null device, so that flushing it at exit cannot fail again."""
+    import os
+
+    try:
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+    except (OSError, ValueError, AttributeError):  # no file descriptor (a test's runner)
+        pass
 
 
 def _locate(argument: str) -> str:

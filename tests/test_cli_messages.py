@@ -281,3 +281,15 @@ def test_forces_and_a_point_solve_warn_too():
     assert point.exit_code == 0, point.output
     assert warnings_of(point) == [f"{range_location(toe, 'phi3')}: warning: `phi3` = 2 is outside "
                                   "its joint's range [-1.396, 0] rad"]
+
+
+def test_a_reader_that_stops_reading_is_not_a_bug(tmp_path):
+    """`fingerlike examples | head -1`: the pipe closes under the command; no traceback."""
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    process = subprocess.Popen([sys.executable, "-m", "fingerlike_cli.cli", "examples"],
+                               cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                               env=env)
+    process.stdout.close()  # before the interpreter has started: its first write finds no reader
+    stderr = process.stderr.read().decode()
+    assert process.wait(timeout=600) == 141
+    assert stderr == ""
