@@ -21,7 +21,7 @@ the output.
 
 **Where commands run.**  In a fresh, empty folder, as a user who installed the
 package runs them: bundled networks are named, not given by a path.  A block whose
-preceding sentence says it runs "in a clone" of the repository runs in a folder that
+preceding paragraph says it runs "in a clone" of the repository runs in a folder that
 has the repository's ``networks/`` beside it, as a clone has.
 """
 
