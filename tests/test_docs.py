@@ -373,3 +373,16 @@ def test_nothing_in_the_project_points_outside_it():
                 found.append(f"{path.relative_to(ROOT)}:{number}: {line.strip()}")
     assert len(project_files()) > 100  # the listing worked
     assert not found, "pointing outside the project:\n" + "\n".join(found)
+
+
+def test_the_readme_gives_the_measured_suite_time_quiet_and_under_load():
+    """The figures are measured by hand (a test never times anything); the README gives
+    the two that docs/development.md records, on a quiet machine and under load."""
+    duration = r"(\d+ min \d+ s)"
+    readme = README.read_text(encoding="utf-8").split("## A tour")[0].replace("\n", " ")
+    development = (ROOT / "docs" / "development.md").read_text(encoding="utf-8").replace("\n", " ")
+    quiet = re.search(duration + r" (?:on an otherwise|with the machine otherwise) quiet", readme)
+    loaded = re.search(duration + r" under a load average of [\d.]+ to [\d.]+", readme)
+    assert quiet and loaded, "the README's set-up gives the suite's time quiet and under load"
+    assert re.search(re.escape(quiet.group(1)) + " with the machine otherwise quiet", development)
+    assert re.search(re.escape(loaded.group(0)), development)
