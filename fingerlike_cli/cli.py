@@ -3,7 +3,8 @@
 Exit codes: 0 success; 1 the network is invalid, ill-posed or fails a check;
 2 the command line is wrong; 3 an internal error (a bug); 4 the output was written
 only in part because a tool is missing (`draw` without Graphviz `dot` writes the
-DOT file, not the picture).  Errors go to stderr as ``path:line:col: error:
+DOT file, not the picture); 141, with nothing printed, when the reader of stdout stops
+(``| head``).  Errors go to stderr as ``path:line:col: error:
 message``; every file written is reported on stderr as ``fingerlike: wrote PATH``,
 one line each.  Nothing here imports SymPy at start-up, so ``fingerlike --help``
 is quick.
@@ -57,6 +58,9 @@ def _report_errors(command):
         except KeyboardInterrupt:
             click.echo("interrupted", err=True)
             sys.exit(130)
+        except BrokenPipeError:  # the reader stopped (`| head`): not a bug, and nothing to say
+            _silence_stdout()
+            sys.exit(141)  # 128 + SIGPIPE, what a shell reports for a process a pipe closed on
         except Exception as exc:  # a bug: say so, with what a report needs
             import traceback
 
@@ -66,6 +70,16 @@ def _report_errors(command):
             sys.exit(3)
 
     return wrapper
+
+
+def _silence_stdout() -> None:
+    """Point stdout at the null device, so that flushing it at exit cannot fail again."""
+    import os
+
+    try:
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+    except (OSError, ValueError, AttributeError):  # no file descriptor (a test's runner)
+        pass
 
 
 def _locate(argument: str) -> str:
@@ -80,13 +94,29 @@ def _load(argument: str):
     return api.load(_locate(argument))
 
 
+def _values(model, at, velocities: bool = False) -> dict:
+    """``--at`` as exact values, with a warning on stderr for each angle outside its range."""
+    values = api.values(model, at, velocities=velocities)
+    for warning in api.outside_ranges(model, values):
+        click.echo(warning.format(), err=True)
+    return values
+
+
 class _Progress:
-    """A progress bar on stderr, started when the library first says how much there is."""
+    """A progress bar on stderr, started when the library first says how much there is.
+
+    Only on a terminal: without one (a pipe, a CI log) it prints nothing, since a bar
+    that cannot redraw itself would leave a bare label line in the log; the summary
+    the command prints says what was done.
+    """
 
     def __init__(self, label: str):
         self.label, self.bar = label, None
+        self.shown = sys.stderr.isatty()
 
     def __call__(self, done: int, total: int) -> None:
+        if not self.shown:
+            return
         if self.bar is None:
             self.bar = click.progressbar(length=total, label=self.label, file=sys.stderr)
             self.bar.__enter__()
@@ -153,16 +183,16 @@ def solve(network, output_format, at, inputs):
     _numeric_only_in_text(at, output_format)
     _numeric_only_in_text(inputs, output_format, "--inputs")
     model = _load(network)
+    values = _values(model, at)
     if inputs is not None:
-        point = api.solve_at(model, at, inputs)
+        point = api.solve_at(model, values, inputs)
         click.echo(json_text(point_json(model, point)) if output_format == "json"
                    else point_text(model, point), nl=output_format == "json")
         return
-    _solve_symbolic(model, at, output_format)
+    _solve_symbolic(model, at, values, output_format)
 
 
-def _solve_symbolic(model, at, output_format) -> None:
-    values = api.values(model, at)
+def _solve_symbolic(model, at, values, output_format) -> None:
     try:
         torques = api.solve(model)
     except IllPosedError as exc:
@@ -190,7 +220,7 @@ def dynamics(network, output_format, at):
     """M(θ), C(θ, θ̇) and N(θ) of NETWORK's `mechanism:` (Corollary 1's left-hand side)."""
     _numeric_only_in_text(at, output_format)
     model = _load(network)
-    values = api.values(model, at, velocities=True)
+    values = _values(model, at, velocities=True)
     named = api.named_dynamics(model)
     numeric = api.evaluate_dynamics(named, values) if at is not None else None
     if output_format == "json":
@@ -289,7 +319,7 @@ def check(networks, output_format, strict):
 def forces(network, at, torque, bounds, output_format):
     """Inputs that produce a torque: minimum-norm (equation 8) and with every cable taut."""
     model = _load(network)
-    result = api.forces(model, at, torque, bounds)
+    result = api.forces(model, _values(model, at), torque, bounds)
     if output_format == "json":
         click.echo(json_text(forces_json(model, result)))
     else:

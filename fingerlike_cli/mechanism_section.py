@@ -25,7 +25,7 @@ import math
 from .errors import did_you_mean
 from .loader import YMap, YScalar
 from .mechanism import Link, Mechanism
-from .printing import article
+from .printing import article, counted
 from .section_reader import SectionReader
 from .via_points import MAX_COORDINATE
 
@@ -178,7 +178,8 @@ class MechanismSection(SectionReader):
         if joint is None or len(numbers) < 4 or None in numbers.values() or \
                 (spec.get("range") is not None and joint_range is None):
             return None
-        return Link(joint=joint, loc=spec.loc, name=name, range=joint_range, **numbers)
+        return Link(joint=joint, loc=spec.loc, name=name, range=joint_range,
+                    range_loc=spec.get("range").loc if joint_range is not None else None, **numbers)
 
     def check_body_names(self, seq):
         """A point's `body:` names `base`, a link's joint or a link's `name`: one body each.
@@ -248,7 +249,7 @@ class MechanismSection(SectionReader):
             return None
         if len(seq.items) != 2:
             self.error(seq.loc, f"the link's `range` must be [low, high], not "
-                       f"{len(seq.items)} entries")
+                       f"{counted(len(seq.items), 'entry', 'entries')}")
             return None
         bounds = [self.mechanism_number(b, "the link's `range`") for b in seq.items]
         if None in bounds:

@@ -117,6 +117,27 @@ def _check_names(names, network, velocities) -> None:
                                   f"`{network.name}`{did_you_mean(name, known)}")
 
 
+def outside_ranges(network, values: dict) -> list:
+    """A warning (:class:`Diagnostic`, at the link's `range` in the file) for each joint
+    angle in ``values`` outside its link's `range`, naming the range; an angle larger
+    than 2π in size was probably meant in degrees, and the warning asks so."""
+    mechanism = network.mechanism
+    found = []
+    for link in mechanism.links if mechanism is not None else ():
+        if link.range is None or link.joint not in values:
+            continue
+        value, (low, high) = float(values[link.joint]), (float(b) for b in link.range)
+        if low <= value <= high:
+            continue
+        degrees = (f" (degrees? its size passes 2π; angles are in radians: {value:g}° is "
+                   f"{math.radians(value):.4g} rad, and the range is {math.degrees(low):.4g}° "
+                   f"to {math.degrees(high):.4g}°)" if abs(value) > 2 * math.pi else "")
+        found.append(Diagnostic(
+            link.range_loc or link.loc, f"`{link.joint}` = {value:g} is outside its joint's "
+            f"range [{low:.4g}, {high:.4g}] rad{degrees}", severity="warning", code="outside-range"))
+    return found
+
+
 def exact_number(value, what: str = "the value"):
     """A real number (Python, NumPy or SymPy) as an exact SymPy number; else AssignmentError.
 
@@ -177,10 +198,25 @@ def substitution(network, assignments: dict, needed) -> dict:
         roles = ["configuration variable" if m in network.configuration else
                  "parameter" if m in parameters else "velocity" for m in missing]
         listed = ", ".join(f"`{m}` ({r})" for m, r in zip(missing, roles))
-        raise EvaluationError(Diagnostic(
-            SourceLocation(network.path), f"no value for {listed}: give it a `value` in "
-            f"`parameters`, or one when calling ({missing[0]}=...)", code="no-value"))
+        raise EvaluationError(Diagnostic(SourceLocation(network.path),
+                                         f"no value for {listed}: {_advice(missing, roles)}",
+                                         code="no-value"))
     return result
+
+
+def _advice(missing: list, roles: list) -> str:
+    """Where each missing value is given: a parameter in the file or when calling; the
+    configuration and its velocities only when calling (the file has no place for them)."""
+    moving = [m for m, r in zip(missing, roles) if r != "parameter"]
+    fixed = [m for m, r in zip(missing, roles) if r == "parameter"]
+    if not moving:
+        return f"give it a `value` in `parameters`, or one when calling ({fixed[0]}=...)"
+    kinds = " and ".join(dict.fromkeys(r for r in roles if r != "parameter"))
+    if not fixed:
+        return (f"give it when calling ({moving[0]}=...); a {kinds} has no value in the file, "
+                "only parameters do")
+    return (f"give the {kinds} when calling ({moving[0]}=...), and the parameter a `value` in "
+            f"`parameters` or one when calling ({fixed[0]}=...)")
 
 
 def evaluate(matrix, network, assignments: dict, name: str):
