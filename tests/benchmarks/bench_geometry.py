@@ -19,9 +19,9 @@ slope of log(time) against log(n) over n = 4..12, by least squares; 1 is linear.
 (Before ℓ was composed, ``check`` took 3.7 s at 3 links, 77 s at 5 and 505 s at 6,
 all in ``trigsimp``.)
 
-Usage::
+Usage, from the root of a clone of the repository::
 
-    cd /work/main && PYTHONPATH=. python3 tests/benchmarks/bench_geometry.py [--links 12] [--json]
+    PYTHONPATH=. python3 tests/benchmarks/bench_geometry.py [--links 12] [--json]
 
 Not a test (pytest does not collect ``tests/benchmarks``); the tests import the two
 generators, :func:`segment_network` and :func:`chain_mjcf`.
