@@ -527,10 +527,14 @@ def test_every_choice_of_closing_branches_gives_the_same_G_and_S(tmp_path):
 @given(case=networks(), data=st.data())
 def closing_choices_agree(tmp_path, case, data):
     note(yaml.safe_dump(case.document(), sort_keys=False))
-    COUNTS["tried"] += 1
     first_tree = case.trees[0]
     path = case.write(tmp_path, closing=[b for b in case.branches if b not in first_tree])
     network = load_network(str(path))
+    # the two random points first: a draw that overruns Hypothesis's buffer discards the
+    # example, which must not have been counted yet (the counts below were then short)
+    drawn = [data.draw(points({n: s for n, s in network.symbols.items()
+                               if n not in case.tree["inputs"]})) for _ in range(2)]
+    COUNTS["tried"] += 1
     assert set(network.closing) == set(case.branches) - set(first_tree)
     reference = solved(network)
     assume(reference is not None)
@@ -538,9 +542,7 @@ def closing_choices_agree(tmp_path, case, data):
     directed, report = augmented_network(network)
     assert set(report.twigs) == set(first_tree)
     assert_directions_kept(directed, case)
-    for _ in range(2):  # against the oracle, exactly, at two random points
-        point = data.draw(points({n: s for n, s in network.symbols.items()
-                                  if n not in case.tree["inputs"]}))
+    for point in drawn:  # against the oracle, exactly, at two random points
         G, S = virtual_work_torques(case, network.symbols, point)
         assert reference.G.xreplace(point) == G, (point, reference.G, G)
         assert reference.S.xreplace(point) == S, (point, reference.S, S)
