@@ -14,6 +14,11 @@ smooth path allows, which is where a path flips to the other side of a wrapping
 geom.  NumPy only; the samples come from :mod:`mujoco_model`, or from a table of
 measured moment arms (:func:`read_arms`, a CSV file as cadaver studies publish them,
 fitted to its moment arms alone: ``fit(q, None, arms, N)``, the constant 0).
+
+A fit's memory and time grow with its least-squares matrix, rows × monomials
+(:func:`design_entries`), not with the data's size alone: 100 000 rows of 6 joints
+at degree 6 would be 5·10⁸ entries, 4 GB a copy.  MAX_DESIGN_ENTRIES bounds it;
+the callers check it first (:func:`most_rows`) and say how to stay within it.
 """
 
 from __future__ import annotations
@@ -23,10 +28,39 @@ import math
 from dataclasses import dataclass
 
 
+# entries of one fit's least-squares matrix (rows × monomials): 80 MB a copy, and lstsq
+# makes a few; 10⁷ entries fit in about 0.4 GB and 3 s (6 joints, degree 6, 1800 rows)
+MAX_DESIGN_ENTRIES = 10_000_000
+
+
+def coefficient_count(n: int, degree: int) -> int:
+    """How many monomials of total degree ≤ ``degree`` ``n`` variables have: C(n + N, N)."""
+    return math.comb(n + degree, degree)
+
+
+def design_entries(rows: int, n: int, degree: int, lengths: bool = True) -> int:
+    """Entries of the least-squares matrix of a fit to ``rows`` poses over ``n`` joints:
+    a row per moment arm (and per length, with ``lengths``) by a column per coefficient
+    (the constant's only with lengths)."""
+    m = coefficient_count(n, degree)
+    return rows * (n + 1) * m if lengths else rows * n * (m - 1)
+
+
+def most_rows(n: int, degree: int, lengths: bool = True) -> int:
+    """The most poses a fit may use within MAX_DESIGN_ENTRIES (0: not even one)."""
+    return MAX_DESIGN_ENTRIES // max(1, design_entries(1, n, degree, lengths))
+
+
 def monomials(n: int, degree: int) -> list:
     """Exponent tuples of every monomial of total degree ≤ ``degree`` in ``n`` variables,
-    constant first, then by degree."""
-    found = [e for e in itertools.product(range(degree + 1), repeat=n) if sum(e) <= degree]
+    constant first, then by degree (within one, the exponents in descending order)."""
+    found = []
+    for total in range(degree + 1):  # each monomial once: C(n + N, N) of them, not (N + 1)^n
+        for factors in itertools.combinations_with_replacement(range(n), total):
+            exponents = [0] * n
+            for j in factors:
+                exponents[j] += 1
+            found.append(tuple(exponents))
     return sorted(found, key=lambda e: (sum(e), [-x for x in e]))
 
 
@@ -69,7 +103,11 @@ def undetermined(q, arms, degree: int) -> int:
 def _solve(q, lengths, arms, degree):
     import numpy as np
 
-    exponents = monomials(np.asarray(q).shape[1], degree)
+    k, n = np.asarray(q).shape
+    if design_entries(k, n, degree, lengths is not None) > MAX_DESIGN_ENTRIES:  # the callers check
+        raise ValueError(f"a fit of {k} poses over {n} joints at degree {degree} is past "
+                         f"MAX_DESIGN_ENTRIES")
+    exponents = monomials(n, degree)
     values, slopes = _design(q, exponents)
     k, n, m = slopes.shape
     rows = [slopes.reshape(k * n, m)]

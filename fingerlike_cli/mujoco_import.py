@@ -668,6 +668,7 @@ def import_arms(path, joints, tendons, degree: int = 3, expect: bool = False,
     if len(held) < MIN_HELD_OUT or len(used) * n < 2 * unknowns:
         held = used = rows
         sample = "rows, in-sample (too few rows to hold some out)"
+    _check_fit_size(data, len(used), n, degree, sample == "held-out rows")
     warnings = []
     free = undetermined(data.angles[used], np.zeros((len(used), n)), degree)
     if free:
@@ -689,7 +690,8 @@ def import_arms(path, joints, tendons, degree: int = 3, expect: bool = False,
                f"{','.join(tendons)} --degree {degree}" + (" --expect" if expect else ""))
 
     def written():
-        header = _arms_header(data, shown, command, joints, tendons, items, degree)
+        header = _arms_header(data, shown, command, joints, tendons, items, degree,
+                              held if sample == "held-out rows" else None)
         summary = "; ".join(f"{t.given} degree {degree}, moment-arm RMS error "
                             f"{100 * t.errors.rms_fraction:.2f}%" for t in items if t.errors)
         description = (f"Fitted to the measured moment arms of {shown} ({k} rows) by fingerlike "
@@ -709,7 +711,36 @@ def import_arms(path, joints, tendons, degree: int = 3, expect: bool = False,
     return Imported(text, name, items, 0.0, warnings)
 
 
-def _arms_header(data, shown, command, joints, tendons, items, degree) -> list:
+def _check_fit_size(data, used: int, n: int, degree: int, holding_out: bool) -> None:
+    """A located error when fitting ``used`` rows would pass MAX_DESIGN_ENTRIES: at the first
+    row past the most that fit, saying how many rows, or which degree, would."""
+    from .moment_fit import MAX_DESIGN_ENTRIES, coefficient_count, design_entries, most_rows
+
+    entries = design_entries(used, n, degree, lengths=False)
+    if entries <= MAX_DESIGN_ENTRIES:
+        return
+    fitted = most_rows(n, degree, lengths=False)  # rows the fit may use
+    rows = fitted  # rows of the file that give that many fitted ones
+    if holding_out:
+        rows = fitted * HOLD_OUT_EVERY // (HOLD_OUT_EVERY - 1) + 1
+        while rows - rows // HOLD_OUT_EVERY > fitted:
+            rows -= 1
+    lower = next((d for d in range(degree - 1, 0, -1)
+                  if design_entries(used, n, d, lengths=False) <= MAX_DESIGN_ENTRIES), None)
+    how = f"give at most {rows} rows" if rows >= 1 else "fit fewer joints at once"
+    if lower:
+        how += f", or lower --degree (degree {lower} fits every row)"
+    raise NetworkError(Diagnostic(
+        SourceLocation(data.path, data.lines[min(rows, len(data.lines) - 1)], 1),
+        f"too many rows to fit: a degree-{degree} fit over {n} joint{'s' * (n != 1)} has "
+        f"{coefficient_count(n, degree) - 1} coefficients, and the {used} rows it would use "
+        f"({n} moment arm{'s' * (n != 1)} each) make a least-squares matrix of {entries:,} "
+        f"entries, more than the {MAX_DESIGN_ENTRIES:,} fingerlike fits (its memory and time "
+        f"grow with it); this is the first row past the {rows} that fit: {how}",
+        code="fit-too-large"))
+
+
+def _arms_header(data, shown, command, joints, tendons, items, degree, held) -> list:
     from .moment_fit import arm_column
 
     k = len(data.lines)
@@ -718,6 +749,12 @@ def _arms_header(data, shown, command, joints, tendons, items, degree) -> list:
              f"    {command}", "Configuration: the file's joint angles (rad), measured over:"]
     for i, joint in enumerate(joints):
         lines.append(f"  {joint}: [{data.angles[:, i].min():.6g}, {data.angles[:, i].max():.6g}]")
+    if held is not None:  # which rows measure the fit: the fit never saw them
+        shown_lines = [str(data.lines[r]) for r in held]
+        if len(shown_lines) > 12:
+            shown_lines = shown_lines[:10] + ["...", shown_lines[-1]]
+        lines.append(f"Held out (never fitted, they measure the fit): every {HOLD_OUT_EVERY}th data "
+                     f"row, {len(held)} rows, lines {', '.join(shown_lines)}")
     lines += ["Each tendon is a force input (its tension, N) pulling from the reference. Its",
               f"route length l(theta) is a polynomial of total degree {degree}, fitted by least",
               "squares to the file's moment arms r = dL/dtheta (m; MuJoCo's sign: positive where",
