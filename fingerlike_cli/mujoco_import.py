@@ -644,7 +644,7 @@ def import_arms(path, joints, tendons, degree: int = 3, expect: bool = False,
 
     import numpy as np
 
-    from .moment_fit import monomials, read_arms, undetermined
+    from .moment_fit import coefficient_count, read_arms, undetermined
 
     joints, tendons = _chosen(joints, tendons, degree)
     configuration, inputs = [identifier(j) for j in joints], [identifier(t) for t in tendons]
@@ -653,7 +653,7 @@ def import_arms(path, joints, tendons, degree: int = 3, expect: bool = False,
     shown = shown_path or str(path)
     data = read_arms(path, joints, tendons)
     k, n = data.angles.shape
-    unknowns = len(monomials(n, degree)) - 1
+    unknowns = coefficient_count(n, degree) - 1
     if k * n < unknowns:
         raise NetworkError(Diagnostic(SourceLocation(data.path, data.header_line, 1),
                                       f"only {k} data row{'s' * (k != 1)}: a degree-{degree} fit "

@@ -149,3 +149,13 @@ def test_the_cli_refuses_a_table_too_large_to_fit(tmp_path):
     assert_located_error(result, f"{table}:2258:1", "the 1920 rows it would use (6 moment arms "
                          "each) make a least-squares matrix of 10,632,960 entries", out)
     assert "give at most 2256 rows, or lower --degree (degree 5 fits every row)" in result.stderr
+
+
+def test_many_joints_are_refused_at_once_not_enumerated(tmp_path):
+    """40 joints at degree 6: C(46, 6) - 1 = 9 366 818 coefficients, counted, never listed."""
+    joints = [f"j{i}" for i in range(40)]
+    table = tmp_path / "wide.csv"
+    table.write_text(",".join(joints + [f"T@{j}" for j in joints]) + "\n"
+                     + ",".join(["0.1"] * 80) + "\n")
+    result = cli("import", table, "--joints", ",".join(joints), "--tendons", "T", "--degree", "6")
+    assert_located_error(result, f"{table}:1:1", "has 9366818 coefficients")
