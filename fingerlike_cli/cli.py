@@ -349,10 +349,12 @@ def trajectory(network, spec, at, bounds, directory):
 
 @main.command("import")
 @click.argument("model", metavar="MODEL.xml|ARMS.csv")
-@click.option("--joints", required=True, metavar="J1,J2,...",
-              help="The joints that become the configuration (hinge or slide).")
-@click.option("--tendons", required=True, metavar="T1,T2,...",
-              help="The tendons (or the actuators that pull them), one force input each.")
+@click.option("--joints", metavar="J1,J2,...",
+              help="The joints that become the configuration (hinge or slide); without it, the "
+              "error lists the model's.")
+@click.option("--tendons", metavar="T1,T2,...",
+              help="The tendons (or the actuators that pull them), one force input each; "
+              "without it, the error lists the model's.")
 @click.option("--pose", metavar="NAME=VALUE,...", help="Where the other joints are held "
               "(default 0).")
 @click.option("--range", "ranges", metavar="NAME=LOW:HIGH,...",

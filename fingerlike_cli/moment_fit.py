@@ -258,8 +258,7 @@ def read_arms(path, joints, tendons) -> MeasuredArms:
     import numpy as np
 
     from .errors import DiagnosticSink, NetworkError, SourceLocation, did_you_mean
-    from .files import read_text
-    from .trajectory import MAX_CSV_BYTES, MAX_ROWS, csv_cells
+    from .trajectory import MAX_ROWS, csv_cells
 
     path, joints, tendons = str(path), list(joints), list(tendons)
     wanted = {j: ("angle", i) for i, j in enumerate(joints)}
@@ -267,9 +266,7 @@ def read_arms(path, joints, tendons) -> MeasuredArms:
         for i, joint in enumerate(joints):
             wanted[arm_column(tendon, joint, joints)] = ("arm", t, i)
     shown = ",".join(wanted)
-    text = read_text(path, MAX_CSV_BYTES, "moment-arm")
-    lines = [(number, line.rstrip("\r")) for number, line in enumerate(text.split("\n"), 1)
-             if line.strip() and not line.lstrip().startswith("#")]
+    lines = _table_lines(path)
     if not lines:
         raise NetworkError(_located(SourceLocation(path, 1, 1), "the moment-arm file is empty: "
                                     f"expected a header row `{shown}`", "empty"))
@@ -309,6 +306,26 @@ def read_arms(path, joints, tendons) -> MeasuredArms:
                 arms[row, role[1], role[2]] = value
     sink.raise_if_errors()
     return MeasuredArms(path, header_line, tuple(n for n, _ in lines[1:]), angles, arms)
+
+
+def _table_lines(path: str) -> list:
+    """(line number, text) of the table's lines that are not blank or comments."""
+    from .files import read_text
+    from .trajectory import MAX_CSV_BYTES
+
+    text = read_text(path, MAX_CSV_BYTES, "moment-arm")
+    return [(number, line.rstrip("\r")) for number, line in enumerate(text.split("\n"), 1)
+            if line.strip() and not line.lstrip().startswith("#")]
+
+
+def table_header(path) -> tuple:
+    """(its line, the names of its columns) of a moment-arm table's header row."""
+    from .trajectory import csv_cells
+
+    lines = _table_lines(str(path))
+    if not lines:
+        return 1, []
+    return lines[0][0], [cell for _, cell in csv_cells(str(path), *lines[0])]
 
 
 def _arm_value(sink, where, cell: str, kind: str) -> float:

@@ -33,7 +33,9 @@ import re
 from dataclasses import dataclass, field
 
 from . import __version__
-from .errors import Diagnostic, FingerlikeError, NetworkError, SourceLocation, UsageError
+from .errors import Diagnostic, DiagnosticSink, FingerlikeError, NetworkError, SourceLocation, UsageError
+from .expr import RESERVED_NAMES
+from .mjcf_source import shown
 from .moment_fit import ArmErrors, arm_errors, find_jump, fit, polynomial_text
 
 SEED = 20240611  # poses are drawn the same way on every run: the file is reproducible
@@ -41,6 +43,9 @@ HELD_OUT = 200  # poses for the figures (never used in the fit)
 EXACT_TOLERANCE = 1e-9  # relative, for the exact forms
 PLANAR_TOLERANCE = 1e-9  # parallel axes, joints in a line, sites in a plane (m, rad)
 APPROXIMATE_AXES = 0.35  # rad: a fitted network still gets an approximate mechanism
+MAX_NAME_CHARS = 100  # of a network name made from a model's: a fitted length repeats them
+EQUALITY_TOLERANCE = 1e-6  # m or rad: an equality constraint off by more does not hold
+COUPLING_POSES = 8  # random poses (and q = 0) at which a constraint's Jacobian is read
 
 
 class MujocoImportError(FingerlikeError):
@@ -62,6 +67,7 @@ class TendonImport:
     errors: ArmErrors | None = None
     fit_poses: int = 0
     label: str = ""  # the force branch's label (default: the MuJoCo tendon's)
+    where: SourceLocation | None = None  # its element in the model (or the table's header)
 
 
 @dataclass
@@ -72,22 +78,24 @@ class Imported:
     name: str
     tendons: list
     exact_agreement: float  # largest relative G error of the exact tendons (0 if none)
-    warnings: list
+    warnings: list  # Diagnostics (severity "warning"), located in the model or table
+    renamed: list = field(default_factory=list)  # how model names became network names
 
     @property
     def report(self) -> list:
         """Lines for the user: how each tendon was imported, and how well it agrees."""
-        lines = []
+        lines = list(self.renamed)
         for t in self.tendons:
             if t.kind == "fitted":
-                lines.append(f"{t.given}: fitted ({t.reason}); {t.errors.text()}")
+                lines.append(f"{shown(t.given)}: fitted ({t.reason}); {t.errors.text()}")
             else:
-                lines.append(f"{t.given}: exact ({'fixed tendon' if t.kind == 'fixed' else 'via points'}"
+                lines.append(f"{shown(t.given)}: exact ("
+                             f"{'fixed tendon' if t.kind == 'fixed' else 'via points'}"
                              f"{', a pulley element' if t.split else ''})")
         if any(t.kind != "fitted" for t in self.tendons):
             lines.append(f"exact tendons: G agrees with MuJoCo's moment arms to "
                          f"{self.exact_agreement:.1e} (relative, on {HELD_OUT} poses)")
-        return lines + [f"warning: {w}" for w in self.warnings]
+        return lines + [w.format() for w in self.warnings]
 
 
 def identifier(text: str) -> str:
@@ -119,17 +127,18 @@ class Chain:
     lengths: list
     exact: bool  # parallel axes and joints in a line: via points are exact
     reason: str  # why not exact
+    links: list  # per body: the link it moves with (0 the base)
 
 
-def _link_of(mm, body: int, chain_joints) -> int:
-    """0 for the base, i for link i: the deepest chosen joint at or above ``body``."""
+def link_table(mm, chain_joints) -> list:
+    """Per body, 0 for the base, i for link i: the deepest chosen joint at or above it
+    (one pass: MuJoCo numbers a body after its parent)."""
     m = mm.model
     bodies = {int(m.jnt_bodyid[j]): i + 1 for i, j in enumerate(chain_joints)}
-    while body > 0:
-        if body in bodies:
-            return bodies[body]
-        body = int(m.body_parentid[body])
-    return 0
+    links = [0] * m.nbody
+    for b in range(1, m.nbody):
+        links[b] = bodies.get(b, links[int(m.body_parentid[b])])
+    return links
 
 
 def planar_chain(mm, joints):
@@ -184,21 +193,22 @@ def planar_chain(mm, joints):
         off = abs(float(step @ y)) + max(0.0, -float(step @ x))
         if exact and off > PLANAR_TOLERANCE * max(1.0, lengths[-1]):
             exact, reason = False, "the joints are not in a line at q = 0"
-    lengths.append(_tip_length(mm, order, origin, x, y, anchors[-1]))
-    return Chain(order, origin, x, y, z, anchors, lengths, exact, reason), ""
+    links = link_table(mm, order)
+    lengths.append(_tip_length(mm, links, len(order), anchors[-1]))
+    return Chain(order, origin, x, y, z, anchors, lengths, exact, reason, links), ""
 
 
-def _tip_length(mm, order, origin, x, y, anchor) -> float:
+def _tip_length(mm, links, last: int, anchor) -> float:
     """The last link's length: to its farthest site or body origin (it only draws)."""
     import numpy as np
 
     m, d = mm.model, mm.data
     far = 0.0
     for s in range(m.nsite):
-        if _link_of(mm, int(m.site_bodyid[s]), order) == len(order):
+        if links[int(m.site_bodyid[s])] == last:
             far = max(far, float(np.linalg.norm(d.site_xpos[s] - anchor)))
     for b in range(1, m.nbody):
-        if _link_of(mm, b, order) == len(order):
+        if links[b] == last:
             far = max(far, float(np.linalg.norm(d.xpos[b] - anchor)))
     return far if far > 1e-4 else 0.01
 
@@ -224,12 +234,13 @@ def mechanism_lines(mm, chain, names, ranges) -> tuple:
     lines = ["mechanism:", "  angles: relative",
              f"  gravity: [{_float(g @ chain.x)}, {_float(g @ chain.y)}]", "  links:"]
     for i, j in enumerate(chain.joints, start=1):
-        bodies = [b for b in range(1, m.nbody) if _link_of(mm, b, chain.joints) == i]
+        bodies = [b for b in range(1, m.nbody) if chain.links[b] == i]
         masses = np.array([float(m.body_mass[b]) for b in bodies])
         total = float(masses.sum())
         if total <= 0:
-            raise MujocoImportError(f"the bodies moved by `{mm.joint_names[j]}` have no mass: the "
-                               "mechanism needs one")
+            raise MujocoImportError(Diagnostic(mm.where("joint", j), "the bodies moved by "
+                                               f"`{shown(mm.joint_names[j])}` have no mass: the "
+                                               "mechanism needs one", code="no-mass"))
         com = sum(masses[k] * d.xipos[b] for k, b in enumerate(bodies)) / total
         inertia = 0.0
         for k, b in enumerate(bodies):
@@ -308,7 +319,7 @@ def site_routes(mm, chain, wraps):
             return None, "a branch has fewer than two sites"
         points = []
         for s in sites:
-            link = _link_of(mm, int(mm.model.site_bodyid[s]), chain.joints)
+            link = chain.links[int(mm.model.site_bodyid[s])]
             x, y, z = chain_coordinates(chain, np.array(d.site_xpos[s]), link)
             points.append((link, x, y, z))
         axial = [p[3] for p in points]
@@ -336,7 +347,7 @@ def network_text(header, name, title, description, configuration, tendons, mecha
     branches, routes = [], []
     for t in tendons:
         n = t.name
-        label = _quoted(t.label or f"{t.given} (MuJoCo tendon {t.mujoco})")
+        label = _quoted(t.label or f"{shown(t.given)} (MuJoCo tendon {shown(t.mujoco)})")
         branches.append(f"  M_{n}: {{type: force, value: {n}, between: [o, a_{n}], cable: true, "
                         f"label: {label}}}")
         if t.split:
@@ -361,7 +372,21 @@ def network_text(header, name, title, description, configuration, tendons, mecha
 
 
 def _quoted(text: str) -> str:
-    return '"' + text.replace("\\", "\\\\").replace('"', '\\"') + '"'
+    """A YAML double-quoted scalar that reads back as ``text``: a quote and a backslash
+    escaped, and any character that is not printable written as a YAML escape (the
+    strings given are :func:`mjcf_source.shown` ones, which hold none: the loader would
+    drop a control character read back)."""
+    out = []
+    for c in text:
+        if c in '"\\':
+            out.append("\\" + c)
+        elif c.isprintable():
+            out.append(c)
+        else:
+            code = ord(c)
+            out.append(f"\\x{code:02x}" if code < 0x100 else f"\\u{code:04x}" if code < 0x10000
+                       else f"\\U{code:08x}")
+    return '"' + "".join(out) + '"'
 
 
 # -- the import ---------------------------------------------------------------------
@@ -382,50 +407,69 @@ def import_model(path, joints, tendons, pose=None, degree: int = 3, ranges=None,
     ``joints``, ``tendons``: names (a tendon may be named by its actuator); ``pose``:
     joint → value for the joints held (others 0); ``ranges``: joint → (low, high),
     overriding MuJoCo's; ``expect``: add the tool's own G and S as an `expect:` block;
-    ``name``: the network's (default: the model file's name).
+    ``name``: the network's (default: the model file's name).  Anything in the model
+    that would make the file wrong or unreadable is a located error in the model.
     """
-    import numpy as np
-
     from .mujoco_model import MujocoModel
 
-    joints, tendons = _chosen(joints, tendons, degree)
+    _check_degree(degree)
+    joints, tendons = given_names(joints, "--joints"), given_names(tendons, "--tendons")
     pose, ranges = parse_pose(pose), parse_joint_ranges(ranges)
     mm = MujocoModel(path)
+    try:
+        return _imported(mm, path, joints, tendons, pose, degree, ranges, expect, shown_path, name)
+    finally:
+        mm.close()
+
+
+def _imported(mm, path, joints, tendons, pose, degree, ranges, expect, shown_path, name):
+    import numpy as np
+
+    from .mujoco_model import listing
+
+    root = mm.source.root.loc
+    if not joints:
+        raise MujocoImportError(Diagnostic(root, "give --joints J1,J2,..., the joints to be the "
+                                           "configuration: the model's hinge and slide joints are "
+                                           + listing(mm.moving_joints), code="no-joints"))
+    if not tendons:
+        raise MujocoImportError(Diagnostic(root, "give --tendons T1,T2,..., the tendons to be "
+                                           "the inputs: the model's tendons and the actuators on "
+                                           "them are " + listing(mm.pulled_tendons),
+                                           code="no-tendons"))
     joint_ids = [mm.joint(j) for j in joints]
     for held in pose:
         mm.joint(held)
         if held in joints:
-            raise UsageError(f"`{held}` is a chosen joint; --pose holds the others", "--pose")
+            raise UsageError(f"`{shown(held)}` is a chosen joint; --pose holds the others",
+                             "--pose")
     for j in ranges:
         if j not in joints:
-            raise UsageError(f"--range names `{j}`, which is not one of --joints", "--range")
+            raise UsageError(f"--range names `{shown(j)}`, which is not one of --joints",
+                             "--range")
     mm.hold(pose)
-    names, limits, warnings = {}, {}, []
-    for given, j in zip(joints, joint_ids):
-        names[j] = identifier(given)
-        limit = ranges.get(given) or mm.joint_range(j)
-        if limit is None:
-            if not mm.is_hinge(j):
-                raise UsageError(f"the slide joint `{given}` has no range in the model: give "
-                                 "one with --range", "--range")
-            limit = (-math.pi, math.pi)
-            warnings.append(f"joint `{given}` is unlimited in the model: its range is taken "
-                            "as [-pi, pi] (--range to change it)")
-        limits[j] = tuple(float(v) for v in limit)
-    if len(set(names.values())) < len(names) or len(set(tendons)) < len(tendons):
-        raise UsageError("a joint or tendon is named twice", "--joints")
+    warnings = []
+    limits = {j: _limits(mm, j, given, ranges.get(given), warnings)
+              for given, j in zip(joints, joint_ids)}
     items = []
     for given in tendons:
         t = mm.tendon(given)
-        items.append(TendonImport(identifier(given), given, mm.tendon_names[t] or f"#{t}", t))
-    taken = set(names.values())
-    for item in items:
-        if item.name in taken:
-            raise UsageError(f"the tendon `{item.given}` has the name of a joint", "--tendons")
-        taken.add(item.name)
+        twice = next((i for i in items if i.index == t), None)
+        if twice is not None:
+            raise UsageError(f"`{shown(twice.given)}` and `{shown(given)}` are the same tendon",
+                             "--tendons")
+        items.append(TendonImport("", given, mm.tendon_names[t] or f"#{t}", t,
+                                  where=mm.where_tendon(given)))
+    made, renamed = network_names([(g, "joint", mm.where("joint", j)) for g, j in zip(joints, joint_ids)]
+                                  + [(t.given, "tendon", t.where) for t in items])
+    names = dict(zip(joint_ids, made))
+    for item, made_name in zip(items, made[len(joints):]):
+        item.name = made_name
+    _check_couplings(mm, joint_ids, items, [limits[j] for j in joint_ids])
     chain, chain_reason = planar_chain(mm, joint_ids)
     for item in items:
         _classify(mm, item, chain, chain_reason, joint_ids, names, pose)
+    _check_generated_names(items)
     rng = np.random.default_rng(SEED)
     order = [limits[j] for j in joint_ids]
     for item in items:
@@ -436,17 +480,183 @@ def import_model(path, joints, tendons, pose=None, degree: int = 3, ranges=None,
     name = identifier(name or _model_name(mm, path))
     text, agreement = _assemble(mm, path, shown_path, joints, tendons, pose, ranges, degree,
                                 items, chain, names, limits, joint_ids, held_out, arms, expect,
-                                warnings, name)
-    return Imported(text, name, items, agreement, warnings)
+                                warnings, name, renamed)
+    warnings += [Diagnostic(root, f"MuJoCo warned: {shown(w)}", "warning", "mujoco")
+                 for w in mm.warnings]
+    return Imported(text, name, items, agreement, warnings, renamed)
 
 
-def _chosen(joints, tendons, degree) -> tuple:
-    joints, tendons = parse_names(joints, "--joints"), parse_names(tendons, "--tendons")
+def _check_degree(degree) -> None:
     if degree < 1 or degree > 6:
         raise UsageError(f"--degree must be 1 to 6, not {degree}", "--degree")
-    if not joints or not tendons:
-        raise UsageError("give at least one joint and one tendon", "--joints")
-    return joints, tendons
+
+
+def given_names(text, option: str) -> list:
+    """The names of ``--joints`` or ``--tendons`` (none when it is missing or names
+    nothing: the caller says what it could name); a name given twice is an error."""
+    names = [] if text is None or (isinstance(text, str) and not text.strip(" ,")) \
+        else parse_names(text, option)
+    twice = next((n for k, n in enumerate(names) if n in names[:k]), None)
+    if twice is not None:
+        raise UsageError(f"`{shown(twice)}` is given twice", option)
+    return names
+
+
+def _limits(mm, j: int, given: str, override, warnings: list) -> tuple:
+    """The range a chosen joint is fitted and sampled over: ``--range``'s, else the model's.
+    A range the model gives that MuJoCo cannot use is an error saying what is wrong with
+    it; an unlimited hinge gets [-pi, pi] and a warning; an unlimited slide is an error."""
+    from .mjcf_source import max_length
+
+    if override is not None:
+        return tuple(float(v) for v in override)
+    m = mm.model
+    low, high = (float(v) for v in m.jnt_range[j])
+    element = mm.element("joint", j)
+    text = element.attrs.get("range") if element is not None else None
+    where = mm.where("joint", j, "range" if text is not None else None)
+    written = f"`{shown(text.strip())}`" if text is not None else \
+        f"[{low:g}, {high:g}] (from a default class)"
+    fix = f"give the range it moves over in the model, or with --range {shown(given)}=LOW:HIGH"
+    if not max(abs(low), abs(high)) <= max_length():
+        raise MujocoImportError(Diagnostic(where, f"the range {written} of the joint "
+                                           f"`{shown(given)}` is larger than {max_length():g} in "
+                                           f"magnitude; {fix}", code="bad-range"))
+    if low < high:
+        if not bool(m.jnt_limited[j]):  # limited="false", or autolimits off: MuJoCo ignores it
+            warnings.append(Diagnostic(where, f"the joint `{shown(given)}` is not limited in the "
+                                       f"model, so MuJoCo does not keep it in its range {written}; "
+                                       f"the import uses that range all the same (--range "
+                                       f"{shown(given)}=LOW:HIGH to change it)", "warning",
+                                       "unlimited"))
+        return low, high
+    if text is not None or (low, high) != (0.0, 0.0):
+        problem = "is empty (its two ends are equal)" if low == high else \
+            "has its low end above its high end"
+        raise MujocoImportError(Diagnostic(where, f"the range {written} of the joint "
+                                           f"`{shown(given)}` {problem}, so MuJoCo takes the "
+                                           f"joint as unlimited; {fix}", code="bad-range"))
+    if not mm.is_hinge(j):
+        raise MujocoImportError(Diagnostic(where, f"the slide joint `{shown(given)}` has no range "
+                                           f"in the model: {fix}", code="no-range"))
+    warnings.append(Diagnostic(where, f"the joint `{shown(given)}` is unlimited in the model: its "
+                               "range is taken as [-pi, pi] (--range to change it)", "warning",
+                               "unlimited"))
+    return -math.pi, math.pi
+
+
+def network_names(entries) -> tuple:
+    """The network's name for each (given name, "joint" or "tendon", where it is written),
+    and lines saying which differ from the given ones.  A name is made of ASCII letters,
+    digits and _; one the expressions reserve (`E`, `pi`, `sqrt`, `x`, `lambda`, ...), or
+    a joint called `base` (the mechanism's base), gets a trailing _.  Two names that
+    become one, or a name over MAX_NAME_CHARS, are errors where they are written."""
+    taken, renamed = {}, []
+
+    def named(given, kind, where):
+        name = identifier(given)
+        if len(name) > MAX_NAME_CHARS:
+            raise MujocoImportError(Diagnostic(where, f"the {kind} `{shown(given[:40])}...` has a "
+                                               f"name of {len(given)} characters, more than the "
+                                               f"{MAX_NAME_CHARS} of a network name (a fitted "
+                                               "route length writes it in every term): shorten "
+                                               "it in a copy of the model", code="long-name"))
+        if name in RESERVED_NAMES or (kind == "joint" and name == "base"):
+            renamed.append(f"the {kind} `{shown(given)}` is `{name}_` in the network: `{name}` is "
+                           + ("the mechanism's base" if name == "base" else "reserved (a function, "
+                              "constant or keyword of the expressions)"))
+            name += "_"
+        elif name != given:
+            renamed.append(f"the {kind} `{shown(given)}` is `{name}` in the network (names are "
+                           "ASCII letters, digits and _)")
+        if name in taken:
+            other_kind, other, loc = taken[name]
+            raise MujocoImportError(Diagnostic(where, f"the {other_kind} `{shown(other)}` (at "
+                                               f"{loc}) and the {kind} `{shown(given)}` both become "
+                                               f"`{name}` in the network (names are ASCII letters, "
+                                               "digits and _, and a reserved one gets a trailing "
+                                               "_): import them into separate files, or name a "
+                                               "tendon by an actuator that pulls it",
+                                               code="name-collision"))
+        taken[name] = (kind, given, where)
+        return name
+
+    return [named(*entry) for entry in entries], renamed
+
+
+def _check_generated_names(items) -> None:
+    """The nodes, branches and routes made for the tendons are distinct: a split tendon
+    `b` makes routes `b_a`, `b_b` and a pulley `H_b` of parts `H_b_1`, `H_b_2`, which a
+    tendon called `b_a` or `b_1` would make too."""
+    made = {}
+    for item in items:
+        n = item.name
+        parts = [f"M_{n}", f"a_{n}"] + ([f"H_{n}", f"H_{n}_1", f"H_{n}_2", f"c_{n}", f"d_{n}"]
+                                        if item.split else [f"T_{n}", f"n_{n}"])
+        for made_name in parts + [f"route {route}" for route, _ in item.routes]:
+            other = made.setdefault(made_name, item)
+            if other is not item:
+                raise MujocoImportError(Diagnostic(item.where, f"the tendons `{shown(other.given)}` "
+                                                   f"and `{shown(item.given)}` would both make "
+                                                   f"`{made_name.removeprefix('route ')}` in the "
+                                                   "network (a tendon split by a pulley makes its "
+                                                   "name with _a, _b, _1, _2): import them into "
+                                                   "separate files", code="name-collision"))
+
+
+def _check_couplings(mm, joint_ids, items, ranges) -> None:
+    """Equality constraints the import would not honour are errors at their elements.
+
+    fingerlike moves each chosen joint on its own and holds the others, so MuJoCo's
+    equality constraints are not followed (MyoLeg's patella follows the knee by one: an
+    import that ignored it made the rectus femoris a knee flexor).  An active constraint
+    ties the import when its Jacobian (read at q = 0 and COUPLING_POSES random poses)
+    moves a chosen joint, when it is a tendon constraint on a chosen tendon, or when it
+    does not hold where the joints are held (off by more than EQUALITY_TOLERANCE) and
+    moves a joint the chosen tendons' lengths depend on.  MuJoCo's kinematics ignore
+    the constraints, so its own moment arms would not show the difference.
+    """
+    import numpy as np
+
+    m = mm.model
+    if not m.neq:
+        return
+    rng = np.random.default_rng(SEED - 1)
+    poses = np.vstack([np.zeros((1, len(joint_ids))), _poses(rng, ranges, COUPLING_POSES)])
+    residual, moved = mm.constraint_rows(joint_ids, poses)
+    tendons = [t.index for t in items]
+    pulled = mm.tendon_dofs(joint_ids, tendons, poses)
+    chosen = {int(m.jnt_dofadr[j]): j for j in joint_ids}
+    sink = DiagnosticSink()
+    for e, dofs in moved.items():
+        what = mm.describe_equality(e)
+        tied = [mm.joint_names[chosen[d]] for d in sorted(dofs) if d in chosen]
+        others = sorted({mm.joint_names[int(m.dof_jntid[d])] for d in dofs if d not in chosen})
+        fix = ("fingerlike does not honour MuJoCo's equality constraints yet, so the imported G "
+               "would be that of the joints moving independently, not the model's; choose joints "
+               "it does not tie, or, if the coupling does not matter, import a copy of the model "
+               "without it")
+        if tied:
+            message = (f"the equality constraint {what} ties the chosen joint"
+                       f"{'s' * (len(tied) > 1)} {_names(tied)}"
+                       + (f" to {_names(others)}" if others else "") + f": {fix}")
+        elif mm.equality_tendons(e) & set(tendons):
+            message = f"the equality constraint {what} ties a chosen tendon: {fix}"
+        elif residual[e] > EQUALITY_TOLERANCE and dofs & pulled:
+            moving = sorted({mm.joint_names[int(m.dof_jntid[d])] for d in dofs & pulled})
+            message = (f"the equality constraint {what} does not hold where the joints are held "
+                       f"(it is off by {residual[e]:.3g}), and it moves {_names(moving)}, on which "
+                       "the chosen tendons' lengths depend: fingerlike does not honour equality "
+                       "constraints yet; " + (mm.equality_pose(e) or "hold its joints where it "
+                                              "holds with --pose"))
+        else:
+            continue
+        sink.error(mm.where("equality", e), message, code="coupled")
+    sink.raise_if_errors(MujocoImportError)
+
+
+def _names(names) -> str:
+    return ", ".join(f"`{shown(n)}`" for n in names)
 
 
 def _model_name(mm, path) -> str:
@@ -456,6 +666,8 @@ def _model_name(mm, path) -> str:
 
 
 def _classify(mm, item, chain, chain_reason, joint_ids, names, pose):
+    from .route_section import MAX_ROUTE_POINTS
+
     wraps = _wraps(mm, item.index)
     if wraps and wraps[0][0] == "joint":
         item.kind = "fixed"
@@ -468,16 +680,31 @@ def _classify(mm, item, chain, chain_reason, joint_ids, names, pose):
     if routes is None:
         item.reason = why
         return
+    longest = max(len(r) for r in routes)
+    if longest > MAX_ROUTE_POINTS:
+        item.reason = f"its path has {longest} sites, more than the {MAX_ROUTE_POINTS} of a route"
+        return
     item.kind, item.split = "points", len(routes) == 2
     suffixes = ["_a", "_b"] if item.split else [""]
     item.routes = [(item.name + s, r) for s, r in zip(suffixes, routes)]
 
 
-def _fit(mm, item, joint_ids, names, order, degree, rng):
-    from .moment_fit import monomials
+MIN_FIT_ROWS = 10  # equations per coefficient a fit to MuJoCo's samples has at least
 
-    terms = len(monomials(len(joint_ids), degree))
-    count = max(15 * terms, 150)
+
+def _fit(mm, item, joint_ids, names, order, degree, rng):
+    from .moment_fit import MAX_DESIGN_ENTRIES, coefficient_count, most_rows
+
+    n = len(joint_ids)
+    terms = coefficient_count(n, degree)
+    count = min(max(15 * terms, 150), most_rows(n, degree))  # within MAX_DESIGN_ENTRIES
+    if count * (n + 1) < MIN_FIT_ROWS * terms:
+        raise MujocoImportError(Diagnostic(item.where, f"the tendon `{shown(item.given)}` is too "
+                                           f"large to fit: a degree-{degree} polynomial over {n} "
+                                           f"joints has {terms} coefficients, and fitting them "
+                                           f"needs a least-squares matrix of more than the "
+                                           f"{MAX_DESIGN_ENTRIES:,} entries fingerlike fits: lower "
+                                           "--degree, or choose fewer joints", code="fit-too-large"))
     poses = _poses(rng, order, count)
     lengths, arms = mm.sample(joint_ids, [item.index], poses)
     exponents, coefficients = fit(poses, lengths[:, 0], arms[:, 0, :], degree)
@@ -490,21 +717,35 @@ def _fit(mm, item, joint_ids, names, order, degree, rng):
     if jump is not None:
         j, before, after = jump
         at = ", ".join(f"{names[k]} = {v:.4g}" for k, v in zip(joint_ids, (before + after) / 2))
-        raise MujocoImportError(f"the tendon `{item.given}` ({item.mujoco}) is not smooth over the "
-                           f"joints' ranges: its path jumps as `{names[joint_ids[j]]}` moves "
-                           f"from {before[j]:.4g} to {after[j]:.4g} rad, near {at} (it flips "
-                           "to the other side of a wrapping geom), so no polynomial fits it; "
-                           "narrow the range with --range NAME=LOW:HIGH, or hold a joint with "
-                           "--pose")
+        raise MujocoImportError(Diagnostic(
+            item.where, f"the tendon `{shown(item.given)}` ({shown(item.mujoco)}) is not smooth over "
+            f"the joints' ranges: its path jumps as `{names[joint_ids[j]]}` moves from "
+            f"{before[j]:.4g} to {after[j]:.4g} rad, near {at} (it flips to the other side of a "
+            "wrapping geom), so no polynomial fits it; narrow the range with --range "
+            "NAME=LOW:HIGH, or hold a joint with --pose", code="not-smooth"))
     item.fit_poses = count
-    item.routes = [(item.name, polynomial_text(exponents, coefficients,
-                                               [names[j] for j in joint_ids]))]
+    item.routes = [(item.name, _length_text(exponents, coefficients, [names[j] for j in joint_ids],
+                                            item, degree))]
+
+
+def _length_text(exponents, coefficients, names, item, degree) -> str:
+    """The fitted polynomial as a route length, or an error where it is too long to be one."""
+    from .expr import MAX_EXPRESSION_CHARS
+
+    text = polynomial_text(exponents, coefficients, names)
+    if len(text) > MAX_EXPRESSION_CHARS:
+        raise MujocoImportError(Diagnostic(item.where, f"the degree-{degree} polynomial fitted to "
+                                           f"`{shown(item.given)}` is {len(text):,} characters "
+                                           f"long, more than the {MAX_EXPRESSION_CHARS:,} a route "
+                                           "length may have: lower --degree, or choose fewer "
+                                           "joints", code="fit-too-long"))
+    return text
 
 
 def _assemble(mm, path, shown_path, joints, tendons, pose, ranges, degree, items, chain, names,
-              limits, joint_ids, held_out, arms, expect, warnings, name):
+              limits, joint_ids, held_out, arms, expect, warnings, name, renamed):
     """The file's text; the written file is read back, solved and measured."""
-    shown = shown_path or str(path)
+    model = shown(shown_path or str(path))
     mechanism, notes = None, []
     link_names = {0: "base"}
     if chain is not None:
@@ -512,26 +753,30 @@ def _assemble(mm, path, shown_path, joints, tendons, pose, ranges, degree, items
         for i, j in enumerate(chain.joints, start=1):
             link_names[i] = names[j]
     configuration = [names[j] for j in joint_ids]
-    command = [f"fingerlike import {shown} --joints {','.join(joints)} --tendons {','.join(tendons)}"]
+    command = [f"fingerlike import {model} --joints {','.join(map(shown, joints))} "
+               f"--tendons {','.join(map(shown, tendons))}"]
     if pose:
-        command.append("  --pose " + ",".join(f"{k}={v:g}" for k, v in pose.items()))
+        command.append("  --pose " + ",".join(f"{shown(k)}={v:g}" for k, v in pose.items()))
     if ranges:
-        command.append("  --range " + ",".join(f"{k}={a:g}:{b:g}" for k, (a, b) in ranges.items()))
+        command.append("  --range " + ",".join(f"{shown(k)}={a:g}:{b:g}"
+                                               for k, (a, b) in ranges.items()))
     command[-1] += f" --degree {degree}" + (" --expect" if expect else "")
+
     def written():
-        header = _header(mm, shown, command, joints, joint_ids, limits, pose, items, notes, degree)
+        header = _header(mm, model, command, joints, joint_ids, limits, pose, items, notes, degree,
+                         renamed)
         summary = "; ".join(_tendon_summary(t, degree) for t in items)
-        description = (f"Imported from the MuJoCo model {shown} (MuJoCo {mm.version}) by "
+        description = (f"Imported from the MuJoCo model {model} (MuJoCo {mm.version}) by "
                        f"fingerlike {__version__}: {summary}.")
         return network_text(header, name,
                             f"{len(items)} tendon{'s' * (len(items) > 1)} over {len(joints)} "
                             f"joint{'s' * (len(joints) > 1)} of the MuJoCo model "
-                            f"{_model_name(mm, path)}", description,
+                            f"{shown(_model_name(mm, path))}", description,
                             configuration, items, mechanism, link_names)
 
     for attempt in range(2):
         text = written()
-        torques, G = _solved_G(text, shown, configuration, held_out)
+        torques, G = _solved_G(text, mm.source.root.loc, configuration, held_out)
         refit = False
         agreement = 0.0
         for c, t in enumerate(items):
@@ -558,8 +803,16 @@ def _assemble(mm, path, shown_path, joints, tendons, pose, ranges, degree, items
     return text, agreement
 
 
-def _solved_G(text, shown, configuration, poses):
-    """(the network ``text``'s Torques, its G at each pose: (k, rows, columns))."""
+WRITTEN = "the network file made"  # the name the written text is read back under
+
+
+def _solved_G(text, where, configuration, poses):
+    """(the network ``text``'s Torques, its G at each pose: (k, rows, columns)).
+
+    The text is what the import writes; every model string in it has been checked, so
+    a problem reading it back is a bug, reported at ``where`` (the model or the table)
+    with the line of the text it is on, never at a file that does not exist.
+    """
     import numpy as np
     import sympy
 
@@ -567,8 +820,16 @@ def _solved_G(text, shown, configuration, poses):
     from .model import build_network
     from .torques import actuator_torques
 
-    network = build_network(load_text(text, shown + " (imported)"), shown + " (imported)")
-    torques = actuator_torques(network)
+    try:
+        network = build_network(load_text(text, WRITTEN), WRITTEN)
+        torques = actuator_torques(network)
+    except FingerlikeError as exc:
+        first = exc.diagnostics[0]
+        line = f" (line {first.location.line})" if first.location and first.location.line else ""
+        raise MujocoImportError(Diagnostic(where, "the network file made from this does not read "
+                                           f"back{line}: {first.message}; this is a bug in "
+                                           "fingerlike import, please report it",
+                                           code="internal")) from None
     symbols = [network.symbols[n] for n in configuration]
     function = sympy.lambdify(symbols, torques.G, "numpy")
     return torques, np.array([np.array(function(*q), dtype=float) for q in poses])
@@ -589,30 +850,34 @@ def _expect_block(torques) -> str:
 
 
 def _tendon_summary(t, degree) -> str:
+    given = shown(t.given)
     if t.kind == "fixed":
-        return f"{t.given} fixed (exact)"
+        return f"{given} fixed (exact)"
     if t.kind == "points":
-        return f"{t.given} via points{' with a pulley' if t.split else ''} (exact)"
+        return f"{given} via points{' with a pulley' if t.split else ''} (exact)"
     e = t.errors
     figures = f", held-out moment-arm RMS error {100 * e.rms_fraction:.2f}%" if e else ""
-    return f"{t.given} fitted (degree {degree}{figures})"
+    return f"{given} fitted (degree {degree}{figures})"
 
 
-def _header(mm, shown, command, joints, joint_ids, limits, pose, items, notes, degree) -> list:
+def _header(mm, model, command, joints, joint_ids, limits, pose, items, notes, degree,
+            renamed) -> list:
+    """The file's comments (every model string in them :func:`shown`)."""
     lines = [f"Imported from a MuJoCo model by `fingerlike import` (fingerlike {__version__}, "
-             f"MuJoCo {mm.version}):", f"  model: {shown}", "  command:"]
+             f"MuJoCo {mm.version}):", f"  model: {model}", "  command:"]
     lines += [f"    {c}" for c in command]
+    lines += [f"Names: {r}" for r in renamed]
     lines.append("Configuration: MuJoCo's joint angles (rad), over these ranges:")
     for given, j in zip(joints, joint_ids):
         low, high = limits[j]
-        lines.append(f"  {given}: [{low:.6g}, {high:.6g}]")
-    held = ", ".join(f"{k} = {v:g}" for k, v in pose.items())
+        lines.append(f"  {shown(given)}: [{low:.6g}, {high:.6g}]")
+    held = ", ".join(f"{shown(k)} = {v:g}" for k, v in pose.items())
     lines.append("Every other joint is held at 0" + (f", except {held}." if held else "."))
     lines += ["Each tendon is a force input (its tension, N) pulling from the reference; its",
               "route length is MuJoCo's tendon length L(q), so G = -dL/dq^T: MuJoCo's moment",
               "arm dL/dq (ten_J) with the opposite sign.", "Tendons:"]
     for t in items:
-        lines.append(f"  {t.given} (MuJoCo `{t.mujoco}`): " + {
+        lines.append(f"  {shown(t.given)} (MuJoCo `{shown(t.mujoco)}`): " + {
             "fixed": "fixed tendon, exact (its coefficients)",
             "points": "spatial, sites on a planar chain: exact via points"
                       + (", split by a divisor-2 pulley: a pulley element" if t.split else ""),
@@ -644,18 +909,27 @@ def import_arms(path, joints, tendons, degree: int = 3, expect: bool = False,
 
     import numpy as np
 
-    from .moment_fit import coefficient_count, read_arms, undetermined
+    from .moment_fit import coefficient_count, read_arms, table_header, undetermined
 
-    joints, tendons = _chosen(joints, tendons, degree)
-    configuration, inputs = [identifier(j) for j in joints], [identifier(t) for t in tendons]
-    if len(set(configuration + inputs)) < len(joints) + len(tendons):
-        raise UsageError("a joint or tendon is named twice (or a tendon like a joint)", "--joints")
-    shown = shown_path or str(path)
+    _check_degree(degree)
+    joints, tendons = given_names(joints, "--joints"), given_names(tendons, "--tendons")
+    if not joints or not tendons:
+        line, columns = table_header(path)
+        raise NetworkError(Diagnostic(SourceLocation(str(path), line, 1), "give --joints (the "
+                                      "angle columns) and --tendons (the tendons whose moment "
+                                      "arms it has): the header's columns are "
+                                      + _names(columns[:40]) + (" ..." if len(columns) > 40 else ""),
+                                      code="no-joints"))
+    table = shown(shown_path or str(path))
     data = read_arms(path, joints, tendons)
+    header = SourceLocation(data.path, data.header_line, 1)
+    made, renamed = network_names([(g, "joint", header) for g in joints]
+                                  + [(t, "tendon", header) for t in tendons])
+    configuration, inputs = made[:len(joints)], made[len(joints):]
     k, n = data.angles.shape
     unknowns = coefficient_count(n, degree) - 1
     if k * n < unknowns:
-        raise NetworkError(Diagnostic(SourceLocation(data.path, data.header_line, 1),
+        raise NetworkError(Diagnostic(header,
                                       f"only {k} data row{'s' * (k != 1)}: a degree-{degree} fit "
                                       f"over {n} joint{'s' * (n != 1)} has {unknowns} coefficients "
                                       f"and each row gives {n} moment arm{'s' * (n != 1)}; give "
@@ -672,43 +946,46 @@ def import_arms(path, joints, tendons, degree: int = 3, expect: bool = False,
     warnings = []
     free = undetermined(data.angles[used], np.zeros((len(used), n)), degree)
     if free:
-        warnings.append(f"the rows leave {free} combination{'s' * (free > 1)} of the "
-                        f"degree-{degree} coefficients undetermined (joints moved one at a time "
-                        "leave some cross terms free): the fit is the least-squares one of least "
-                        "norm; lower --degree, or add rows that move several joints at once")
+        warnings.append(Diagnostic(header, f"the rows leave {free} combination{'s' * (free > 1)} "
+                                   f"of the degree-{degree} coefficients undetermined (joints "
+                                   "moved one at a time leave some cross terms free): the fit is "
+                                   "the least-squares one of least norm; lower --degree, or add "
+                                   "rows that move several joints at once", "warning",
+                                   "undetermined"))
     items = []
     for c, (given, input_name) in enumerate(zip(tendons, inputs)):
         exponents, coefficients = fit(data.angles[used], None, data.arms[used, c, :], degree)
-        item = TendonImport(input_name, given, "", c, label=f"{given} (measured moment arms)",
+        item = TendonImport(input_name, given, "", c, label=f"{shown(given)} (measured moment arms)",
                             reason=f"degree {degree} on {len(used)} rows' moment arms",
-                            fit_poses=len(used))
-        item.routes = [(input_name, polynomial_text(exponents, coefficients, configuration))]
+                            fit_poses=len(used), where=header)
+        item.routes = [(input_name, _length_text(exponents, coefficients, configuration, item,
+                                                 degree))]
         items.append(item)
-    stem = Path(shown).stem
+    stem = Path(str(path)).stem
     name = identifier(name or stem)
-    command = (f"fingerlike import {shown} --joints {','.join(joints)} --tendons "
-               f"{','.join(tendons)} --degree {degree}" + (" --expect" if expect else ""))
+    command = (f"fingerlike import {table} --joints {','.join(map(shown, joints))} --tendons "
+               f"{','.join(map(shown, tendons))} --degree {degree}" + (" --expect" if expect else ""))
 
     def written():
-        header = _arms_header(data, shown, command, joints, tendons, items, degree,
-                              held if sample == "held-out rows" else None)
-        summary = "; ".join(f"{t.given} degree {degree}, moment-arm RMS error "
+        lines = _arms_header(data, table, command, joints, tendons, items, degree,
+                             held if sample == "held-out rows" else None, renamed)
+        summary = "; ".join(f"{shown(t.given)} degree {degree}, moment-arm RMS error "
                             f"{100 * t.errors.rms_fraction:.2f}%" for t in items if t.errors)
-        description = (f"Fitted to the measured moment arms of {shown} ({k} rows) by fingerlike "
+        description = (f"Fitted to the measured moment arms of {table} ({k} rows) by fingerlike "
                        f"{__version__}" + (f": {summary} ({sample.split(' (')[0]})." if summary
                                            else "."))
         title = (f"{len(items)} tendon{'s' * (len(items) > 1)} over {n} joint{'s' * (n > 1)} "
-                 f"fitted to measured moment arms ({stem})")
-        return network_text(header, name, title, description, configuration, items, None,
+                 f"fitted to measured moment arms ({shown(stem)})")
+        return network_text(lines, name, title, description, configuration, items, None,
                             {0: "base"})
 
-    torques, G = _solved_G(written(), shown, configuration, data.angles[held])
+    torques, G = _solved_G(written(), header, configuration, data.angles[held])
     for c, item in enumerate(items):
         item.errors = arm_errors(-G[:, :, c], data.arms[held, c, :], sample)
     text = written()
     if expect:
         text += _expect_block(torques)
-    return Imported(text, name, items, 0.0, warnings)
+    return Imported(text, name, items, 0.0, warnings, renamed)
 
 
 def _check_fit_size(data, used: int, n: int, degree: int, holding_out: bool) -> None:
@@ -740,15 +1017,17 @@ def _check_fit_size(data, used: int, n: int, degree: int, holding_out: bool) -> 
         code="fit-too-large"))
 
 
-def _arms_header(data, shown, command, joints, tendons, items, degree, held) -> list:
+def _arms_header(data, table, command, joints, tendons, items, degree, held, renamed) -> list:
     from .moment_fit import arm_column
 
     k = len(data.lines)
     lines = [f"Fitted to measured moment arms by `fingerlike import` (fingerlike {__version__}):",
-             f"  file: {shown} ({k} rows, lines {data.lines[0]}-{data.lines[-1]})", "  command:",
-             f"    {command}", "Configuration: the file's joint angles (rad), measured over:"]
+             f"  file: {table} ({k} rows, lines {data.lines[0]}-{data.lines[-1]})", "  command:",
+             f"    {command}", *[f"Names: {r}" for r in renamed],
+             "Configuration: the file's joint angles (rad), measured over:"]
     for i, joint in enumerate(joints):
-        lines.append(f"  {joint}: [{data.angles[:, i].min():.6g}, {data.angles[:, i].max():.6g}]")
+        lines.append(f"  {shown(joint)}: [{data.angles[:, i].min():.6g}, "
+                     f"{data.angles[:, i].max():.6g}]")
     if held is not None:  # which rows measure the fit: the fit never saw them
         shown_lines = [str(data.lines[r]) for r in held]
         if len(shown_lines) > 12:
@@ -762,8 +1041,8 @@ def _arms_header(data, shown, command, joints, tendons, items, degree, held) -> 
               "constant of l: it is 0 (G does not depend on it), l is the length change from",
               "theta = 0.", "Tendons:"]
     for t in items:
-        columns = ", ".join(arm_column(t.given, j, joints) for j in joints)
-        lines.append(f"  {t.given} (column{'s' * (len(joints) > 1)} {columns}): polynomial of total "
+        columns = ", ".join(shown(arm_column(t.given, j, joints)) for j in joints)
+        lines.append(f"  {shown(t.given)} (column{'s' * (len(joints) > 1)} {columns}): polynomial of total "
                      f"degree {degree}, least squares on {t.fit_poses} rows' moment arms")
         if t.errors is not None:
             lines.append(f"    {t.errors.text()}")

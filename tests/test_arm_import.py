@@ -119,10 +119,11 @@ def test_joints_moved_one_at_a_time_leave_the_cross_terms_free_and_say_so(tmp_pa
     table = str(write_table(tmp_path / "one.csv", q, true_arms(q)))
     assert not api.import_arms(table, JOINTS, TENDONS).warnings  # degree 3: all determined
     imported = api.import_arms(table, JOINTS, TENDONS, degree=4)  # mcp²·pip² is not
-    assert imported.warnings == ["the rows leave 1 combination of the degree-4 coefficients "
-                                 "undetermined (joints moved one at a time leave some cross "
-                                 "terms free): the fit is the least-squares one of least norm; "
-                                 "lower --degree, or add rows that move several joints at once"]
+    assert [w.message for w in imported.warnings] == [
+        "the rows leave 1 combination of the degree-4 coefficients undetermined (joints moved "
+        "one at a time leave some cross terms free): the fit is the least-squares one of least "
+        "norm; lower --degree, or add rows that move several joints at once"]
+    assert [(str(w.location), w.severity) for w in imported.warnings] == [(f"{table}:2:1", "warning")]  # the header
     assert "mcp**2*pip**2" not in imported.text
 
 

@@ -25,6 +25,7 @@ mujoco = pytest.importorskip("mujoco", reason="the `mujoco` package is not insta
 
 from fingerlike_cli import api  # noqa: E402
 from fingerlike_cli.cli import main  # noqa: E402
+from helpers.mujoco_witness import moment_arms, network_G  # noqa: E402
 
 CHAIN = """<mujoco model="chain3">
   <compiler angle="radian"/>
@@ -85,38 +86,6 @@ WRAP = """<mujoco model="wrap2">
   </tendon>
 </mujoco>
 """
-
-
-def moment_arms(xml_path, joints, tendons, poses):
-    """MuJoCo's ∂L/∂q (k, tendons, joints), straight from ten_J (sparse or dense)."""
-    m = mujoco.MjModel.from_xml_path(str(xml_path))
-    d = mujoco.MjData(m)
-    jid = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, j) for j in joints]
-    tid = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_TENDON, t) for t in tendons]
-    out = np.zeros((len(poses), len(tid), len(jid)))
-    for k, q in enumerate(poses):
-        d.qpos[:] = 0
-        for j, v in zip(jid, q):
-            d.qpos[m.jnt_qposadr[j]] = v
-        mujoco.mj_forward(m, d)
-        dense = np.zeros((m.ntendon, m.nv))
-        flat = np.asarray(d.ten_J).ravel()
-        if hasattr(m, "ten_J_rownnz"):
-            for t in range(m.ntendon):
-                a, n = m.ten_J_rowadr[t], m.ten_J_rownnz[t]
-                dense[t, m.ten_J_colind[a:a + n]] = flat[a:a + n]
-        else:
-            dense = flat.reshape(m.ntendon, m.nv)
-        out[k] = dense[np.ix_(tid, [m.jnt_dofadr[j] for j in jid])]
-    return out
-
-
-def network_G(network, poses):
-    """G of a network at each pose: (k, joints, inputs)."""
-    torques = api.solve(network)
-    values = {network.symbols[p.name]: p.value for p in network.parameters if p.value is not None}
-    f = sympy.lambdify(network.configuration_symbols, torques.G.xreplace(values), "numpy")
-    return np.array([np.array(f(*q), dtype=float) for q in poses])
 
 
 def random_poses(ranges, count=40, seed=7):
