@@ -7,7 +7,8 @@ splices them (a relative path is looked up in the model file's folder, then in t
 including file's), through :func:`files.read_bounded`: regular files only (a FIFO
 or a device is refused, never waited on), MAX_MODEL_BYTES in all, includes at most
 MAX_INCLUDE_DEPTH deep, at most MAX_ELEMENTS elements (the ``count`` of a
-``<replicate>`` or a composite multiplying what it holds).  Any other file a
+``<replicate>`` or a composite multiplying what it holds), of which MAX_REPEATED
+made by repeating (MuJoCo's time for them grows as their square).  Any other file a
 ``file*`` attribute names (meshes, textures, skins) must not be a FIFO or a device
 either, wherever MuJoCo may look for it.
 
@@ -38,7 +39,10 @@ from .errors import Diagnostic, DiagnosticSink, NetworkError, SourceLocation
 
 MAX_MODEL_BYTES = 10_000_000  # the model file and the files it includes, together
 MAX_INCLUDE_DEPTH = 32  # a file that includes itself is caught here
-MAX_ELEMENTS = 200_000  # MyoSuite's largest model has a few thousand
+# MyoLeg has 1052 elements; MuJoCo's time can grow as their square (50 000 sites in a second
+# <worldbody> take it 7 s, 100 000 26 s)
+MAX_ELEMENTS = 50_000
+MAX_REPEATED = 1_000  # made by <replicate> or a composite: 1000 take MuJoCo 0.6 s, 5000 15 s
 
 # Attributes whose numbers MuJoCo reads, by the elements that have them (also as the
 # defaults of a <default> class): lengths (m) are finite and within MAX_LENGTH, the
@@ -166,6 +170,7 @@ class _Reader:
         self.folder = os.path.dirname(os.path.abspath(source.path))
         self.budget = MAX_MODEL_BYTES
         self.weight = 0  # elements, with the repeats of <replicate> and composites
+        self.repeated = 0  # of those, the ones made by repeating
         self.compilers = []  # (meshdir, texturedir, assetdir) of each <compiler>
         self.named_files = []  # (element, attribute) of every file* attribute
 
@@ -255,12 +260,22 @@ class _Reader:
             self._refuse(SourceLocation(path, 1, 1), "the file holds no XML element", "xml")
 
     def _count(self, element: Element) -> None:
-        repeats = element.parent.repeats if element.parent is not None else 1
+        outer = element.parent.repeats if element.parent is not None else 1
+        count = 1
         if element.tag in _COUNTED:
             for token in element.attrs.get("count", "1").split():
-                repeats *= max(1, int(token)) if token.isdigit() else 1
-        element.repeats = repeats
-        self.weight += repeats
+                count *= max(1, int(token)) if token.isdigit() else 1
+        element.repeats = outer * count  # what it holds is made that many times
+        made = outer * (1 if element.tag == "replicate" else count)  # and a composite too
+        self.weight += made
+        if made > 1 or element.repeats > 1:
+            self.repeated += made
+            if self.repeated > MAX_REPEATED:
+                self._refuse(element.loc, f"<replicate> and composites make more than "
+                             f"{MAX_REPEATED:,} elements by here, more than fingerlike imports "
+                             "from (MuJoCo's time to make them grows as their square: 10,000 "
+                             "take it over a minute); write them out, or repeat fewer",
+                             "too-large")
         if self.weight > MAX_ELEMENTS:
             self._refuse(element.loc, f"the model has more than {MAX_ELEMENTS:,} elements (with "
                          "what <replicate> and composites repeat), more than fingerlike imports "

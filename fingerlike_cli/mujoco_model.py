@@ -21,7 +21,7 @@ import re
 
 from .errors import Diagnostic, FingerlikeError, SourceLocation, closest
 
-MAX_OBJECTS = 100_000  # bodies, joints, sites, geoms, tendons, path elements, constraints
+MAX_OBJECTS = 50_000  # bodies, joints, sites, ... of each kind, as MAX_ELEMENTS in the text
 LISTED = 40  # names a message lists before "... and N more"
 
 

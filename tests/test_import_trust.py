@@ -462,15 +462,23 @@ def test_a_number_out_of_bounds_is_an_error_at_its_attribute(tmp_path, old, new,
 
 @needs_mujoco
 def test_counts_are_bounded_where_they_pass_the_bound(tmp_path, monkeypatch):
+    """MuJoCo's time for what <replicate> makes grows as its square (5000 sites: 15 s), so
+    at most 1000 are made; at most 50 000 elements in all, refused before MuJoCo reads them;
+    and 50 000 objects of a kind once compiled (tested with the bound lowered)."""
+    import fingerlike_cli.mujoco_model as mujoco_model
+
     text = two('<worldbody><replicate count="1000" offset="0.001 0 0"><replicate count="1000" '
                'offset="0 0.001 0"><site name="r"/></replicate></replicate></worldbody>')
     model = write_model(tmp_path, text)
     result = cli("import", model, "--joints", "q1", "--tendons", "fx")
     assert_located_error(result, position(text, '<replicate count="1000" offset="0 0.001', model),
-                         "the model has more than 200,000 elements (with what <replicate> and "
-                         "composites repeat)")
-    import fingerlike_cli.mujoco_model as mujoco_model
-
+                         "<replicate> and composites make more than 1,000 elements by here")
+    sites = "".join(f'<site name="r{i}"/>' for i in range(50_000))
+    text = two().replace('<site name="o"', sites + '<site name="o"')
+    model = write_model(tmp_path, text, "many.xml")
+    result = cli("import", model, "--joints", "q1", "--tendons", "fx")
+    assert_located_error(result, position(text, '<site name="r49997"', model),  # after 3, the 50 001st
+                         "the model has more than 50,000 elements")
     monkeypatch.setattr(mujoco_model, "MAX_OBJECTS", 2)
     with pytest.raises(FingerlikeError) as caught:
         api.import_mujoco(str(write_model(tmp_path, two(), "small.xml")), "q1", "fx")
@@ -835,3 +843,105 @@ def test_a_fitted_length_too_long_for_a_route_is_an_error_at_the_table(tmp_path,
     assert re.fullmatch(r"the degree-3 polynomial fitted to `FDP` is \d+ characters long, more "
                         r"than the 60 a route length may have: lower --degree, or choose fewer "
                         r"joints", diagnostic.message)
+
+
+# -- more of each message, through the CLI ----------------------------------------------------
+
+@needs_mujoco
+def test_a_tendon_constraint_on_a_chosen_tendon_is_an_error_even_where_no_joint_moves_it(tmp_path):
+    text = two('<equality><tendon name="tt" tendon1="fx" polycoef="0 0 0 0 0"/></equality>',
+               **{'<joint joint="q2" coef="-0.004"/>': ""})  # fx over q1 alone, q2 chosen
+    model = write_model(tmp_path, text)
+    out = tmp_path / "out.yaml"
+    result = cli("import", model, "--joints", "q2", "--tendons", "fx,flex", "-o", out)
+    assert_located_error(result, position(text, '<tendon name="tt"', model),
+                         "the equality constraint `tt` (tendon `fx` held constant) ties a chosen "
+                         "tendon", out)
+
+
+@needs_mujoco
+@pytest.mark.parametrize("joint, found", [
+    ('<joint name="q2" axis="0 0 1"/>', "warning: the joint `q2` is unlimited in the model: its "
+     "range is taken as [-pi, pi] (--range to change it)"),
+    ('<joint name="q2" axis="0 0 1" range="-1 1" limited="false"/>', "warning: the joint `q2` is "
+     "not limited in the model, so MuJoCo does not keep it in its range `-1 1`; the import uses "
+     "that range all the same"),
+    ('<joint name="q2" type="slide" axis="1 0 0"/>', "error: the slide joint `q2` has no range in "
+     "the model: give the range it moves over in the model, or with --range q2=LOW:HIGH"),
+])
+def test_a_joint_without_a_usable_range_is_said_at_the_joint(tmp_path, joint, found):
+    text = two().replace('<joint name="q2" axis="0 0 1" range="-1 1"/>', joint)
+    model = write_model(tmp_path, text)
+    out = tmp_path / "out.yaml"
+    result = cli("import", model, "--joints", "q1,q2", "--tendons", "fx", "-o", out)
+    where = position(text, joint, model)
+    if "range=" in joint:
+        where = position(text, text.index(joint) + joint.index('range="') + len('range="'), model)
+    assert f"{where}: {found}" in result.stderr, result.stderr
+    assert result.returncode == (1 if "error" in found else 0) and "Traceback" not in result.stderr
+    assert out.exists() == (result.returncode == 0)
+
+
+SPLIT = two().replace('<site name="s1" pos="0.02 -0.008 0"/>', '<site name="s1" pos="0.02 -0.008 0"/>'
+                      '<site name="e1" pos="0.03 0.005 0"/>').replace(
+    '<site name="s2" pos="0.015 -0.006 0"/>', '<site name="s2" pos="0.015 -0.006 0"/>'
+    '<site name="c1" pos="0.005 0.004 0"/>').replace(
+    "</tendon>", '<spatial name="b"><site site="o"/><site site="e1"/><pulley divisor="2"/>'
+    '<site site="e1"/><site site="s2"/><pulley divisor="2"/><site site="e1"/><site site="c1"/>'
+    '</spatial></tendon>').replace('name="flex"', 'name="b_a"')
+
+
+@needs_mujoco
+def test_names_a_split_tendon_makes_may_not_be_another_tendons(tmp_path):
+    model = write_model(tmp_path, SPLIT)
+    out = tmp_path / "out.yaml"
+    result = cli("import", model, "--joints", "q1,q2", "--tendons", "b_a,b", "-o", out)
+    assert_located_error(result, position(SPLIT, '<spatial name="b">', model),
+                         "the tendons `b_a` and `b` would both make `b_a` in the network (a "
+                         "tendon split by a pulley makes its name with _a, _b, _1, _2)", out)
+    result = cli("import", model, "--joints", "q1,q2", "--tendons", "b", "-o", out)
+    assert result.returncode == 0, result.stderr  # alone, it is the pulley element
+    exact_G_matches_mujoco(model, out, ["q1", "q2"], ["b"])
+
+
+@needs_mujoco
+def test_a_name_too_long_for_the_network_is_an_error_at_its_element(tmp_path):
+    long = "j" * 101
+    text = two().replace('"q2"', f'"{long}"')
+    model = write_model(tmp_path, text)
+    result = cli("import", model, "--joints", f"q1,{long}", "--tendons", "fx")
+    assert_located_error(result, position(text, f'<joint name="{long}"', model),
+                         "has a name of 101 characters, more than the 100 of a network name")
+
+
+@needs_mujoco
+def test_what_mujoco_refuses_is_an_error_at_the_element_it_names(tmp_path):
+    text = two().replace('<joint name="q2" axis="0 0 1" range="-1 1"/>',
+                         '<joint name="q2" type="bogus"/>')
+    model = write_model(tmp_path, text)
+    result = cli("import", model, "--joints", "q1", "--tendons", "fx")
+    assert_located_error(result, position(text, '<joint name="q2"', model),
+                         "MuJoCo cannot load this model: XML Error: invalid keyword: 'bogus'")
+
+
+@needs_mujoco
+def test_a_tendon_whose_path_jumps_is_an_error_at_the_tendon(tmp_path):
+    text = """<mujoco><compiler angle="radian"/><worldbody>
+  <site name="o" pos="-0.05 0 0"/>
+  <body><joint name="q" type="hinge" axis="0 0 1" range="-1.5 1.5"/>
+    <geom name="ball" type="sphere" size="0.01" contype="0" conaffinity="0"/>
+    <site name="i" pos="0.05 0 0"/></body></worldbody>
+  <tendon><spatial name="t"><site site="o"/><geom geom="ball"/><site site="i"/></spatial></tendon>
+</mujoco>"""
+    model = write_model(tmp_path, text)
+    result = cli("import", model, "--joints", "q", "--tendons", "t")
+    assert_located_error(result, position(text, '<spatial name="t"', model),
+                         "the tendon `t` (t) is not smooth over the joints' ranges")
+
+
+def test_a_table_without_joints_lists_its_columns(tmp_path):
+    table = write_arms(tmp_path / "arms.csv", np.zeros((3, 2)), np.zeros((3, 2, 2)), ["# note"])
+    result = cli("import", table, "--tendons", "FDP")
+    assert_located_error(result, f"{table}:2:1", "give --joints (the angle columns) and --tendons "
+                         "(the tendons whose moment arms it has): the header's columns are `mcp`, "
+                         "`pip`, `FDP@mcp`, `FDP@pip`, `EDC@mcp`, `EDC@pip`")
