@@ -211,6 +211,16 @@ def write_model(folder, text, name="model.xml"):
     return path
 
 
+def refused(folder, text, joints, tendons, at, message, *options):
+    """Import ``text`` through the CLI: exit 1 with an error at ``at`` (a string in the
+    text, or an index) saying ``message``, nothing written.  The result, for more."""
+    model = write_model(folder, text)
+    out = Path(folder) / "out.yaml"
+    result = cli("import", model, "--joints", joints, "--tendons", tendons, *options, "-o", out)
+    assert_located_error(result, position(text, at, model), message, out)
+    return result
+
+
 def two(extra="", **replace):
     text = TWO.replace("EXTRA", extra)
     for old, new in replace.items():
@@ -348,10 +358,7 @@ COUPLINGS = [  # (equality, chosen joints, tendons, what the message says)
 def test_an_equality_constraint_the_import_would_ignore_is_an_error_at_it(tmp_path, equality,
                                                                           joints, tendons, message):
     text = two(f"<equality>\n    {equality}\n  </equality>")
-    model = write_model(tmp_path, text)
-    out = tmp_path / "out.yaml"
-    result = cli("import", model, "--joints", joints, "--tendons", tendons, "-o", out)
-    assert_located_error(result, position(text, equality, model), message, out)
+    refused(tmp_path, text, joints, tendons, equality, message)
 
 
 @needs_mujoco
@@ -405,11 +412,8 @@ def test_a_fifo_given_as_the_model_is_refused_not_waited_on(tmp_path):
 def test_a_fifo_or_device_a_model_names_is_refused_where_it_is_named(tmp_path, element, attribute):
     os.mkfifo(tmp_path / "pipe.xml")
     text = two(element)
-    model = write_model(tmp_path, text)
-    out = tmp_path / "out.yaml"
-    result = cli("import", model, "--joints", "q1", "--tendons", "fx", "-o", out)
-    value = element.index('file="') + len('file="')
-    assert_located_error(result, position(text, text.index(element) + value, model), attribute, out)
+    value = text.index(element) + element.index('file="') + len('file="')
+    refused(tmp_path, text, "q1", "fx", value, attribute)
 
 
 @needs_mujoco
@@ -451,12 +455,7 @@ def test_includes_are_read_as_mujoco_splices_them_and_bounded(tmp_path):
 ])
 def test_a_number_out_of_bounds_is_an_error_at_its_attribute(tmp_path, old, new, attribute, message):
     text = two(**{old: new})
-    model = write_model(tmp_path, text)
-    out = tmp_path / "out.yaml"
-    result = cli("import", model, "--joints", "q1,q2", "--tendons", "fx,flex", "-o", out)
-    assert_located_error(result, position(text, f'"{attribute}"', model).rsplit(":", 1)[0]
-                         + f":{int(position(text, chr(34) + attribute, model).rsplit(':', 1)[1]) + 1}",
-                         message, out)
+    result = refused(tmp_path, text, "q1,q2", "fx,flex", text.index(f'"{attribute}"') + 1, message)
     assert "NaN" not in result.stderr  # refused before MuJoCo reads it (it warns about NaN)
 
 
@@ -572,12 +571,8 @@ def test_mujocos_warnings_are_reported_at_the_model_not_logged_into_the_folder(t
 def test_a_bad_range_says_what_is_wrong_with_it(tmp_path, written, message):
     text = two().replace('<joint name="q2" axis="0 0 1" range="-1 1"/>',
                          f'<joint name="q2" axis="0 0 1" range="{written}"/>')
-    model = write_model(tmp_path, text)
-    out = tmp_path / "out.yaml"
-    result = cli("import", model, "--joints", "q1,q2", "--tendons", "fx", "-o", out)
-    assert_located_error(result, position(text, f'"{written}"/>', model).rsplit(":", 1)[0] + ":"
-                         + str(int(position(text, f'"{written}"/>', model).rsplit(":", 1)[1]) + 1),
-                         message, out)
+    refused(tmp_path, text, "q1,q2", "fx", text.index(f'"{written}"/>') + 1, message)
+    model, out = tmp_path / "model.xml", tmp_path / "out.yaml"
     if written != "nan 0":  # --range stands in for the model's
         result = cli("import", model, "--joints", "q1,q2", "--tendons", "fx", "--range",
                      "q2=-0.5:0.5", "-o", out)
@@ -587,13 +582,9 @@ def test_a_bad_range_says_what_is_wrong_with_it(tmp_path, written, message):
 @needs_mujoco
 def test_tendons_that_become_one_name_say_so(tmp_path):
     text = two().replace('name="fx"', 'name="a-b"').replace('name="flex"', 'name="a.b"')
-    model = write_model(tmp_path, text)
-    out = tmp_path / "out.yaml"
-    result = cli("import", model, "--joints", "q1", "--tendons", "a-b,a.b", "-o", out)
-    first = position(text, '<fixed name="a-b"', model)
-    assert_located_error(result, position(text, '<spatial name="a.b"', model),
-                         f"the tendon `a-b` (at {first}) and the tendon `a.b` both become `a_b` "
-                         "in the network", out)
+    first = position(text, '<fixed name="a-b"', tmp_path / "model.xml")
+    refused(tmp_path, text, "q1", "a-b,a.b", '<spatial name="a.b"', f"the tendon `a-b` (at {first}) "
+            "and the tendon `a.b` both become `a_b` in the network")
 
 
 @needs_mujoco
@@ -851,12 +842,8 @@ def test_a_fitted_length_too_long_for_a_route_is_an_error_at_the_table(tmp_path,
 def test_a_tendon_constraint_on_a_chosen_tendon_is_an_error_even_where_no_joint_moves_it(tmp_path):
     text = two('<equality><tendon name="tt" tendon1="fx" polycoef="0 0 0 0 0"/></equality>',
                **{'<joint joint="q2" coef="-0.004"/>': ""})  # fx over q1 alone, q2 chosen
-    model = write_model(tmp_path, text)
-    out = tmp_path / "out.yaml"
-    result = cli("import", model, "--joints", "q2", "--tendons", "fx,flex", "-o", out)
-    assert_located_error(result, position(text, '<tendon name="tt"', model),
-                         "the equality constraint `tt` (tendon `fx` held constant) ties a chosen "
-                         "tendon", out)
+    refused(tmp_path, text, "q2", "fx,flex", '<tendon name="tt"', "the equality constraint `tt` "
+            "(tendon `fx` held constant) ties a chosen tendon")
 
 
 @needs_mujoco
@@ -893,12 +880,10 @@ SPLIT = two().replace('<site name="s1" pos="0.02 -0.008 0"/>', '<site name="s1" 
 
 @needs_mujoco
 def test_names_a_split_tendon_makes_may_not_be_another_tendons(tmp_path):
-    model = write_model(tmp_path, SPLIT)
-    out = tmp_path / "out.yaml"
-    result = cli("import", model, "--joints", "q1,q2", "--tendons", "b_a,b", "-o", out)
-    assert_located_error(result, position(SPLIT, '<spatial name="b">', model),
-                         "the tendons `b_a` and `b` would both make `b_a` in the network (a "
-                         "tendon split by a pulley makes its name with _a, _b, _1, _2)", out)
+    refused(tmp_path, SPLIT, "q1,q2", "b_a,b", '<spatial name="b">', "the tendons `b_a` and `b` "
+            "would both make `b_a` in the network (a tendon split by a pulley makes its name "
+            "with _a, _b, _1, _2)")
+    model, out = tmp_path / "model.xml", tmp_path / "out.yaml"
     result = cli("import", model, "--joints", "q1,q2", "--tendons", "b", "-o", out)
     assert result.returncode == 0, result.stderr  # alone, it is the pulley element
     exact_G_matches_mujoco(model, out, ["q1", "q2"], ["b"])
@@ -922,21 +907,6 @@ def test_what_mujoco_refuses_is_an_error_at_the_element_it_names(tmp_path):
     result = cli("import", model, "--joints", "q1", "--tendons", "fx")
     assert_located_error(result, position(text, '<joint name="q2"', model),
                          "MuJoCo cannot load this model: XML Error: invalid keyword: 'bogus'")
-
-
-@needs_mujoco
-def test_a_tendon_whose_path_jumps_is_an_error_at_the_tendon(tmp_path):
-    text = """<mujoco><compiler angle="radian"/><worldbody>
-  <site name="o" pos="-0.05 0 0"/>
-  <body><joint name="q" type="hinge" axis="0 0 1" range="-1.5 1.5"/>
-    <geom name="ball" type="sphere" size="0.01" contype="0" conaffinity="0"/>
-    <site name="i" pos="0.05 0 0"/></body></worldbody>
-  <tendon><spatial name="t"><site site="o"/><geom geom="ball"/><site site="i"/></spatial></tendon>
-</mujoco>"""
-    model = write_model(tmp_path, text)
-    result = cli("import", model, "--joints", "q", "--tendons", "t")
-    assert_located_error(result, position(text, '<spatial name="t"', model),
-                         "the tendon `t` (t) is not smooth over the joints' ranges")
 
 
 def test_a_table_without_joints_lists_its_columns(tmp_path):

@@ -194,6 +194,7 @@ def test_a_tendon_that_jumps_is_named_with_where(tmp_path):
     result = CliRunner().invoke(main, ["import", str(model), "--joints", "q", "--tendons", "t"])
     assert result.exit_code == 1, result.output
     assert "the tendon `t`" in result.output and "--range" in result.output
+    assert result.output.startswith(f"{model}:6:11: error: the tendon `t`")  # at its element
     assert re.search(r"near q = -?0\.0\d*", result.output)
 
 
