@@ -21,6 +21,14 @@ arms at poses not used to make it (MuJoCo's moment arm is ∂L/∂q, our G colum
 tendon's figures are those of the file as written.  :mod:`mujoco_model` talks to
 MuJoCo; this module decides and writes.
 
+What would make the file wrong is refused first, at its element in the model: an
+equality constraint that ties the chosen joints (fingerlike does not honour
+couplings, :func:`_check_couplings`), names that collide once made network names
+(:func:`network_names`; a reserved one gets a trailing _), a range MuJoCo cannot use,
+a fit past the design-matrix bound or too long for a route.  Every string from the
+model or the command line reaches the file through :func:`mjcf_source.shown` (and
+:func:`_quoted` in a scalar), so none ends a comment or adds a key.
+
 :func:`import_arms` writes the same form from measured moment arms instead (a CSV
 file, :func:`moment_fit.read_arms`): each tendon a polynomial fitted to its moment
 arms alone, measured on held-out rows; it needs no MuJoCo.
