@@ -120,6 +120,14 @@ def _float(value: float) -> str:
     return text + "0" if text.endswith(".") else text
 
 
+def _exact(value: float) -> str:
+    """Every figure of a double, in plain decimals: a range of [-pi, pi] written to 12
+    figures, [-3.14159265359, 3.14159265359], would be more than a full turn wide."""
+    import numpy as np
+
+    return np.format_float_positional(float(value), unique=True, trim="0")
+
+
 # -- the chain ----------------------------------------------------------------------
 
 @dataclass
@@ -267,7 +275,7 @@ def mechanism_lines(mm, chain, names, ranges) -> tuple:
         lines.append(f"    - {{joint: {names[j]}, length: {_float(chain.lengths[i - 1])}, "
                      f"mass: {_float(total)},")
         lines.append(f"       com: {_float(cx)}, inertia: {_float(inertia)}, "
-                     f"range: [{_float(low)}, {_float(high)}]}}")
+                     f"range: [{_exact(low)}, {_exact(high)}]}}")
     return lines, notes
 
 
@@ -475,6 +483,8 @@ def _imported(mm, path, joints, tendons, pose, degree, ranges, expect, shown_pat
         item.name = made_name
     _check_couplings(mm, joint_ids, items, [limits[j] for j in joint_ids])
     chain, chain_reason = planar_chain(mm, joint_ids)
+    if chain is not None:
+        _check_turns(mm, chain, joints, joint_ids, limits, ranges)
     for item in items:
         _classify(mm, item, chain, chain_reason, joint_ids, names, pose)
     _check_generated_names(items)
@@ -551,6 +561,23 @@ def _limits(mm, j: int, given: str, override, warnings: list) -> tuple:
                                "range is taken as [-pi, pi] (--range to change it)", "warning",
                                "unlimited"))
     return -math.pi, math.pi
+
+
+def _check_turns(mm, chain, joints, joint_ids, limits, ranges) -> None:
+    """A link of the planar chain written turns at most once: a wider range is an error
+    at the joint's range (or of --range), saying how to narrow it."""
+    for j in chain.joints:
+        low, high = limits[j]
+        if high - low <= 2 * math.pi:
+            continue
+        given = joints[joint_ids.index(j)]
+        problem = (f"[{low:g}, {high:g}] is {high - low:.4g} rad wide, more than the full turn "
+                   f"(2π) a link of the planar chain written may turn")
+        if given in ranges:
+            raise UsageError(f"the range of `{shown(given)}` {problem}", "--range")
+        raise MujocoImportError(Diagnostic(mm.where("joint", j, "range"), f"the range of the hinge "
+                                           f"`{shown(given)}` {problem}: give a narrower one with "
+                                           f"--range {shown(given)}=LOW:HIGH", code="bad-range"))
 
 
 def network_names(entries) -> tuple:

@@ -567,6 +567,9 @@ def test_mujocos_warnings_are_reported_at_the_model_not_logged_into_the_folder(t
     ("1 -1", "the range `1 -1` of the joint `q2` has its low end above its high end, so MuJoCo "
              "takes the joint as unlimited"),
     ("nan 0", "the `range` of the <joint> `q2` is `nan 0`: `nan` is not a finite number"),
+    ("-4 4", "the range of the hinge `q2` [-4, 4] is 8 rad wide, more than the full turn (2π) a "
+             "link of the planar chain written may turn: give a narrower one with --range "
+             "q2=LOW:HIGH"),
 ])
 def test_a_bad_range_says_what_is_wrong_with_it(tmp_path, written, message):
     text = two().replace('<joint name="q2" axis="0 0 1" range="-1 1"/>',
