@@ -14,6 +14,11 @@ smooth path allows, which is where a path flips to the other side of a wrapping
 geom.  NumPy only; the samples come from :mod:`mujoco_model`, or from a table of
 measured moment arms (:func:`read_arms`, a CSV file as cadaver studies publish them,
 fitted to its moment arms alone: ``fit(q, None, arms, N)``, the constant 0).
+
+A fit's memory and time grow with its least-squares matrix, rows × monomials
+(:func:`design_entries`), not with the data's size alone: 100 000 rows of 6 joints
+at degree 6 would be 5·10⁸ entries, 4 GB a copy.  MAX_DESIGN_ENTRIES bounds it;
+the callers check it first (:func:`most_rows`) and say how to stay within it.
 """
 
 from __future__ import annotations
@@ -25,10 +30,39 @@ from dataclasses import dataclass
 from .printing import counted
 
 
+# entries of one fit's least-squares matrix (rows × monomials): 80 MB a copy, and lstsq
+# makes a few; 10⁷ entries fit in about 0.4 GB and 3 s (6 joints, degree 6, 1800 rows)
+MAX_DESIGN_ENTRIES = 10_000_000
+
+
+def coefficient_count(n: int, degree: int) -> int:
+    """How many monomials of total degree ≤ ``degree`` ``n`` variables have: C(n + N, N)."""
+    return math.comb(n + degree, degree)
+
+
+def design_entries(rows: int, n: int, degree: int, lengths: bool = True) -> int:
+    """Entries of the least-squares matrix of a fit to ``rows`` poses over ``n`` joints:
+    a row per moment arm (and per length, with ``lengths``) by a column per coefficient
+    (the constant's only with lengths)."""
+    m = coefficient_count(n, degree)
+    return rows * (n + 1) * m if lengths else rows * n * (m - 1)
+
+
+def most_rows(n: int, degree: int, lengths: bool = True) -> int:
+    """The most poses a fit may use within MAX_DESIGN_ENTRIES (0: not even one)."""
+    return MAX_DESIGN_ENTRIES // max(1, design_entries(1, n, degree, lengths))
+
+
 def monomials(n: int, degree: int) -> list:
     """Exponent tuples of every monomial of total degree ≤ ``degree`` in ``n`` variables,
-    constant first, then by degree."""
-    found = [e for e in itertools.product(range(degree + 1), repeat=n) if sum(e) <= degree]
+    constant first, then by degree (within one, the exponents in descending order)."""
+    found = []
+    for total in range(degree + 1):  # each monomial once: C(n + N, N) of them, not (N + 1)^n
+        for factors in itertools.combinations_with_replacement(range(n), total):
+            exponents = [0] * n
+            for j in factors:
+                exponents[j] += 1
+            found.append(tuple(exponents))
     return sorted(found, key=lambda e: (sum(e), [-x for x in e]))
 
 
@@ -71,7 +105,11 @@ def undetermined(q, arms, degree: int) -> int:
 def _solve(q, lengths, arms, degree):
     import numpy as np
 
-    exponents = monomials(np.asarray(q).shape[1], degree)
+    k, n = np.asarray(q).shape
+    if design_entries(k, n, degree, lengths is not None) > MAX_DESIGN_ENTRIES:  # the callers check
+        raise ValueError(f"a fit of {k} poses over {n} joints at degree {degree} is past "
+                         f"MAX_DESIGN_ENTRIES")
+    exponents = monomials(n, degree)
     values, slopes = _design(q, exponents)
     k, n, m = slopes.shape
     rows = [slopes.reshape(k * n, m)]
@@ -222,8 +260,7 @@ def read_arms(path, joints, tendons) -> MeasuredArms:
     import numpy as np
 
     from .errors import DiagnosticSink, NetworkError, SourceLocation, did_you_mean
-    from .files import read_text
-    from .trajectory import MAX_CSV_BYTES, MAX_ROWS, csv_cells
+    from .trajectory import MAX_ROWS, csv_cells
 
     path, joints, tendons = str(path), list(joints), list(tendons)
     wanted = {j: ("angle", i) for i, j in enumerate(joints)}
@@ -231,9 +268,7 @@ def read_arms(path, joints, tendons) -> MeasuredArms:
         for i, joint in enumerate(joints):
             wanted[arm_column(tendon, joint, joints)] = ("arm", t, i)
     shown = ",".join(wanted)
-    text = read_text(path, MAX_CSV_BYTES, "moment-arm")
-    lines = [(number, line.rstrip("\r")) for number, line in enumerate(text.split("\n"), 1)
-             if line.strip() and not line.lstrip().startswith("#")]
+    lines = _table_lines(path)
     if not lines:
         raise NetworkError(_located(SourceLocation(path, 1, 1), "the moment-arm file is empty: "
                                     f"expected a header row `{shown}`", "empty"))
@@ -273,6 +308,26 @@ def read_arms(path, joints, tendons) -> MeasuredArms:
                 arms[row, role[1], role[2]] = value
     sink.raise_if_errors()
     return MeasuredArms(path, header_line, tuple(n for n, _ in lines[1:]), angles, arms)
+
+
+def _table_lines(path: str) -> list:
+    """(line number, text) of the table's lines that are not blank or comments."""
+    from .files import read_text
+    from .trajectory import MAX_CSV_BYTES
+
+    text = read_text(path, MAX_CSV_BYTES, "moment-arm")
+    return [(number, line.rstrip("\r")) for number, line in enumerate(text.split("\n"), 1)
+            if line.strip() and not line.lstrip().startswith("#")]
+
+
+def table_header(path) -> tuple:
+    """(its line, the names of its columns) of a moment-arm table's header row."""
+    from .trajectory import csv_cells
+
+    lines = _table_lines(str(path))
+    if not lines:
+        return 1, []
+    return lines[0][0], [cell for _, cell in csv_cells(str(path), *lines[0])]
 
 
 def _arm_value(sink, where, cell: str, kind: str) -> float:
