@@ -332,11 +332,12 @@ def table_header(path) -> tuple:
 
 def _arm_value(sink, where, cell: str, kind: str) -> float:
     """One cell's number (0 after reporting why it is not one)."""
+    from .trajectory import csv_number
+
     try:
-        value = float(cell)
-    except ValueError:
-        sink.error(where, f"`{cell}` is not a number" if cell else "the cell is empty: expected "
-                   "a number", code="not-a-number")
+        value = csv_number(cell)  # as a network file writes numbers: not 1_0, nor ١٢ or １２
+    except ValueError as exc:
+        sink.error(where, str(exc), code="not-a-number")
         return 0.0
     limit, what = (MAX_ANGLE, "angles are in rad (not degrees?)") if kind == "angle" else \
         (MAX_ARM, "moment arms are in m (not mm?)")

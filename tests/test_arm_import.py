@@ -135,6 +135,11 @@ BAD = [
     ("# angles\nFDP\n", "bad.csv:2:1: error: the header has no column `mcp`"),
     ("mcp,FDP\n0.1,0.01\n0.2, x\n", "bad.csv:3:6: error: `x` is not a number"),
     ("mcp,FDP\n0.1,\n", "bad.csv:2:5: error: the cell is empty"),
+    # numbers as a network file writes them: float() alone takes these as 0.01, 0.1, 0.2
+    ("mcp,FDP\n0.1,0.0_1\n", "bad.csv:2:5: error: `0.0_1` is not a number: digits are not grouped "
+                             "with `_` (write `0.01`)"),
+    ("mcp,FDP\n٠.١,0.01\n", "bad.csv:2:1: error: `٠.١` is not a number: write its digits as ASCII 0-9"),
+    ("mcp,FDP\n０.２,0.01\n", "bad.csv:2:1: error: `０.２` is not a number: write its digits as ASCII 0-9"),
     ("mcp,FDP\n0.1,0.01,3\n", "bad.csv:2:10: error: this row has 3 cells, the header 2"),
     ("mcp,FDP\n45,0.01\n", "bad.csv:2:1: error: `45` is larger than 6.283 in magnitude: angles "
                            "are in rad (not degrees?)"),
