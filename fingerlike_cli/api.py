@@ -402,17 +402,28 @@ def export_network(network: Network | str, fmt: str, template_dir=None,
     """:func:`export_files` of the network's G and S; for a network with nonlinear laws,
     C (``c``) or Python (``python``) functions that solve it at a point by Newton's method
     with an iteration cap and a convergence flag (:mod:`~fingerlike_cli.newton_export`)."""
-    from .errors import UsageError
+    from .errors import Diagnostic, NetworkError, UsageError
     from .newton_export import newton_c, newton_python, reduce_network
-    from .torques import actuator_torques, network_tableau, nonlinear_branches
+    from .torques import actuator_torques, branch_location, network_tableau, nonlinear_branches
 
     network = _network(network)
     tableau = network_tableau(network)
-    if not nonlinear_branches(tableau):
+    nonlinear = nonlinear_branches(tableau)
+    if not nonlinear:
         return export_files(actuator_torques(network, tableau), fmt, template_dir, argument)
-    if fmt not in ("c", "python") or template_dir is not None:
+    if fmt not in ("c", "python"):  # what the file holds, not how it was asked: exit 1, located
+        why = ("a MuJoCo tendon is inextensible or a linear spring, so a model cannot hold it"
+               if fmt == "mjcf" else f"there are no symbolic G and S to write as {fmt.upper()}"
+               if fmt == "json" else "there are no symbolic G and S to write as LaTeX")
+        raise NetworkError(Diagnostic(
+            branch_location(tableau, nonlinear[0]),
+            f"the law of branch `{nonlinear[0]}` is not affine: {why}; a network with nonlinear "
+            "laws exports as C or Python functions that solve it by Newton's method (--c, "
+            "--python)", code="nonlinear"))
+    if template_dir is not None:
         raise UsageError("a network with nonlinear laws exports as C or Python Newton "
-                         "functions (--c, --python), without templates", "--" + fmt)
+                         "functions, which take no templates: leave out --template-dir",
+                         "--template-dir")
     return (newton_c if fmt == "c" else newton_python)(network, reduce_network(network))
 
 

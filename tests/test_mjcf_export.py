@@ -30,7 +30,6 @@ from click.testing import CliRunner
 mujoco = pytest.importorskip("mujoco", reason="the `mujoco` package is not installed "
                              "(pip install '.[test]' installs it)")
 
-from helpers.networks import NONLINEAR_BUNDLED  # noqa: E402
 
 from fingerlike_cli import api  # noqa: E402
 from fingerlike_cli.cli import main  # noqa: E402
@@ -431,8 +430,7 @@ def test_the_model_holds_only_what_the_network_implies(tmp_path, name):
                          "inertial", "geom", "site", "tendon", "spatial", "pulley", "actuator", "motor"}
 
 
-@pytest.mark.parametrize("path", [p for p in bundled_networks() if p.stem not in NONLINEAR_BUNDLED],
-                         ids=lambda p: p.stem)
+@pytest.mark.parametrize("path", bundled_networks(), ids=lambda p: p.stem)
 def test_every_bundled_network_exports_or_is_refused_at_a_place(tmp_path, path):
     result = CliRunner().invoke(main, ["export", str(path), "--mjcf", "-o", str(tmp_path / "out")])
     if path.stem in EXPORTABLE_BUNDLED:

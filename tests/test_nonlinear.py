@@ -282,8 +282,12 @@ def test_what_cannot_be_trusted_is_a_located_error(tmp_path, case):
 def test_the_symbolic_path_refuses_a_nonlinear_network(tmp_path, hood):
     result = run("solve", str(hood))
     assert_located_error(result, str(hood), "not affine", "--inputs")
-    result = run("export", str(hood), "--latex", "-o", str(tmp_path))
-    assert result.exit_code == 2 and "Newton functions" in result.output
+    for fmt in ("latex", "json", "mjcf"):  # what the file holds: exit 1, at the nonlinear law
+        result = run("export", str(hood), f"--{fmt}", "-o", str(tmp_path / "out"))
+        assert_located_error(result, str(hood), "is not affine", "(--c, --python)")
+        assert not (tmp_path / "out").exists()
+    result = run("export", str(hood), "--c", "--template-dir", str(tmp_path), "-o", str(tmp_path))
+    assert result.exit_code == 2 and "take no templates" in result.output
 
 
 def test_a_nonlinear_law_may_not_depend_on_the_configuration(tmp_path):
