@@ -91,7 +91,12 @@ def _locate(argument: str) -> str:
 
 
 def _load(argument: str):
-    return api.load(_locate(argument))
+    """The network NETWORK names; the file's own warnings (a pulley's `turn`, lengths that
+    look like mm) on stderr, located, as `check` lists them."""
+    network = api.load(_locate(argument))
+    for warning in getattr(network, "warnings", ()):
+        click.echo(warning.format(), err=True)
+    return network
 
 
 def _values(model, at, velocities: bool = False) -> dict:
@@ -402,8 +407,10 @@ def import_command(model, joints, tendons, pose, ranges, degree, expect, output)
     file is measured moment arms (columns: the joints' angles, each tendon's moment arm)."""
     imported = api.import_file(model, joints, tendons, pose, degree, ranges, expect,
                                name=Path(output).stem if output else None)
-    for line in imported.report:
+    for line in imported.summary:
         click.echo(f"fingerlike: {line}", err=True)
+    for warning in imported.warnings:  # located in the model, as a compiler's are
+        click.echo(warning.format(), err=True)
     if output is None:
         click.echo(imported.text, nl=False)
     else:

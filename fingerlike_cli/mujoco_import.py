@@ -92,7 +92,12 @@ class Imported:
 
     @property
     def report(self) -> list:
-        """Lines for the user: how each tendon was imported, and how well it agrees."""
+        """Lines for the user: :attr:`summary`, then the warnings (``file:line:col: warning: …``)."""
+        return self.summary + [w.format() for w in self.warnings]
+
+    @property
+    def summary(self) -> list:
+        """How each tendon was imported, and how well it agrees."""
         lines = list(self.renamed)
         for t in self.tendons:
             if t.kind == "fitted":
@@ -104,7 +109,7 @@ class Imported:
         if any(t.kind != "fitted" for t in self.tendons):
             lines.append(f"exact tendons: G agrees with MuJoCo's moment arms to "
                          f"{self.exact_agreement:.1e} (relative, on {HELD_OUT} poses)")
-        return lines + [w.format() for w in self.warnings]
+        return lines
 
 
 def identifier(text: str) -> str:

@@ -100,7 +100,7 @@ def test_the_fit_never_sees_the_held_out_rows_and_they_measure_it(tmp_path):
         assert tendon.errors.sample == "held-out rows" and tendon.errors.poses == 8
         assert tendon.errors.rms == pytest.approx(offset, rel=1e-6)
         assert tendon.errors.largest == pytest.approx(offset, rel=1e-6)
-    assert "least squares on 32 rows' moment arms" in imported.text
+    assert "least squares on the moment arms of 32 rows" in imported.text
     # the rows the file says it held out are the ones offset here (data from line 4)
     lines = ", ".join(str(4 + i) for i in held)
     assert f"every 5th data row, 8 rows, lines {lines}" in imported.text
@@ -553,7 +553,7 @@ def test_mujocos_warnings_are_reported_at_the_model_not_logged_into_the_folder(t
     result = cli("import", model, "--joints", "q1", "--tendons", "fx", "-o", "out.yaml",
                  cwd=tmp_path)
     assert result.returncode == 0, result.stderr
-    assert f"fingerlike: {model}:1:1: warning: MuJoCo warned: XML contains a 'NaN'" in result.stderr
+    assert f"{model}:1:1: warning: MuJoCo warned: XML contains a 'NaN'" in result.stderr
     assert sorted(p.name for p in tmp_path.iterdir()) == ["model.xml", "out.yaml"]
 
 

@@ -293,6 +293,9 @@ def test_a_wrong_turn_at_a_finger_pulley_warns(tmp_path, index):
     assert "the long way round" in warning and "check the `turn`" in warning, warning
     assert "1 passed, 0 failed (0 errors, 1 warning)" in done.stdout
     assert cli("check", "--strict", str(path)).returncode == 1
+    solved = cli("solve", str(path))  # solve says it too, on stderr, and solves
+    assert solved.returncode == 0 and solved.stderr.count(": warning: ") == 1, solved.stderr
+    assert warning in solved.stderr.splitlines(), solved.stderr
 
 
 def test_a_wrap_of_more_than_half_a_turn_warns(tmp_path):
