@@ -19,7 +19,7 @@ skipped, no entity is ever expanded (XML's five and numeric references only).  T
 numbers MuJoCo will read from the attributes that place, orient, size and weigh
 bodies, joints, sites and geoms, from tendon coefficients and from equality
 constraints are checked there: finite, and a length within MAX_LENGTH (the bound a
-trajectory CSV's values have): a site at 1e200 m overflows a tendon's length, one
+network file's points have): a site at 1e200 m overflows a tendon's length, one
 at 1e300 m would hang the solver downstream.  Every problem is a located
 :class:`~fingerlike_cli.errors.NetworkError`, all of them at once.
 
@@ -68,10 +68,11 @@ _COUNTED = {"replicate", "composite", "flexcomp"}  # their `count` repeats what 
 
 
 def max_length() -> float:
-    """The largest length (m) a model may give: the bound of a trajectory CSV's values."""
-    from .trajectory import MAX_CSV_MAGNITUDE
+    """The largest length (m) a model may give: a network file's bound on its mechanism's
+    lengths and points (:data:`via_points.MAX_COORDINATE`)."""
+    from .via_points import MAX_COORDINATE
 
-    return MAX_CSV_MAGNITUDE
+    return MAX_COORDINATE
 
 
 @dataclass(eq=False, slots=True)

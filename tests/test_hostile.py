@@ -11,8 +11,11 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
+import sympy
 
+from fingerlike_cli import api
 from fingerlike_cli import check as check_module
 from fingerlike_cli import loader
 from fingerlike_cli.check import check_file
@@ -173,3 +176,67 @@ def test_a_motion_too_fast_for_highs_ends_at_its_limit_naming_the_sample(tmp_pat
     assert (": error: sample 1 of 11 (t = 0 s) of cosine flex-extend, 1e-09 s: HiGHS stopped its "
             "QP at the limit of 100000 iterations or 60 s, without an answer") in run.stderr
     assert "Traceback" not in run.stderr and not (tmp_path / "out").exists()
+
+
+# -- geometry and models that hung: a segment across many joints, FIFOs -------------------
+# (their helpers live beside the other cases of their kind)
+
+from benchmarks.bench_geometry import chain_mjcf, segment_network  # noqa: E402
+from test_import_trust import fifo_only, needs_mujoco, refused, two  # noqa: E402
+from helpers.mujoco_witness import moment_arms  # noqa: E402
+from test_names_geometry_trust import write  # noqa: E402
+
+
+def test_check_of_a_12_link_straight_segment_passes(tmp_path):
+    """A straight segment from the base to the tip of 12 links (`check` took 505 s at 6, all
+    in trigsimp): the length is composed link by link, its size linear in the links
+    (test_names_geometry_trust bounds its operation count)."""
+    path = write(tmp_path, segment_network(12))
+    done = cli("check", str(path))
+    assert done.returncode == 0, done.stdout + done.stderr
+    assert "checked 1 file: 1 passed, 0 failed (0 errors, 0 warnings)" in done.stdout
+
+
+def test_import_of_a_6_joint_mjcf_chain_finishes_and_matches_mujoco(tmp_path):
+    """Its tendon is two sites, on the world and on the last link: one segment across six
+    joints (the import hung in `trigsimp` there)."""
+    pytest.importorskip("mujoco")
+    model = write(tmp_path, chain_mjcf(6), "chain6.xml")
+    out = tmp_path / "chain6.yaml"
+    joints = [f"q{i}" for i in range(1, 7)]
+    done = cli("import", str(model), "--joints", ",".join(joints), "--tendons", "flex",
+               "-o", str(out))
+    assert done.returncode == 0, done.stdout + done.stderr
+    network = api.load(str(out))
+    G = sympy.lambdify(network.configuration_symbols, api.solve(network).G, "numpy")
+    poses = np.random.default_rng(6).uniform(-0.3, 0.3, (10, 6))
+    arms = moment_arms(model, joints, ["flex"], poses)[:, 0, :]
+    got = np.array([np.array(G(*q), dtype=float)[:, 0] for q in poses])
+    np.testing.assert_allclose(got, -arms, rtol=0, atol=1e-12 * np.abs(arms).max())
+
+
+@needs_mujoco
+@fifo_only
+def test_a_fifo_given_as_the_model_is_refused_not_waited_on(tmp_path):
+    """MuJoCo opened it and waited for a writer for ever: files.read_bounded refuses it."""
+    fifo = tmp_path / "pipe.xml"
+    os.mkfifo(fifo)
+    result = cli("import", fifo, "--joints", "q1", "--tendons", "fx", "-o", tmp_path / "out.yaml")
+    assert result.returncode == 1 and "Traceback" not in result.stderr
+    assert result.stderr.startswith(f"{fifo}: error: cannot read the model file: it is a FIFO "
+                                    "(named pipe), not a regular file")
+    assert not (tmp_path / "out.yaml").exists()
+
+
+@needs_mujoco
+@fifo_only
+@pytest.mark.parametrize("element, attribute", [
+    ('<include file="pipe.xml"/>', "the included file `pipe.xml`: it is a FIFO"),
+    ('<asset><mesh name="m" file="pipe.xml"/></asset>', "the file `pipe.xml` is a FIFO"),
+    ('<include file="/dev/zero"/>', "the included file `/dev/zero`: it is a device"),
+])
+def test_a_fifo_or_device_a_model_names_is_refused_where_it_is_named(tmp_path, element, attribute):
+    os.mkfifo(tmp_path / "pipe.xml")
+    text = two(element)
+    value = text.index(element) + element.index('file="') + len('file="')
+    refused(tmp_path, text, "q1", "fx", value, attribute)

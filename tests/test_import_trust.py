@@ -390,31 +390,6 @@ def test_an_equality_constraint_that_does_not_tie_the_import_is_no_error(tmp_pat
 fifo_only = pytest.mark.skipif(not hasattr(os, "mkfifo"), reason="no FIFOs here")
 
 
-@needs_mujoco
-@fifo_only
-def test_a_fifo_given_as_the_model_is_refused_not_waited_on(tmp_path):
-    fifo = tmp_path / "pipe.xml"
-    os.mkfifo(fifo)
-    result = cli("import", fifo, "--joints", "q1", "--tendons", "fx", "-o", tmp_path / "out.yaml")
-    assert result.returncode == 1 and "Traceback" not in result.stderr
-    assert result.stderr.startswith(f"{fifo}: error: cannot read the model file: it is a FIFO "
-                                    "(named pipe), not a regular file")
-    assert not (tmp_path / "out.yaml").exists()
-
-
-@needs_mujoco
-@fifo_only
-@pytest.mark.parametrize("element, attribute", [
-    ('<include file="pipe.xml"/>', "the included file `pipe.xml`: it is a FIFO"),
-    ('<asset><mesh name="m" file="pipe.xml"/></asset>', "the file `pipe.xml` is a FIFO"),
-    ('<include file="/dev/zero"/>', "the included file `/dev/zero`: it is a device"),
-])
-def test_a_fifo_or_device_a_model_names_is_refused_where_it_is_named(tmp_path, element, attribute):
-    os.mkfifo(tmp_path / "pipe.xml")
-    text = two(element)
-    value = text.index(element) + element.index('file="') + len('file="')
-    refused(tmp_path, text, "q1", "fx", value, attribute)
-
 
 @needs_mujoco
 def test_includes_are_read_as_mujoco_splices_them_and_bounded(tmp_path):

@@ -280,10 +280,14 @@ def test_a_cable_past_a_full_turn_round_its_pulley_is_refused_with_the_angle(tmp
                            "-o", str(out)], cwd=tmp_path, env=env, capture_output=True, text=True,
                           encoding="utf-8", timeout=300)
     assert done.returncode == 1 and "Traceback" not in done.stderr and not out.exists()
+    # the file's own warning comes first (a wrap of more than π: check the turn), then the error
+    warnings = [line for line in done.stderr.splitlines(True) if ": warning: " in line]
+    assert len(warnings) == 1 and "check the `turn`" in warnings[0], done.stderr
+    error = done.stderr.replace(warnings[0], "")
     found = re.fullmatch(rf"{re.escape(str(path))}:(\d+):\d+: error: route `cable`: .* round the pulley "
                          r"on `q1` at `q1` = (-?[\d.]+) rad, within the joint's range \[-1, 1\].*"
-                         r"narrow the range to end at (-?[\d.]+), .*\n", done.stderr, re.S)
-    assert found, done.stderr
+                         r"narrow the range to end at (-?[\d.]+), .*\n", error, re.S)
+    assert found, error
     lines = path.read_text().splitlines()
     assert "pulley: q1" in lines[int(found.group(1)) - 1]  # located at the pulley
     # by hand: the cable turns round the axis by (its arc plus) the angles P and Q make at the

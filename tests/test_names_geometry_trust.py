@@ -30,7 +30,7 @@ import numpy as np
 import pytest
 import sympy
 
-from benchmarks.bench_geometry import chain_mjcf, cse_ops, segment_network
+from benchmarks.bench_geometry import cse_ops, segment_network
 from fingerlike_cli import api
 
 REPO_ROOT = Path(__file__).resolve().parents[1]
@@ -138,52 +138,6 @@ def test_a_segment_s_size_grows_linearly_with_the_links(tmp_path):
         assert ops <= 10 * n + 10, (n, ops)
 
 
-def test_check_of_a_12_link_straight_segment_passes(tmp_path):
-    path = write(tmp_path, segment_network(12))
-    done = cli("check", str(path))
-    assert done.returncode == 0, done.stdout + done.stderr
-    assert "checked 1 file: 1 passed, 0 failed (0 errors, 0 warnings)" in done.stdout
-
-
-def mujoco_arms(xml_path, joints, poses):
-    """MuJoCo's ∂L/∂q of the model's one tendon at each pose: (poses, joints)."""
-    mujoco = pytest.importorskip("mujoco")
-    m = mujoco.MjModel.from_xml_path(str(xml_path))
-    d = mujoco.MjData(m)
-    ids = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, j) for j in joints]
-    arms = []
-    for q in poses:
-        d.qpos[:] = 0
-        for j, v in zip(ids, q):
-            d.qpos[m.jnt_qposadr[j]] = v
-        mujoco.mj_forward(m, d)
-        dense = np.zeros(m.nv)
-        flat = np.asarray(d.ten_J).ravel()
-        if hasattr(m, "ten_J_rownnz"):
-            a, k = m.ten_J_rowadr[0], m.ten_J_rownnz[0]
-            dense[m.ten_J_colind[a:a + k]] = flat[a:a + k]
-        else:
-            dense = flat[:m.nv]
-        arms.append([dense[m.jnt_dofadr[j]] for j in ids])
-    return np.array(arms)
-
-
-def test_import_of_a_6_joint_mjcf_chain_finishes_and_matches_mujoco(tmp_path):
-    """Its tendon is two sites, on the world and on the last link: one segment across six
-    joints (the import hung in `trigsimp` there)."""
-    pytest.importorskip("mujoco")
-    model = write(tmp_path, chain_mjcf(6), "chain6.xml")
-    out = tmp_path / "chain6.yaml"
-    joints = [f"q{i}" for i in range(1, 7)]
-    done = cli("import", str(model), "--joints", ",".join(joints), "--tendons", "flex",
-               "-o", str(out))
-    assert done.returncode == 0, done.stdout + done.stderr
-    network = api.load(str(out))
-    G = sympy.lambdify(network.configuration_symbols, api.solve(network).G, "numpy")
-    poses = np.random.default_rng(6).uniform(-0.3, 0.3, (10, 6))
-    arms = mujoco_arms(model, joints, poses)
-    got = np.array([np.array(G(*q), dtype=float)[:, 0] for q in poses])
-    np.testing.assert_allclose(got, -arms, rtol=0, atol=1e-12 * np.abs(arms).max())
 
 
 # -- the zero-length check, whatever the joints a segment spans ------------------------------
