@@ -872,7 +872,7 @@ def _solved_G(text, where, configuration, poses):
                                            "fingerlike import, please report it",
                                            code="internal")) from None
     symbols = [network.symbols[n] for n in configuration]
-    function = sympy.lambdify(symbols, torques.G, "numpy")
+    function = sympy.lambdify(symbols, torques.G, "numpy", cse=True)  # shared terms: a long segment
     return torques, np.array([np.array(function(*q), dtype=float) for q in poses])
 
 

@@ -3,9 +3,8 @@
 Each ``tests/data/bad/*.yaml`` is a small network (a copy of the appendix C
 listing of example 1 or example 3) with one defect, and begins with one
 ``# expect: <line>`` comment per error the CLI must print, the file's path
-written as ``{path}``.  ``fingerlike solve FILE`` runs in a subprocess (as a
-user would run it; ``PYTHONPATH`` points at this checkout so the test works
-installed or not) and must:
+written as ``{path}``.  ``fingerlike solve FILE`` runs in a process of its own (as a
+user would run it: :mod:`helpers.cli_process`) and must:
 
 * exit with code 1 (an invalid or ill-posed network; 3 would be a bug),
 * print no traceback and nothing on stdout,
@@ -21,14 +20,14 @@ test pass, and then the entry must go).
 from __future__ import annotations
 
 import json
-import os
 import re
 import subprocess
-import sys
 from dataclasses import dataclass
 from pathlib import Path
 
 import pytest
+
+from helpers.cli_process import fingerlike
 
 REPO_ROOT = Path(__file__).resolve().parents[1]
 BAD_DIR = Path(__file__).resolve().parent / "data" / "bad"
@@ -51,18 +50,12 @@ class Run:
 
 
 def run_cli(path: Path | str, *args: str) -> Run:
-    """``fingerlike solve PATH ARGS...`` in a subprocess, from the repository root."""
-    env = dict(os.environ)
-    env["PYTHONPATH"] = os.pathsep.join(filter(None, [str(REPO_ROOT), env.get("PYTHONPATH")]))
-    env["PYTHONIOENCODING"] = "utf-8"
-    command = [sys.executable, "-m", "fingerlike_cli.cli", "solve", str(path), *args]
+    """``fingerlike solve PATH ARGS...`` in a process of its own, from the repository root."""
     try:
-        done = subprocess.run(command, cwd=REPO_ROOT, env=env, capture_output=True,
-                              timeout=TIMEOUT)
+        done = fingerlike("solve", str(path), *args, cwd=REPO_ROOT, timeout=TIMEOUT)
     except subprocess.TimeoutExpired:
         pytest.fail(f"`fingerlike solve {path}` did not finish within {TIMEOUT} s (a hang?)")
-    return Run(done.returncode, done.stdout.decode("utf-8", errors="replace"),
-               done.stderr.decode("utf-8", errors="replace"))
+    return Run(done.returncode, done.stdout, done.stderr)
 
 
 def expected_lines(path: Path) -> list[str]:

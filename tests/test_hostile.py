@@ -7,14 +7,13 @@ the cases that need more than one file, a CLI option, or a look at the output.
 
 import json
 import os
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
 import sympy
 
+from helpers.cli_process import fingerlike
 from fingerlike_cli import api
 from fingerlike_cli import check as check_module
 from fingerlike_cli import loader
@@ -27,9 +26,7 @@ EXAMPLE1 = (REPO_ROOT / "networks" / "listings" / "example1.yaml").read_text(enc
 
 
 def cli(*args, cwd=REPO_ROOT):
-    env = dict(os.environ, PYTHONPATH=str(REPO_ROOT), PYTHONIOENCODING="utf-8")
-    return subprocess.run([sys.executable, "-m", "fingerlike_cli.cli", *args], cwd=cwd, env=env,
-                          capture_output=True, text=True, encoding="utf-8", timeout=300)
+    return fingerlike(*args, cwd=cwd)
 
 
 def network(tmp_path, old, new, name="net.yaml") -> Path:
@@ -208,7 +205,7 @@ def test_import_of_a_6_joint_mjcf_chain_finishes_and_matches_mujoco(tmp_path):
                "-o", str(out))
     assert done.returncode == 0, done.stdout + done.stderr
     network = api.load(str(out))
-    G = sympy.lambdify(network.configuration_symbols, api.solve(network).G, "numpy")
+    G = sympy.lambdify(network.configuration_symbols, api.solve(network).G, "numpy", cse=True)
     poses = np.random.default_rng(6).uniform(-0.3, 0.3, (10, 6))
     arms = moment_arms(model, joints, ["flex"], poses)[:, 0, :]
     got = np.array([np.array(G(*q), dtype=float)[:, 0] for q in poses])

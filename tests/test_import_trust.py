@@ -12,14 +12,13 @@ from __future__ import annotations
 import importlib.util
 import os
 import re
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
 import sympy
 
+from helpers.cli_process import fingerlike
 from fingerlike_cli import api
 from fingerlike_cli.errors import FingerlikeError
 
@@ -27,10 +26,8 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 def cli(*args, cwd=None):
-    """``python -m fingerlike_cli.cli ARGS`` in a subprocess, this checkout first on the path."""
-    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(ROOT), os.environ.get("PYTHONPATH", "")])}
-    return subprocess.run([sys.executable, "-m", "fingerlike_cli.cli", *map(str, args)],
-                          capture_output=True, text=True, env=env, cwd=cwd, timeout=300)
+    """``fingerlike ARGS`` in a process of its own, as the user runs it."""
+    return fingerlike(*args, cwd=cwd)
 
 
 def assert_located_error(result, where: str, message: str, output=None):

@@ -12,11 +12,8 @@ spring's message says MuJoCo writes instead, against the network's S.
 from __future__ import annotations
 
 import math
-import os
 import random
 import re
-import subprocess
-import sys
 import xml.etree.ElementTree as ET
 import xml.parsers.expat
 from pathlib import Path
@@ -26,6 +23,8 @@ import pytest
 import sympy
 import yaml
 from click.testing import CliRunner
+
+from helpers.cli_process import fingerlike
 
 mujoco = pytest.importorskip("mujoco", reason="the `mujoco` package is not installed "
                              "(pip install '.[test]' installs it)")
@@ -274,11 +273,7 @@ def test_body_names_mujoco_cannot_hold_are_refused_at_the_link(tmp_path, names, 
 def test_a_cable_past_a_full_turn_round_its_pulley_is_refused_with_the_angle(tmp_path):
     path = write(tmp_path, one_pulley(BACK, "[-1, 1]"))
     out = tmp_path / "out"
-    env = dict(os.environ, PYTHONPATH=os.pathsep.join(filter(None, [str(REPO_ROOT), os.environ.get("PYTHONPATH")])),
-               PYTHONIOENCODING="utf-8")
-    done = subprocess.run([sys.executable, "-m", "fingerlike_cli.cli", "export", str(path), "--mjcf",
-                           "-o", str(out)], cwd=tmp_path, env=env, capture_output=True, text=True,
-                          encoding="utf-8", timeout=300)
+    done = fingerlike("export", path, "--mjcf", "-o", out, cwd=tmp_path)
     assert done.returncode == 1 and "Traceback" not in done.stderr and not out.exists()
     # the file's own warning comes first (a wrap of more than π: check the turn), then the error
     warnings = [line for line in done.stderr.splitlines(True) if ": warning: " in line]

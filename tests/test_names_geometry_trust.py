@@ -21,15 +21,13 @@ No test here times anything.
 
 from __future__ import annotations
 
-import os
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
 import sympy
 
+from helpers.cli_process import fingerlike
 from benchmarks.bench_geometry import cse_ops, segment_network
 from fingerlike_cli import api
 
@@ -37,10 +35,7 @@ REPO_ROOT = Path(__file__).resolve().parents[1]
 
 
 def cli(*args, cwd=REPO_ROOT):
-    env = dict(os.environ, PYTHONIOENCODING="utf-8")
-    env["PYTHONPATH"] = os.pathsep.join(filter(None, [str(REPO_ROOT), env.get("PYTHONPATH")]))
-    return subprocess.run([sys.executable, "-m", "fingerlike_cli.cli", *args], cwd=cwd, env=env,
-                          capture_output=True, text=True, encoding="utf-8", timeout=600)
+    return fingerlike(*args, cwd=cwd)
 
 
 def write(tmp_path, text, name="net.yaml") -> Path:
@@ -108,7 +103,7 @@ def test_a_segment_s_length_is_the_forward_kinematics_distance(tmp_path, n, angl
     spec = random_segment(n, angles, seed=100 * n + len(angles))
     network, route = segment_of(tmp_path, spec)
     q_symbols = network.configuration_symbols
-    length = sympy.lambdify(q_symbols, route.length, "numpy")
+    length = sympy.lambdify(q_symbols, route.length, "numpy", cse=True)
     rng = np.random.default_rng(n)
     for q in rng.uniform(-1.5, 1.5, (20, n)):
         expected = witness_length(spec, q).real
@@ -119,7 +114,7 @@ def test_a_segment_s_length_is_the_forward_kinematics_distance(tmp_path, n, angl
 def test_a_long_segment_s_G_is_minus_the_length_gradient(tmp_path, n, angles):
     spec = random_segment(n, angles, seed=7 * n)
     network, _ = segment_of(tmp_path, spec)
-    G = sympy.lambdify(network.configuration_symbols, api.solve(network).G, "numpy")
+    G = sympy.lambdify(network.configuration_symbols, api.solve(network).G, "numpy", cse=True)
     rng = np.random.default_rng(n + 1)
     for q in rng.uniform(-1.5, 1.5, (5, n)):
         got = np.array(G(*q), dtype=float)[:, 0]
@@ -227,24 +222,36 @@ def warnings_of(done) -> list:
     return [line for line in done.stdout.splitlines() if ": warning: " in line]
 
 
-@pytest.mark.parametrize("index", range(6), ids=lambda i: f"pulley{i + 1}")
-def test_a_wrong_turn_at_a_finger_pulley_warns(tmp_path, index):
-    """Each of via_finger's six joint pulleys, its `turn` flipped: still a legal route (the
-    wrap stays in (0, 2π)), and on main `check` passed without a word while the tendon
-    pulled the joint the other way; now `check` warns at that pulley."""
+def finger_with_a_flipped_turn(tmp_path, index):
+    """via_finger with the `turn` of its pulley ``index`` flipped: (path, line, column)."""
     lines = finger_without_expect()
     line = [i for i, text in enumerate(lines, 1) if "{pulley:" in text][index]
     text = lines[line - 1]
     flipped = text.replace("turn: cw", "turn: ccw") if "turn: cw" in text else \
         text.replace("turn: ccw", "turn: cw")
     lines[line - 1] = flipped
-    path = write(tmp_path, "\n".join(lines) + "\n")
+    return write(tmp_path, "\n".join(lines) + "\n", f"flipped{index}.yaml"), line, flipped.index("{") + 1
+
+
+@pytest.mark.parametrize("index", range(6), ids=lambda i: f"pulley{i + 1}")
+def test_a_wrong_turn_at_a_finger_pulley_warns(tmp_path, index):
+    """Each of via_finger's six joint pulleys, its `turn` flipped: still a legal route (the
+    wrap stays in (0, 2π)), and on main `check` passed without a word while the tendon
+    pulled the joint the other way; now the file warns at that pulley (the commands that
+    print it: the next test)."""
+    path, line, column = finger_with_a_flipped_turn(tmp_path, index)
+    (warning,) = api.load(str(path)).warnings
+    assert warning.severity == "warning" and (warning.location.line, warning.location.col) == \
+        (line, column), warning.format()
+    assert "the long way round" in warning.message and "check the `turn`" in warning.message
+
+
+def test_a_wrong_turn_is_said_by_check_and_solve(tmp_path):
+    path, line, column = finger_with_a_flipped_turn(tmp_path, 0)
     done = cli("check", str(path))
     assert done.returncode == 0, done.stdout + done.stderr
     (warning,) = warnings_of(done)
-    column = flipped.index("{") + 1
     assert warning.startswith(f"{path}:{line}:{column}: warning: route `"), warning
-    assert "the long way round" in warning and "check the `turn`" in warning, warning
     assert "1 passed, 0 failed (0 errors, 1 warning)" in done.stdout
     assert cli("check", "--strict", str(path)).returncode == 1
     solved = cli("solve", str(path))  # solve says it too, on stderr, and solves

@@ -241,10 +241,11 @@ def test_design_marks_unsolved_every_point_where_solve_reports_a_singular_jacobi
     assert data["summary"]["unsolved_points"] == unsolved
     axes = data["grid"]["axes"]
     norms = numpy.array(data["metrics"]["G_norm"], dtype=object)
+    network = api.load("buchner_toe")
     for index in numpy.ndindex(norms.shape):
         at = ",".join(f"{name}={axes[name][k]!r}" for name, k in zip(axes, index))
         try:
-            point = api.solve_at("buchner_toe", at, load)
+            point = api.solve_at(network, at, load)
         except NetworkError as exc:
             assert exc.diagnostics[0].code == "singular-jacobian", exc.diagnostics[0].message
             assert norms[index] is None
