@@ -30,11 +30,11 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
-from .resources import find_network
-from .trajectory import DEFAULT_DURATION, DEFAULT_SAMPLES  # noqa: F401 (the CLI's defaults)
+from .core.resources import find_network
+from .analyses.trajectory import DEFAULT_DURATION, DEFAULT_SAMPLES  # noqa: F401 (the CLI's defaults)
 
 if TYPE_CHECKING:  # the model (YAML, the parser) loads on first use: `--help` stays quick
-    from .model import Network
+    from .network.model import Network
 
 
 # -- networks ---------------------------------------------------------------------------
@@ -46,7 +46,7 @@ def locate(network: str) -> tuple[str, bool]:
 
 def load(network: str) -> Network:
     """Load a network file, or a bundled network by name (``buchner``, ``example1``)."""
-    from .model import load_network
+    from .network.model import load_network
 
     path, _ = find_network(network)
     return load_network(path)
@@ -59,8 +59,8 @@ def _network(network) -> Network:
 def examples() -> list[tuple[str, str]]:
     """(name, title) of every bundled network, usable by name from any folder."""
     from .errors import printable
-    from .loader import load_file
-    from .resources import bundled_names, bundled_networks
+    from .network.loader import load_file
+    from .core.resources import bundled_names, bundled_networks
 
     found = []
     for name, path in zip(bundled_names(), bundled_networks()):
@@ -75,7 +75,7 @@ def examples() -> list[tuple[str, str]]:
 
 def schema() -> dict:
     """The JSON Schema of the network file format (for editors)."""
-    from .schema import network_schema
+    from .network.schema import network_schema
 
     return network_schema()
 
@@ -83,15 +83,15 @@ def schema() -> dict:
 # -- G and S ----------------------------------------------------------------------------
 
 def solve(network: Network | str):
-    """Build the tableau, solve it and return :class:`~fingerlike_cli.torques.Torques`."""
-    from .torques import actuator_torques
+    """Build the tableau, solve it and return :class:`~fingerlike_cli.solver.torques.Torques`."""
+    from .solver.torques import actuator_torques
 
     return actuator_torques(_network(network))
 
 
 def expectation_problems(torques) -> list:
     """How G and S differ from the file's `expect:` block (an empty list when they agree)."""
-    from .expectations import compare_expectation
+    from .solver.expectations import compare_expectation
 
     return compare_expectation(torques.network, torques)
 
@@ -104,11 +104,11 @@ def values(network: Network, given=None, *, fixed_by: str | None = None,
     ``velocities``); ``fixed_by`` names what sets the configuration itself (``"the
     grid"``), so only parameters may be given.  Errors are :class:`UsageError`.
     """
-    from .numeric import AssignmentError, exact_values, parse_assignments
+    from .core.numeric import AssignmentError, exact_values, parse_assignments
 
     extra = ()
     if velocities:
-        from .dynamics import velocity_names
+        from .analyses.dynamics import velocity_names
 
         extra = velocity_names(network)
     if given is None or isinstance(given, str):
@@ -124,7 +124,7 @@ def values(network: Network, given=None, *, fixed_by: str | None = None,
 def outside_ranges(network: Network, exact: dict) -> list:
     """Warnings (:class:`~fingerlike_cli.errors.Diagnostic`) for the joint angles of
     ``exact`` (from :func:`values`) outside their links' `range`, located at the range."""
-    from .numeric import outside_ranges as outside
+    from .core.numeric import outside_ranges as outside
 
     return outside(network, exact)
 
@@ -137,7 +137,7 @@ def evaluate(torques, **given) -> dict:
 
 def evaluate_at(torques, exact: dict) -> dict:
     """``{"G": rows, "S": rows, "at": {name: float}}`` at exact values (from :func:`values`)."""
-    from .numeric import evaluate as evaluate_matrix
+    from .core.numeric import evaluate as evaluate_matrix
 
     network = torques.network
     return {"G": evaluate_matrix(torques.G, network, exact, "G"),
@@ -147,15 +147,15 @@ def evaluate_at(torques, exact: dict) -> dict:
 
 def solve_at(network: Network | str, at=None, inputs=None, method: str | None = None):
     """The tableau solved at one point: every e, x, f, τ, and the local G = ∂τ/∂u and
-    S = τ − G u (:class:`~fingerlike_cli.nonlinear.PointSolution`).
+    S = τ − G u (:class:`~fingerlike_cli.solver.nonlinear.PointSolution`).
 
     ``at``: the configuration and parameters (a mapping or ``--at`` text); ``inputs``:
     the inputs (a mapping or ``--inputs`` text, missing ones 0).  A network with
     nonlinear laws is solved by Newton's method (errors: a located
-    :class:`~fingerlike_cli.nonlinear.NonlinearSolveError`); an affine one exactly,
+    :class:`~fingerlike_cli.solver.nonlinear.NonlinearSolveError`); an affine one exactly,
     G and S as :func:`evaluate_at` gives them, unless ``method="newton"``.
     """
-    from .nonlinear import solve_at as solved_at
+    from .solver.nonlinear import solve_at as solved_at
 
     network = _network(network)
     return solved_at(network, values(network, at), input_values(network, inputs), method)
@@ -163,7 +163,7 @@ def solve_at(network: Network | str, at=None, inputs=None, method: str | None = 
 
 def input_values(network: Network, given=None) -> dict:
     """Exact input values by name: a mapping of numbers, or ``--inputs`` text (UsageError)."""
-    from .numeric import exact_inputs, parse_inputs
+    from .core.numeric import exact_inputs, parse_inputs
 
     if given is None or isinstance(given, str):
         return parse_inputs(given, network)
@@ -173,9 +173,9 @@ def input_values(network: Network, given=None) -> dict:
 def newton_system(network: Network | str, at=None):
     """The network's tableau compiled for Newton's method, parameters fixed from ``at``
     and the file: ``system.solve({"phi1": 0.1, ...}, {"F1": 10, ...})`` for sweeps
-    (:class:`~fingerlike_cli.nonlinear.NewtonSystem`)."""
-    from .nonlinear import NewtonSystem
-    from .torques import network_tableau
+    (:class:`~fingerlike_cli.solver.nonlinear.NewtonSystem`)."""
+    from .solver.nonlinear import NewtonSystem
+    from .solver.torques import network_tableau
 
     network = _network(network)
     return NewtonSystem(network_tableau(network), values(network, at))
@@ -184,7 +184,8 @@ def newton_system(network: Network | str, at=None):
 # -- dynamics ---------------------------------------------------------------------------
 
 def dynamics(network: Network | str):
-    """M(θ), C(θ, θ̇), N(θ) of the network's `mechanism:` (:class:`~fingerlike_cli.mechanics.Dynamics`).
+    """M(θ), C(θ, θ̇), N(θ) of the network's `mechanism:` (a
+    :class:`~fingerlike_cli.geometry.mechanics.Dynamics`).
 
     Rows and columns follow the file's `configuration` (the rows of G and S);
     ``velocities`` are the θ̇ symbols of C, real Symbols named as ``fingerlike dynamics``
@@ -193,9 +194,9 @@ def dynamics(network: Network | str):
     `mechanism:` section raises :class:`~fingerlike_cli.errors.EvaluationError`, located
     at the file.
     """
-    from .dynamics import named_dynamics as named
-    from .dynamics import network_dynamics
-    from .mechanics import Dynamics
+    from .analyses.dynamics import named_dynamics as named
+    from .analyses.dynamics import network_dynamics
+    from .geometry.mechanics import Dynamics
 
     network = _network(network)
     derived = network_dynamics(network)  # θ̇ as Dummies: no name of the file can be one
@@ -206,14 +207,14 @@ def dynamics(network: Network | str):
 
 def named_dynamics(network: Network | str):
     """:func:`dynamics` with θ̇ as symbols named ``<joint>_dot`` (:class:`~dynamics.NamedDynamics`)."""
-    from .dynamics import named_dynamics as named
+    from .analyses.dynamics import named_dynamics as named
 
     return named(_network(network))
 
 
 def evaluate_dynamics(named, exact: dict) -> dict:
     """M, C, N as floats at exact values (from :func:`values` with ``velocities=True``)."""
-    from .dynamics import evaluate_dynamics as evaluated
+    from .analyses.dynamics import evaluate_dynamics as evaluated
 
     return evaluated(named, exact)
 
@@ -228,10 +229,10 @@ def forces(torques, at, torque, bounds=None):
 
     ``at``: values (a mapping or ``--at`` text); ``torque``: one number per joint (or
     ``"0.1,0,0"``); ``bounds``: (low, high) per input, None for open (or ``"F1=0:100"``).
-    Returns :class:`~fingerlike_cli.analysis.ForceDistribution`.
+    Returns :class:`~fingerlike_cli.analyses.analysis.ForceDistribution`.
     """
-    from .analysis import force_distribution, numeric_network
-    from .numeric import parse_bounds, parse_vector
+    from .analyses.analysis import force_distribution, numeric_network
+    from .core.numeric import parse_bounds, parse_vector
 
     network = torques.network if hasattr(torques, "solution") else _network(torques)
     if isinstance(torque, str):
@@ -240,7 +241,7 @@ def forces(torques, at, torque, bounds=None):
         bounds = parse_bounds(bounds, network.inputs)
     torques, nonlinear = _torques_of(torques if hasattr(torques, "solution") else network)
     if nonlinear:  # the local path, from the linearized network's answer
-        from .nonlinear import force_distribution_at
+        from .analyses.nonlinear_forces import force_distribution_at
 
         return force_distribution_at(network, values(network, at), list(torque), bounds,
                                      torques)
@@ -249,7 +250,7 @@ def forces(torques, at, torque, bounds=None):
 
 def workspace(torques, ranges=None, points: int = 9, at=None, progress=None, inputs=None,
               **given):
-    """Workspace metrics (:class:`~fingerlike_cli.analysis.WorkspaceMetrics`) on a grid.
+    """Workspace metrics (:class:`~fingerlike_cli.analyses.analysis.WorkspaceMetrics`) on a grid.
 
     ``torques``: :func:`solve`'s result, or a network (a name or a Network).  ``ranges``:
     (low, high) per configuration variable, or ``--range`` text; missing ones are the
@@ -259,9 +260,9 @@ def workspace(torques, ranges=None, points: int = 9, at=None, progress=None, inp
     method) and linearized; required there, and refused for an affine network, whose G
     and S do not depend on them.
     """
-    from .analysis import workspace_metrics
+    from .analyses.analysis import workspace_metrics
     from .errors import UsageError
-    from .numeric import parse_ranges
+    from .core.numeric import parse_ranges
 
     torques, nonlinear = _torques_of(torques)
     network = torques.network
@@ -277,7 +278,7 @@ def workspace(torques, ranges=None, points: int = 9, at=None, progress=None, inp
     exact = values(network, at if at is not None else given, fixed_by="the grid")
     if not nonlinear:
         return workspace_metrics(torques, ranges, points, exact, progress)
-    from .nonlinear import local_networks
+    from .analyses.nonlinear_forces import local_networks
 
     load = input_values(network, inputs)
     return workspace_metrics(torques, ranges, points, exact, progress,
@@ -287,9 +288,9 @@ def workspace(torques, ranges=None, points: int = 9, at=None, progress=None, inp
 
 def motion(network: Network | str, spec=None):
     """A motion for ``network``: a CSV file, a ``--trajectory`` spec, or None for the
-    memo's 1 s flex-then-extend (:class:`~fingerlike_cli.trajectory.Trajectory`)."""
-    from .motion import default_amplitudes, require_mechanism
-    from .trajectory import load_trajectory
+    memo's 1 s flex-then-extend (:class:`~fingerlike_cli.analyses.trajectory.Trajectory`)."""
+    from .analyses.motion import default_amplitudes, require_mechanism
+    from .analyses.trajectory import load_trajectory
 
     network = _network(network)
     require_mechanism(network)
@@ -298,16 +299,16 @@ def motion(network: Network | str, spec=None):
 
 
 def follow(torques, trajectory=None, bounds=None, at=None, progress=None, **given):
-    """Torques and inputs along a motion (:class:`~fingerlike_cli.motion.MotionForces`).
+    """Torques and inputs along a motion (:class:`~fingerlike_cli.analyses.motion.MotionForces`).
 
     ``torques``: :func:`solve`'s result, or a network (one with nonlinear laws is solved
     sample by sample as a nonlinear program; ``note`` then says the answers are local).
-    ``trajectory``: a :class:`~fingerlike_cli.trajectory.Trajectory`, a ``--trajectory``
+    ``trajectory``: a :class:`~fingerlike_cli.analyses.trajectory.Trajectory`, a ``--trajectory``
     text (``"flex-extend:duration=2"``), or None for the memo's 1 s flex-then-extend;
     ``bounds`` as for :func:`forces`; ``progress(done, total)`` as the motion is solved.
     """
-    from .motion import follow as follow_forces
-    from .numeric import parse_bounds
+    from .analyses.motion import follow as follow_forces
+    from .core.numeric import parse_bounds
 
     torques, nonlinear = _torques_of(torques)
     network = torques.network
@@ -325,8 +326,8 @@ def _torques_of(given):
     Network); for one with nonlinear laws, its linearized network's, and True."""
     if hasattr(given, "solution"):
         return given, False
-    from .nonlinear import symbolic_torques
-    from .torques import network_tableau, nonlinear_branches
+    from .solver.nonlinear import symbolic_torques
+    from .solver.torques import network_tableau, nonlinear_branches
 
     network = _network(given)
     tableau = network_tableau(network)
@@ -335,7 +336,7 @@ def _torques_of(given):
 
 def chain_points(network: Network, trajectory, at=None):
     """The chain's joint positions along ``trajectory`` (for figure 7), (N, n+1, 2)."""
-    from .motion import chain_points as points
+    from .analyses.motion import chain_points as points
 
     return points(network, trajectory, values(network, at, fixed_by="the trajectory"))
 
@@ -360,7 +361,7 @@ def check_report(reports, output_format: str = "text", strict: bool = False):
 
 def drawing(network: Network | str, stage: str = "augmented") -> str:
     """The actuator graph as Graphviz DOT: ``original`` (G°), ``directed`` or ``augmented``."""
-    from .draw import network_dot
+    from .outputs.draw import network_dot
 
     return network_dot(_network(network), stage)
 
@@ -371,14 +372,14 @@ def draw_file(dot_text: str, output) -> str:
     A usable path is checked first (:func:`check_drawing_path`); without Graphviz the
     DOT file is written and :class:`~fingerlike_cli.errors.PartialOutputError` raised.
     """
-    from .draw import render
+    from .outputs.draw import render
 
     return render(dot_text, output)
 
 
 def check_drawing_path(output) -> None:
     """A :class:`UsageError` when ``output`` cannot be a drawing (unknown suffix, no folder)."""
-    from .draw import output_kind
+    from .outputs.draw import output_kind
 
     output_kind(output)
 
@@ -389,10 +390,10 @@ def export_files(torques, fmt: str, template_dir=None, argument: str | None = No
     ``argument``: the network as the user named it, for the files' regeneration line.
     """
     if fmt == "mjcf":  # a MuJoCo model of the network: a format of its own module
-        from .mujoco_export import mjcf_files
+        from .interop.mujoco_export import mjcf_files
 
         return mjcf_files(torques.network)
-    from .export import rendered
+    from .outputs.export import rendered
 
     return rendered(torques, fmt, template_dir, argument)
 
@@ -401,10 +402,10 @@ def export_network(network: Network | str, fmt: str, template_dir=None,
                    argument: str | None = None) -> dict:
     """:func:`export_files` of the network's G and S; for a network with nonlinear laws,
     C (``c``) or Python (``python``) functions that solve it at a point by Newton's method
-    with an iteration cap and a convergence flag (:mod:`~fingerlike_cli.newton_export`)."""
+    with an iteration cap and a convergence flag (:mod:`~fingerlike_cli.outputs.newton_export`)."""
     from .errors import Diagnostic, NetworkError, UsageError
-    from .newton_export import newton_c, newton_python, reduce_network
-    from .torques import actuator_torques, branch_location, network_tableau, nonlinear_branches
+    from .outputs.newton_export import newton_c, newton_python, reduce_network
+    from .solver.torques import actuator_torques, branch_location, network_tableau, nonlinear_branches
 
     network = _network(network)
     tableau = network_tableau(network)
@@ -432,7 +433,7 @@ def write(files: dict, directory=".") -> list:
     the paths written."""
     from pathlib import Path
 
-    from .files import output_folder, write_all
+    from .core.files import output_folder, write_all
 
     folder = Path(directory)
     paths = {folder / name: data for name, data in files.items()}
@@ -445,7 +446,7 @@ def write(files: dict, directory=".") -> list:
 
 def import_mujoco(model, joints, tendons, pose=None, degree: int = 3, ranges=None,
                   expect: bool = False, name: str | None = None):
-    """A network file of an MJCF model's tendons (:class:`~fingerlike_cli.mujoco_import.Imported`).
+    """A network file of an MJCF model's tendons (:class:`~fingerlike_cli.interop.mujoco_import.Imported`).
 
     ``joints``, ``tendons``: names, or ``"a,b"``; ``pose``: the other joints' values
     (``"wrist=0.2"`` or a mapping, default 0); ``ranges``: ``"q1=-1:0"`` or a mapping,
@@ -454,7 +455,7 @@ def import_mujoco(model, joints, tendons, pose=None, degree: int = 3, ranges=Non
     model file's).  ``.text`` is the file, ``.report`` how
     each tendon was made and how well it agrees with MuJoCo.  Needs `mujoco`.
     """
-    from .mujoco_import import import_model
+    from .interop.mujoco_import import import_model
 
     return import_model(model, joints, tendons, pose, degree, ranges, expect, name=name)
 
@@ -462,10 +463,10 @@ def import_mujoco(model, joints, tendons, pose=None, degree: int = 3, ranges=Non
 def import_arms(table, joints, tendons, degree: int = 3, expect: bool = False,
                 name: str | None = None):
     """A network file fitted to measured moment arms, a CSV ``table`` of joint angles (rad)
-    and moment arms ∂L/∂θ (m) (:class:`~fingerlike_cli.mujoco_import.Imported`; the format
+    and moment arms ∂L/∂θ (m) (:class:`~fingerlike_cli.interop.mujoco_import.Imported`; the format
     is in docs/mujoco.md).  Each tendon's route length is a polynomial of total degree
     ``degree`` with constant 0; ``.report`` gives its moment-arm error.  NumPy only."""
-    from .mujoco_import import import_arms as fitted
+    from .interop.mujoco_import import import_arms as fitted
 
     return fitted(table, joints, tendons, degree, expect, name=name)
 

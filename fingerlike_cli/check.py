@@ -17,7 +17,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from .errors import Diagnostic, FingerlikeError, SourceLocation
-from .printing import counted
+from .core.printing import counted
 
 
 @dataclass(frozen=True)
@@ -67,9 +67,9 @@ def check_file(path: str) -> FileReport:
 
 
 def _check_file(path: str) -> FileReport:
-    from .expectations import compare_expectation
-    from .model import load_network
-    from .nonlinear import symbolic_torques
+    from .solver.expectations import compare_expectation
+    from .network.model import load_network
+    from .solver.nonlinear import symbolic_torques
 
     try:
         network = load_network(path)
@@ -91,7 +91,7 @@ def mechanism_warnings(network) -> list:
     mechanism = network.mechanism
     if mechanism is None:
         return []
-    from .motion import mechanism_values
+    from .analyses.motion import mechanism_values
 
     values = {network.symbols[name]: v for name, v in mechanism_values(network).items()}
     found = [Diagnostic(loc, f"{part} uses " + ", ".join(f"`{n}`" for n in names)
@@ -112,7 +112,7 @@ def mechanism_warnings(network) -> list:
         return found
     import numpy
 
-    from .mechanics import mass_matrix
+    from .geometry.mechanics import mass_matrix
 
     at_zero = {network.symbols[link.joint]: 0 for link in mechanism.links}
     M = mass_matrix(mechanism, network.symbols).xreplace({**values, **at_zero})
@@ -128,7 +128,7 @@ def mechanism_warnings(network) -> list:
 
 def reciprocity_warnings(network) -> list:
     """A nonreciprocal network (section 3.4) is legitimate, but worth knowing: a warning."""
-    from .analysis import reciprocity
+    from .analyses.analysis import reciprocity
 
     asymmetric = reciprocity(network)
     if not asymmetric:

@@ -1,7 +1,7 @@
 # A planar three-joint index finger whose tendon geometry is given by points on the
 # bones (as MuJoCo sites and OpenSim path points are), not by hand-written lengths:
 # the tool derives every origin-to-insertion length l(phi) from the `mechanism:`
-# section's forward kinematics (fingerlike_cli/via_points.py) and G = -(dl/dphi)^T
+# section's forward kinematics (fingerlike_cli/geometry/via_points.py) and G = -(dl/dphi)^T
 # column by column (memo sections 3-4).  Three muscles:
 #
 #   F1  flexor (FDP-like), palmar side, over link-fixed VIA POINTS just before and
@@ -23,7 +23,7 @@
 #       (where MuJoCo's pulley branches would start), so both routes share the
 #       points up to it.
 #
-# Conventions (those of buchner.yaml and fingerlike_cli/mechanics.py): the finger
+# Conventions (those of buchner.yaml and fingerlike_cli/geometry/mechanics.py): the finger
 # points along +x when extended (phi = 0); hinge angles phi1 (MCP), phi2 (PIP),
 # phi3 (DIP) are positive counterclockwise = in EXTENSION, so flexion is phi < 0 and
 # the palmar side is -y.  A point's `at` is [x, y] in metres in its body's frame: the

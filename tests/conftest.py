@@ -29,7 +29,7 @@ settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "default"))
 @pytest.fixture(scope="session")
 def listing_network():
     """``listing_network(name)``: the bundled listing ``name`` as a Network, loaded once."""
-    from fingerlike_cli.model import load_network
+    from fingerlike_cli.network.model import load_network
     from helpers.listings import listing_path
 
     return functools.cache(lambda name: load_network(str(listing_path(name))))
@@ -38,6 +38,6 @@ def listing_network():
 @pytest.fixture(scope="session")
 def listing_torques(listing_network):
     """``listing_torques(name)``: the actuator torques of the listing ``name``, solved once."""
-    from fingerlike_cli.torques import actuator_torques
+    from fingerlike_cli.solver.torques import actuator_torques
 
     return functools.cache(lambda name: actuator_torques(listing_network(name)))

@@ -7,10 +7,10 @@ import pytest
 import sympy
 
 from fingerlike_cli import api
-from fingerlike_cli.analysis import (controllability, force_distribution, numeric_network)
-from fingerlike_cli.loader import load_text
-from fingerlike_cli.model import build_network
-from fingerlike_cli.torques import actuator_torques
+from fingerlike_cli.analyses.analysis import (controllability, force_distribution, numeric_network)
+from fingerlike_cli.network.loader import load_text
+from fingerlike_cli.network.model import build_network
+from fingerlike_cli.solver.torques import actuator_torques
 
 from helpers.listings import paper_GS
 
@@ -221,7 +221,7 @@ def test_numbers_no_double_holds_are_usage_errors(args, message):
 
 
 def test_bounds_may_leave_a_side_open():
-    from fingerlike_cli.numeric import parse_bounds
+    from fingerlike_cli.core.numeric import parse_bounds
 
     assert parse_bounds("F1=:5, F2=0:", ["F1", "F2"]) == [(None, 5.0), (0.0, None)]
     assert parse_bounds("F2=pi/2:pi", ["F1", "F2"]) == [(None, None), (1.5707963267948966,
@@ -283,7 +283,7 @@ def test_the_reused_highs_model_answers_as_scipy_linprog():
     from scipy.optimize import linprog
     from scipy.optimize._highspy import _core as scipy_highs
 
-    from fingerlike_cli.linear_programs import LinearPrograms
+    from fingerlike_cli.analyses.linear_programs import LinearPrograms
 
     same_highs = highspy._Highs().version() == scipy_highs._Highs().version()
     solver, rng, solved = LinearPrograms(), numpy.random.default_rng(15), 0
@@ -336,7 +336,7 @@ def test_least_norm_is_the_enumerated_optimum_and_a_wrong_guess_is_not_taken():
     random problems shaped like the force distribution's.  Consecutive problems share a
     shape, so the remembered active set is tried on problems it does not fit: only the
     KKT test stands between it and a wrong answer."""
-    from fingerlike_cli.linear_programs import LinearPrograms
+    from fingerlike_cli.analyses.linear_programs import LinearPrograms
 
     solver, rng = LinearPrograms(), numpy.random.default_rng(16)
     feasible = warm_wrong = 0
@@ -369,7 +369,7 @@ def test_least_norm_is_exact_where_rows_repeat_scale_or_highs_stops_off(case):
     u ≥ 0; lower = upper) must still give the exact KKT point and a remembered active set;
     a row of length 1e4 must not pass a wrong-signed multiplier; and where HiGHS's QP
     stops 1e-4 off its active set the point is mended to the exact optimum."""
-    from fingerlike_cli.linear_programs import LinearPrograms
+    from fingerlike_cli.analyses.linear_programs import LinearPrograms
 
     inf = numpy.inf
     problems = {  # A_ub, b_ub, A_eq, b_eq, lower, upper, the optimum
@@ -400,7 +400,7 @@ def test_least_norm_is_exact_where_rows_repeat_scale_or_highs_stops_off(case):
 
 
 def test_least_norm_refuses_a_nan_problem_warm_or_cold():
-    from fingerlike_cli.linear_programs import LinearPrograms
+    from fingerlike_cli.analyses.linear_programs import LinearPrograms
 
     inf, solver = numpy.inf, LinearPrograms()
 

@@ -37,7 +37,7 @@ def test_integers_and_fractions_stay_exact(example1):
 
 
 def test_a_float32_is_taken_at_what_it_prints():
-    from fingerlike_cli.numeric import exact_number
+    from fingerlike_cli.core.numeric import exact_number
 
     assert exact_number(np.float32(0.1)) == sympy.Rational(1, 10) == exact_number(np.float64(0.1))
 

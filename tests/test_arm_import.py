@@ -170,7 +170,7 @@ def test_every_bad_cell_is_reported_at_once(tmp_path, monkeypatch):
 
 
 def test_a_table_too_large_or_not_utf8_is_an_error(tmp_path, monkeypatch):
-    import fingerlike_cli.trajectory as trajectory
+    import fingerlike_cli.analyses.trajectory as trajectory
 
     monkeypatch.chdir(tmp_path)
     (tmp_path / "bad.csv").write_bytes(b"mcp,FDP\n0.1,\xff\n")

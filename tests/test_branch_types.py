@@ -9,10 +9,10 @@ Schema, the solve (the same G and S as the spring it stands for), and the drawin
 import pytest
 
 from fingerlike_cli import api
-from fingerlike_cli.branch_types import BRANCH_TYPES, BranchType
+from fingerlike_cli.network.branch_types import BRANCH_TYPES, BranchType
 from fingerlike_cli.errors import NetworkError
-from fingerlike_cli.loader import load_text
-from fingerlike_cli.model import build_network
+from fingerlike_cli.network.loader import load_text
+from fingerlike_cli.network.model import build_network
 
 COMPLIANCE = BranchType(
     "compliance", ("compliance",), (), "compliance",

@@ -8,10 +8,10 @@ import pytest
 import yaml
 
 from fingerlike_cli.check import check_file, format_github, format_json, format_text
-from fingerlike_cli.model import load_network
-from fingerlike_cli.resources import bundled_networks
-from fingerlike_cli.schema import network_schema
-from fingerlike_cli.torques import actuator_torques
+from fingerlike_cli.network.model import load_network
+from fingerlike_cli.core.resources import bundled_networks
+from fingerlike_cli.network.schema import network_schema
+from fingerlike_cli.solver.torques import actuator_torques
 
 BUNDLED = bundled_networks()
 
@@ -100,7 +100,7 @@ def test_a_wrong_S_entry_alone_is_reported_by_check_and_solve(tmp_path):
 def test_a_solver_that_breaks_tellegen_is_reported_as_a_bug(monkeypatch, network, branch):
     """Theorem 1: xᵀf = 0 on any solution.  A solver whose f is wrong on one branch (not
     a torque branch, so G, S and `expect:` still agree) must fail `check` on Tellegen."""
-    from fingerlike_cli.solve import Solution
+    from fingerlike_cli.solver.solve import Solution
 
     combination = Solution.combination
 
@@ -209,9 +209,9 @@ def test_check_reports_every_bad_file_with_its_exact_errors(path):
 
 @pytest.mark.parametrize("listing", [False, True])
 def test_example3_is_reciprocal_exactly_when_g12_equals_g21(listing):
-    from fingerlike_cli.analysis import reciprocity
-    from fingerlike_cli.loader import load_text
-    from fingerlike_cli.model import build_network
+    from fingerlike_cli.analyses.analysis import reciprocity
+    from fingerlike_cli.network.loader import load_text
+    from fingerlike_cli.network.model import build_network
 
     folder = Path(BUNDLED[0]).parent / ("listings" if listing else "")
     text = (folder / "example3.yaml").read_text(encoding="utf-8")

@@ -182,7 +182,7 @@ def test_a_count_of_one_in_an_error_takes_the_singular(tmp_path):
 
 
 def test_counted():
-    from fingerlike_cli.printing import counted
+    from fingerlike_cli.core.printing import counted
 
     assert counted(1, "cable") == "1 cable" and counted(0, "cable") == "0 cables"
     assert counted(2, "entry", "entries") == "2 entries" and counted(1, "entry", "entries") == "1 entry"

@@ -34,7 +34,7 @@ def run_subprocess(args, cwd, code=None):
 def parse_back(text, network):
     """An expression string of the JSON output, read with our own safe parser."""
     from fingerlike_cli.errors import SourceLocation
-    from fingerlike_cli.expr import Source, parse_expression
+    from fingerlike_cli.core.expr import Source, parse_expression
 
     return parse_expression(Source(text, SourceLocation("<json>")), network.symbols)
 
@@ -256,7 +256,7 @@ def _example1_with(tmp_path, old, new, filename="variant.yaml"):
 def _json_round_trip(path):
     import sympy
 
-    from fingerlike_cli.model import load_network
+    from fingerlike_cli.network.model import load_network
 
     result = run("solve", str(path), "--format", "json")
     assert result.exit_code == 0, result.output
@@ -283,7 +283,7 @@ def test_json_round_trip_of_non_polynomial_path_lengths(tmp_path, P1, dP1):
     path = _example1_with(tmp_path, "P1: R1*theta + L1", f"P1: {P1}")
     network, G, S = _json_round_trip(path)
     from fingerlike_cli.errors import SourceLocation
-    from fingerlike_cli.expr import Source, parse_expression
+    from fingerlike_cli.core.expr import Source, parse_expression
 
     derivative = parse_expression(Source(dP1, SourceLocation("<hand>")), network.symbols)
     s = network.symbols
@@ -380,7 +380,7 @@ def test_json_is_strict_a_value_no_double_holds_is_refused():
 
 
 def test_json_text_refuses_what_json_cannot_say():
-    from fingerlike_cli.render import json_text
+    from fingerlike_cli.outputs.render import json_text
 
     assert json_text({"a": 1.5}, indent=None) == '{"a": 1.5}'
     with pytest.raises(ValueError):
@@ -392,7 +392,7 @@ def test_a_pole_is_named_with_the_matrix_it_is_in():
 
     from fingerlike_cli import api
     from fingerlike_cli.errors import EvaluationError
-    from fingerlike_cli.numeric import evaluate
+    from fingerlike_cli.core.numeric import evaluate
 
     network = api.load("example1")
     theta = network.symbols["theta"]
@@ -426,7 +426,7 @@ def test_a_large_G_is_listed_by_its_nonzero_entries_in_text(tmp_path, count):
     """Past EVERY_ENTRY entries the text lists the nonzero ones and counts the rest (a
     2490-joint file would otherwise print six million lines of `= 0`); the JSON keeps
     every entry (its contract)."""
-    from fingerlike_cli.render import EVERY_ENTRY
+    from fingerlike_cli.outputs.render import EVERY_ENTRY
 
     path = tmp_path / "parts.yaml"
     path.write_text(one_joint_parts(count))

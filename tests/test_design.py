@@ -8,11 +8,11 @@ import sympy
 from click.testing import CliRunner
 
 from fingerlike_cli import api
-from fingerlike_cli.analysis import (controllability, controllability_margin, numeric_network,
+from fingerlike_cli.analyses.analysis import (controllability, controllability_margin, numeric_network,
                                      workspace_metrics)
 from fingerlike_cli.cli import main
-from fingerlike_cli.plots import workspace_figure
-from fingerlike_cli.torques import actuator_torques
+from fingerlike_cli.outputs.plots import workspace_figure
+from fingerlike_cli.solver.torques import actuator_torques
 from test_analysis import EXAMPLE1, TWO_TENDONS, example1_at, network
 
 BUCHNER_RANGES = [(-1.5, 0.0), (-1.7, 0.0), (-1.3, 0.0)]
@@ -270,7 +270,7 @@ def test_singular_configurations_are_past_the_colour_bar_not_its_top(buchner_met
 def test_a_figure_is_laid_out_once_and_saving_does_not_move_it(buchner_metrics, tmp_path):
     from matplotlib.layout_engine import ConstrainedLayoutEngine
 
-    from fingerlike_cli.plots import rendered
+    from fingerlike_cli.outputs.plots import rendered
 
     figure = workspace_figure(buchner_metrics, "margin")
     assert not isinstance(figure.get_layout_engine(), ConstrainedLayoutEngine)
@@ -302,7 +302,7 @@ def test_measuring_once_changes_no_byte_of_the_workspace_figures(buchner, buchne
     metrics before it left on the shared figure."""
     from pathlib import Path
 
-    from fingerlike_cli.plots import WORKSPACE_PANELS, rendered, workspace_figures
+    from fingerlike_cli.outputs.plots import WORKSPACE_PANELS, rendered, workspace_figures
 
     if shape == "square":  # ticks that differ with the panels' width: the next metric's
         # layout starts where the last one's did, with the ticks that one left behind
@@ -328,7 +328,7 @@ def test_an_affine_network_solved_point_by_point_gives_the_symbolic_metrics(buch
     """local_networks (Newton's method at each point, G = ∂τ/∂u by implicit
     differentiation, Q_c = ∂f_c/∂u) on the affine finger, at an arbitrary load, against
     the metrics of its exact symbolic G, S, P_c and Q_c: the same at every point."""
-    from fingerlike_cli.nonlinear import local_networks
+    from fingerlike_cli.analyses.nonlinear_forces import local_networks
 
     exact = api.values(buchner.network, {}, fixed_by="the grid")
     symbolic = workspace_metrics(buchner, BUCHNER_RANGES, 3)
@@ -342,7 +342,7 @@ def test_an_affine_network_solved_point_by_point_gives_the_symbolic_metrics(buch
     assert (newton.controllable == symbolic.controllable).all()
     # the metrics see Q_c only through its rows' directions (the finger's Q_c is I), so
     # the linearized networks themselves are compared too, P_c included
-    from fingerlike_cli.analysis import compiled_network
+    from fingerlike_cli.analyses.analysis import compiled_network
 
     points = numpy.array([[-0.3, -0.9, -0.2], [-1.2, -0.1, -1.0]])
     for ours, theirs in zip(local_networks(buchner.network, exact, TOE_LOAD)(points),
@@ -396,8 +396,8 @@ def test_design_of_a_nonlinear_network_is_local_to_the_load_it_is_given(tmp_path
 def test_points_where_newton_fails_are_null_and_counted(buchner):
     """A point whose solve fails has no metric (null in design.json), is not
     controllable, is not counted as singular, and the text says how many there were."""
-    from fingerlike_cli.analysis import compiled_network
-    from fingerlike_cli.render import design_json, design_text
+    from fingerlike_cli.analyses.analysis import compiled_network
+    from fingerlike_cli.outputs.render import design_json, design_text
 
     def networks_at(points):
         found = compiled_network(buchner)(points)

@@ -198,10 +198,10 @@ def network_blocks():
 @pytest.mark.parametrize("page, body", network_blocks(),
                          ids=[page_id(p) for p, _ in network_blocks()])
 def test_every_network_shown_solves_to_its_expectation(page, body):
-    from fingerlike_cli.expectations import compare_expectation
-    from fingerlike_cli.loader import load_text
-    from fingerlike_cli.model import build_network
-    from fingerlike_cli.torques import actuator_torques
+    from fingerlike_cli.solver.expectations import compare_expectation
+    from fingerlike_cli.network.loader import load_text
+    from fingerlike_cli.network.model import build_network
+    from fingerlike_cli.solver.torques import actuator_torques
 
     network = build_network(load_text(body, page_id(page)), page_id(page))
     assert network.expect is not None
@@ -209,7 +209,7 @@ def test_every_network_shown_solves_to_its_expectation(page, body):
 
 
 def bundled_file(name: str):
-    from fingerlike_cli.resources import find_network
+    from fingerlike_cli.core.resources import find_network
 
     path, bundled = find_network(name)
     return Path(path) if bundled else None
@@ -257,9 +257,9 @@ def test_a_block_that_claims_to_be_a_bundled_file_holds_what_it_holds(page, body
 
 def test_the_file_format_pages_first_network_is_the_bundled_example1():
     """It says so: the same G and S as `networks/example1.yaml`, which gives attachments."""
-    from fingerlike_cli.loader import load_text
-    from fingerlike_cli.model import build_network, load_network
-    from fingerlike_cli.torques import actuator_torques
+    from fingerlike_cli.network.loader import load_text
+    from fingerlike_cli.network.model import build_network, load_network
+    from fingerlike_cli.solver.torques import actuator_torques
 
     page = ROOT / "docs" / "network-file.md"
     body = next(b for p, b in network_blocks() if p == page and "name: example1_routes" in b)
@@ -272,7 +272,7 @@ def test_the_file_format_pages_first_network_is_the_bundled_example1():
 
 def test_the_file_format_page_documents_every_mechanism_key():
     """Each key of `mechanism:` and of a link, in the tables of its section, with its unit."""
-    from fingerlike_cli.mechanism_section import LINK_KEYS, MECHANISM_KEYS
+    from fingerlike_cli.network.mechanism_section import LINK_KEYS, MECHANISM_KEYS
 
     text = (ROOT / "docs" / "network-file.md").read_text(encoding="utf-8")
     section = text.split("### The mechanism\n", 1)[1].split("\n### ", 1)[0]
@@ -331,8 +331,10 @@ def test_ci_runs_the_readme_test_command_and_the_long_fuzz_run():
 
 def test_the_layout_names_every_module():
     layout = (ROOT / "docs" / "development.md").read_text(encoding="utf-8")
-    modules = [p.stem for p in (ROOT / "fingerlike_cli").glob("*.py") if not p.stem.startswith("_")]
-    missing = [m for m in modules if not re.search(rf"\b{m}\b", layout)]
+    package = ROOT / "fingerlike_cli"
+    modules = [p.stem for p in package.rglob("*.py") if not p.stem.startswith("_")]
+    modules += [p.parent.name + "/" for p in package.glob("*/__init__.py")]
+    missing = [m for m in modules if not re.search(rf"\b{re.escape(m)}(?!\w)", layout)]
     assert not missing, f"docs/development.md's layout does not name {missing}"
 
 

@@ -13,9 +13,9 @@ from pathlib import Path
 import pytest
 from click.testing import CliRunner
 
-from fingerlike_cli import draw as draw_module
-from fingerlike_cli.model import load_network
-from fingerlike_cli.torques import network_tableau
+from fingerlike_cli.outputs import draw as draw_module
+from fingerlike_cli.network.model import load_network
+from fingerlike_cli.solver.torques import network_tableau
 
 ROOT = Path(__file__).resolve().parent.parent
 BUCHNER = ROOT / "networks" / "buchner.yaml"

@@ -15,8 +15,8 @@ from click.testing import CliRunner
 
 from fingerlike_cli import api
 from fingerlike_cli.errors import SourceLocation
-from fingerlike_cli.expr import Source, parse_expression
-from fingerlike_cli.model import load_network
+from fingerlike_cli.core.expr import Source, parse_expression
+from fingerlike_cli.network.model import load_network
 
 ROOT = Path(__file__).resolve().parent.parent
 BUCHNER = ROOT / "networks" / "buchner.yaml"
@@ -152,7 +152,7 @@ def test_at_unknown_name_exits_2_and_latex_refuses_at():
 def test_without_a_mechanism_a_located_error_exit_1():
     result = run("dynamics", "example1")
     assert result.exit_code == 1
-    from fingerlike_cli.resources import find_network
+    from fingerlike_cli.core.resources import find_network
 
     path, _ = find_network("example1")  # the installed copy where the package is installed
     assert f"{path}:1:1: error: `example1` has no `mechanism:` section" in result.stderr

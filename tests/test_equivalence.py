@@ -254,7 +254,7 @@ def test_parts_sharing_only_ring_symbols_get_fields_of_their_own_and_the_same_an
         tmp_path, monkeypatch, a3, groups):
     """Fields of their own for parts that share only symbols of the ring (r, c here):
     every expression is the same, term for term, as when one field holds them all."""
-    from fingerlike_cli import solve as solver
+    from fingerlike_cli.solver import solve as solver
 
     path = shared_symbols_network(tmp_path, a3)
     original = solver._field_groups

@@ -24,11 +24,11 @@ from pathlib import Path
 import pytest
 from click.testing import CliRunner
 
-from fingerlike_cli import export as export_module
-from fingerlike_cli import templating
-from fingerlike_cli.model import load_network
-from fingerlike_cli.resources import bundled_directory, find_network
-from fingerlike_cli.torques import actuator_torques
+from fingerlike_cli.outputs import export as export_module
+from fingerlike_cli.outputs import templating
+from fingerlike_cli.network.model import load_network
+from fingerlike_cli.core.resources import bundled_directory, find_network
+from fingerlike_cli.solver.torques import actuator_torques
 from helpers.networks import affine_bundled
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -492,7 +492,8 @@ def test_json_is_solve_format_json(network_id, tmp_path):
 
 EXPORT_ALL = """
 import sys
-from fingerlike_cli import api, export
+from fingerlike_cli import api
+from fingerlike_cli.outputs import export
 for name in ("buchner", "hood_split"):
     torques = api.solve(name)
     for fmt in export.FORMATS:
@@ -672,7 +673,7 @@ def test_a_failing_user_template_is_a_user_error(tmp_path):
 
 
 def test_a_failed_write_leaves_no_partial_file(tmp_path, monkeypatch, solved):
-    from fingerlike_cli import files
+    from fingerlike_cli.core import files
 
     torques = solved(ROOT / "networks" / "example1.yaml")
     (tmp_path / "example1.py").write_text("old\n")
@@ -696,13 +697,13 @@ def test_a_failed_write_leaves_no_partial_file(tmp_path, monkeypatch, solved):
     ("K_a", "K_{a}"),
 ])
 def test_latex_names_are_the_memos(name, latex):
-    from fingerlike_cli.printing import latex_name
+    from fingerlike_cli.core.printing import latex_name
 
     assert latex_name(name) == latex
 
 
 def test_latex_key_of_a_parameter_wins(solved):
-    from fingerlike_cli.printing import latex_names
+    from fingerlike_cli.core.printing import latex_names
 
     names = latex_names(solved(ROOT / "networks" / "example1.yaml").network)
     assert names["R2p"] == "R'_2" and names["R1"] == "R_{1}" and names["theta"] == r"\theta"

@@ -15,11 +15,11 @@ from pathlib import Path
 
 import pytest
 
-from fingerlike_cli import export as export_module
-from fingerlike_cli import latex_layout
-from fingerlike_cli.model import load_network
-from fingerlike_cli.resources import bundled_directory
-from fingerlike_cli.torques import actuator_torques
+from fingerlike_cli.outputs import export as export_module
+from fingerlike_cli.outputs import latex_layout
+from fingerlike_cli.network.model import load_network
+from fingerlike_cli.core.resources import bundled_directory
+from fingerlike_cli.solver.torques import actuator_torques
 from helpers.networks import affine_bundled
 
 PDFLATEX = shutil.which("pdflatex")

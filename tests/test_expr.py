@@ -4,8 +4,8 @@ import pytest
 import sympy
 
 from fingerlike_cli.errors import SourceLocation
-from fingerlike_cli import expr as expr_module
-from fingerlike_cli.expr import (MAX_EXPANDED_TERMS, MAX_NUMBER_BITS, MAX_SYMBOLIC_EXPONENT,
+from fingerlike_cli.core import expr as expr_module
+from fingerlike_cli.core.expr import (MAX_EXPANDED_TERMS, MAX_NUMBER_BITS, MAX_SYMBOLIC_EXPONENT,
                                  MAX_TREE_NODES, ExpressionError, Source, branch_variable,
                                  parse_equation, parse_expression, parse_number, size_problem,
                                  symbol)
@@ -112,8 +112,8 @@ def test_hostile_input_is_refused_by_a_limit(text):
 
 
 def test_quoted_scalar_columns_point_into_the_text():
-    from fingerlike_cli.loader import load_text
-    from fingerlike_cli.expr import source_of
+    from fingerlike_cli.network.loader import load_text
+    from fingerlike_cli.core.expr import source_of
 
     tree = load_text('v: "1 + nosuch"\n', "q.yaml")
     with pytest.raises(ExpressionError) as info:
@@ -189,7 +189,7 @@ def test_expansion_is_bounded(text, limit):
 
 
 def test_size_problem_counts_the_written_out_tree(monkeypatch):
-    from fingerlike_cli import expr as module
+    from fingerlike_cli.core import expr as module
 
     monkeypatch.setattr(module, "MAX_FUNCTION_DEPTH", 1000)  # the node count alone, here
     d = theta + 1
@@ -201,7 +201,7 @@ def test_size_problem_counts_the_written_out_tree(monkeypatch):
 
 
 def test_size_problem_bounds_nested_functions_and_denominators():
-    from fingerlike_cli.expr import MAX_DENOMINATOR_TERMS, MAX_FUNCTION_DEPTH
+    from fingerlike_cli.core.expr import MAX_DENOMINATOR_TERMS, MAX_FUNCTION_DEPTH
 
     d = theta
     for _ in range(MAX_FUNCTION_DEPTH):

@@ -13,7 +13,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from fingerlike_cli.check import check_file
-from fingerlike_cli.resources import bundled_networks
+from fingerlike_cli.core.resources import bundled_networks
 
 SOURCES = {p.stem if p.parent.name == "networks" else f"listings/{p.stem}": p.read_text()
            for p in bundled_networks()}

@@ -6,9 +6,9 @@ import pytest
 import sympy
 
 from fingerlike_cli.errors import NetworkError
-from fingerlike_cli.loader import load_text
-from fingerlike_cli.model import build_network
-from fingerlike_cli.torques import actuator_torques, network_tableau
+from fingerlike_cli.network.loader import load_text
+from fingerlike_cli.network.model import build_network
+from fingerlike_cli.solver.torques import actuator_torques, network_tableau
 
 
 def network_of(text, path="g.yaml"):
@@ -149,7 +149,7 @@ def test_a_floating_part_of_a_directed_file_suggests_its_hinge():
     from pathlib import Path
 
     from fingerlike_cli.errors import IllPosedError
-    from fingerlike_cli.model import load_network
+    from fingerlike_cli.network.model import load_network
 
     path = Path(__file__).parent / "data" / "bad" / "ill_posed_disconnected.yaml"
     with pytest.raises(IllPosedError) as info:

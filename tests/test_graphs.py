@@ -1,6 +1,6 @@
-"""The graph routines every search of the package uses (:mod:`fingerlike_cli.graphs`)."""
+"""The graph routines every search of the package uses (:mod:`fingerlike_cli.solver.graphs`)."""
 
-from fingerlike_cli.graphs import (UnionFind, adjacency, components, forest_path, search_tree,
+from fingerlike_cli.solver.graphs import (UnionFind, adjacency, components, forest_path, search_tree,
                                    tree_path_between, walk)
 
 #   r --a-- x --b-- y        z (alone)

@@ -16,10 +16,10 @@ import sympy
 from helpers.cli_process import fingerlike
 from fingerlike_cli import api
 from fingerlike_cli import check as check_module
-from fingerlike_cli import loader
+from fingerlike_cli.network import loader
 from fingerlike_cli.check import check_file
 from fingerlike_cli.errors import NetworkError, SourceLocation
-from fingerlike_cli.expr import Source, parse_expression, symbol
+from fingerlike_cli.core.expr import Source, parse_expression, symbol
 
 REPO_ROOT = Path(__file__).resolve().parents[1]
 EXAMPLE1 = (REPO_ROOT / "networks" / "listings" / "example1.yaml").read_text(encoding="utf-8")

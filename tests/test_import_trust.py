@@ -106,7 +106,7 @@ def test_the_fit_never_sees_the_held_out_rows_and_they_measure_it(tmp_path):
 # -- moment-arm fits are bounded by their least-squares matrix -------------------------
 
 def test_a_fit_past_the_design_matrix_bound_is_a_located_error(tmp_path, monkeypatch):
-    import fingerlike_cli.moment_fit as moment_fit
+    import fingerlike_cli.interop.moment_fit as moment_fit
 
     q = np.random.default_rng(3).random((200, 2))
     table = write_arms(tmp_path / "arms.csv", q, cubic_arms(q))
@@ -125,7 +125,7 @@ def test_a_fit_past_the_design_matrix_bound_is_a_located_error(tmp_path, monkeyp
 
 
 def test_the_design_bound_counts_rows_times_monomials():
-    from fingerlike_cli.moment_fit import MAX_DESIGN_ENTRIES, coefficient_count, design_entries
+    from fingerlike_cli.interop.moment_fit import MAX_DESIGN_ENTRIES, coefficient_count, design_entries
 
     # the issue's table: 100 000 rows, 6 joints, degree 6, inside the CSV limits
     assert coefficient_count(6, 6) == 924
@@ -436,7 +436,7 @@ def test_counts_are_bounded_where_they_pass_the_bound(tmp_path, monkeypatch):
     """MuJoCo's time for what <replicate> makes grows as its square (5000 sites: 15 s), so
     at most 1000 are made; at most 50 000 elements in all, refused before MuJoCo reads them;
     and 50 000 objects of a kind once compiled (tested with the bound lowered)."""
-    import fingerlike_cli.mujoco_model as mujoco_model
+    import fingerlike_cli.interop.mujoco_model as mujoco_model
 
     text = two('<worldbody><replicate count="1000" offset="0.001 0 0"><replicate count="1000" '
                'offset="0 0.001 0"><site name="r"/></replicate></replicate></worldbody>')
@@ -503,7 +503,7 @@ def test_a_model_name_the_expressions_reserve_is_renamed_and_says_so(tmp_path, n
 
 @needs_mujoco
 def test_a_file_that_does_not_read_back_is_reported_in_the_model_as_a_bug(tmp_path, monkeypatch):
-    import fingerlike_cli.mujoco_import as mujoco_import
+    import fingerlike_cli.interop.mujoco_import as mujoco_import
 
     real = mujoco_import.network_text
     monkeypatch.setattr(mujoco_import, "network_text",
@@ -776,7 +776,7 @@ WRAP = two().replace('mass="0.02"/>', 'mass="0.02"/><geom name="g1" type="cylind
 @needs_mujoco
 def test_a_fitted_tendon_samples_within_the_design_bound_or_says_how_to_fit_it(tmp_path,
                                                                              monkeypatch):
-    import fingerlike_cli.moment_fit as moment_fit
+    import fingerlike_cli.interop.moment_fit as moment_fit
 
     model = write_model(tmp_path, WRAP)
     # degree 3 over 2 joints: 10 coefficients; 150 poses of a length and 2 moment arms each
@@ -797,7 +797,7 @@ def test_a_fitted_tendon_samples_within_the_design_bound_or_says_how_to_fit_it(t
 
 
 def test_a_fitted_length_too_long_for_a_route_is_an_error_at_the_table(tmp_path, monkeypatch):
-    import fingerlike_cli.expr as expr
+    import fingerlike_cli.core.expr as expr
 
     q = np.random.default_rng(6).random((40, 2))
     table = write_arms(tmp_path / "arms.csv", q, cubic_arms(q), ["# two tendons"])

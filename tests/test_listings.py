@@ -46,7 +46,7 @@ def test_the_files_expect_block_is_the_papers(name, listing_network):
 
 @pytest.mark.parametrize("name", LISTING_NAMES)
 def test_expectation_check_agrees(name, listing_network, listing_torques):
-    from fingerlike_cli.expectations import compare_expectation
+    from fingerlike_cli.solver.expectations import compare_expectation
 
     assert compare_expectation(listing_network(name), listing_torques(name)) == []
 
@@ -75,7 +75,7 @@ def test_example2_gives_example1s_actuator_branch_forces(listing_network, listin
 
 def test_example1_incidence_matrix_is_the_printed_one(listing_network):
     """Section 4.1 prints A_a, rows (1)..(5) then (0), columns b1..b7."""
-    from fingerlike_cli.torques import network_tableau
+    from fingerlike_cli.solver.torques import network_tableau
 
     tableau = network_tableau(listing_network("example1"))
     printed = sympy.Matrix([

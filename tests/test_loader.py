@@ -5,7 +5,7 @@ import os
 import pytest
 
 from fingerlike_cli.errors import NetworkError
-from fingerlike_cli.loader import YMap, YScalar, YSeq, load_text
+from fingerlike_cli.network.loader import YMap, YScalar, YSeq, load_text
 
 
 def messages(text, path="t.yaml"):
@@ -73,7 +73,7 @@ def test_unusable_documents(text, expected):
 
 
 def test_a_network_with_too_many_branches_is_refused():
-    from fingerlike_cli.model import MAX_BRANCHES, build_network
+    from fingerlike_cli.network.model import MAX_BRANCHES, build_network
 
     branches = "".join(f"  b{i}: {{type: displacement, value: 0, between: [o, a]}}\n"
                        for i in range(MAX_BRANCHES + 1))
@@ -91,7 +91,7 @@ def test_a_network_with_too_many_branches_is_refused():
     (lambda p: p.mkdir(), "it is a folder, not a regular file"),
 ])
 def test_only_a_regular_file_is_read(tmp_path, make, message):
-    from fingerlike_cli.loader import load_file
+    from fingerlike_cli.network.loader import load_file
 
     path = tmp_path / "net.yaml"
     make(path)
@@ -120,7 +120,7 @@ def test_the_fast_parsers_empty_value_scan_visits_a_shared_node_once():
     not finish otherwise)."""
     import yaml
 
-    from fingerlike_cli.loader import _has_empty_value
+    from fingerlike_cli.network.loader import _has_empty_value
 
     lines = ["l0: &a0 [x, y]"] + [f"l{k}: &a{k} [*a{k - 1}, *a{k - 1}]" for k in range(1, 41)]
     node = yaml.compose("\n".join(lines) + "\nlast: \n", Loader=yaml.SafeLoader)

@@ -10,8 +10,8 @@ from scipy.integrate import solve_ivp
 from sympy.physics import mechanics as me
 
 from fingerlike_cli.errors import SourceLocation
-from fingerlike_cli.mechanics import derive_dynamics, inverse_dynamics, joint_positions, numeric_model
-from fingerlike_cli.mechanism import Link, Mechanism
+from fingerlike_cli.geometry.mechanics import derive_dynamics, inverse_dynamics, joint_positions, numeric_model
+from fingerlike_cli.geometry.mechanism import Link, Mechanism
 
 LOC = SourceLocation("test.yaml", 1, 1)
 R = sympy.Rational
@@ -303,7 +303,7 @@ def test_joint_positions_at_right_angles():
 
 
 def test_importing_the_module_does_not_import_sympy():
-    code = "import sys, fingerlike_cli.mechanics; print('sympy' in sys.modules, 'numpy' in sys.modules)"
+    code = "import sys, fingerlike_cli.geometry.mechanics; print('sympy' in sys.modules, 'numpy' in sys.modules)"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.split() == ["False", "False"]
 

@@ -32,7 +32,7 @@ mujoco = pytest.importorskip("mujoco", reason="the `mujoco` package is not insta
 
 from fingerlike_cli import api  # noqa: E402
 from fingerlike_cli.cli import main  # noqa: E402
-from fingerlike_cli.resources import bundled_networks  # noqa: E402
+from fingerlike_cli.core.resources import bundled_networks  # noqa: E402
 
 REPO_ROOT = Path(__file__).resolve().parents[1]
 VIA_FINGER = (REPO_ROOT / "networks" / "via_finger.yaml").read_text(encoding="utf-8")

@@ -6,10 +6,10 @@ import pytest
 import sympy
 
 from fingerlike_cli.errors import NetworkError
-from fingerlike_cli.loader import load_text
-from fingerlike_cli.model import build_network
-from fingerlike_cli.torques import actuator_torques
-from fingerlike_cli.resources import bundled_directory
+from fingerlike_cli.network.loader import load_text
+from fingerlike_cli.network.model import build_network
+from fingerlike_cli.solver.torques import actuator_torques
+from fingerlike_cli.core.resources import bundled_directory
 
 LISTINGS = bundled_directory("networks") / "listings"
 
@@ -163,15 +163,15 @@ def test_control_characters_never_reach_the_terminal(tmp_path):
     ("{a", "leaves a brace `{` open"), ("é", "uses `é`"),
 ])
 def test_a_parameters_latex_is_a_symbol_name_only(text, problem):
-    from fingerlike_cli.model import latex_symbol_problem
+    from fingerlike_cli.network.model import latex_symbol_problem
 
     assert latex_symbol_problem(text) == problem
 
 
 def test_the_number_of_distinct_functions_is_bounded(monkeypatch):
     """Each sin(kθ) is a generator of the solver's ring: 6000 of them took minutes."""
-    from fingerlike_cli import model as module
-    from fingerlike_cli.resources import find_network
+    from fingerlike_cli.network import model as module
+    from fingerlike_cli.core.resources import find_network
 
     monkeypatch.setattr(module, "MAX_DISTINCT_FUNCTIONS", 5)
     text = open(find_network("example1")[0], encoding="utf-8").read()

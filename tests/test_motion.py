@@ -9,15 +9,15 @@ import pytest
 from click.testing import CliRunner
 
 from fingerlike_cli import api
-from fingerlike_cli.analysis import compiled_network, force_distribution
+from fingerlike_cli.analyses.analysis import compiled_network, force_distribution
 from fingerlike_cli.cli import main
-from fingerlike_cli.mechanics import derive_dynamics, numeric_model
-from fingerlike_cli.motion import (default_amplitudes, follow, inverse_dynamics_torques,
+from fingerlike_cli.geometry.mechanics import derive_dynamics, numeric_model
+from fingerlike_cli.analyses.motion import (default_amplitudes, follow, inverse_dynamics_torques,
                                    mechanism_values, scaled)
-from fingerlike_cli.plots import angles_torques_figure, configurations_figure, forces_figure
-from fingerlike_cli.resources import find_network
-from fingerlike_cli.trajectory import flex_extend
-from fingerlike_cli.model import load_network
+from fingerlike_cli.outputs.plots import angles_torques_figure, configurations_figure, forces_figure
+from fingerlike_cli.core.resources import find_network
+from fingerlike_cli.analyses.trajectory import flex_extend
+from fingerlike_cli.network.model import load_network
 
 
 @pytest.fixture(scope="module")

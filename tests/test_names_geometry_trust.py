@@ -3,7 +3,7 @@
 * Geometry.  A straight tendon segment across n links is composed from the chain's
   kinematics (partial sums of the joint angles), never simplified: its length is
   checked against a forward kinematics written here in NumPy (no code of
-  :mod:`fingerlike_cli.via_points`) at random configurations to 1e-12, its G against
+  :mod:`fingerlike_cli.geometry.via_points`) at random configurations to 1e-12, its G against
   that witness's complex-step derivative, and a 6-joint MuJoCo chain's import against
   MuJoCo's own moment arms.  The work is bounded by the expression's size, which is
   tested to grow linearly (operations after common-subexpression elimination);
@@ -302,7 +302,7 @@ def test_a_point_or_radius_in_millimetres_warns(tmp_path):
 
 
 def test_no_bundled_network_warns_of_its_geometry():
-    from fingerlike_cli.resources import bundled_networks
+    from fingerlike_cli.core.resources import bundled_networks
 
     for path in bundled_networks():
         assert api.load(str(path)).warnings == (), path.name

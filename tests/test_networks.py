@@ -22,9 +22,9 @@ from pathlib import Path
 import pytest
 import sympy
 
-from fingerlike_cli.expectations import compare_expectation
-from fingerlike_cli.model import load_network
-from fingerlike_cli.nonlinear import symbolic_torques
+from fingerlike_cli.solver.expectations import compare_expectation
+from fingerlike_cli.network.model import load_network
+from fingerlike_cli.solver.nonlinear import symbolic_torques
 
 ROOT = Path(__file__).resolve().parent.parent
 NETWORK_FILES = sorted((ROOT / "networks").glob("*.yaml")) + sorted(

@@ -30,7 +30,7 @@ from click.testing import CliRunner
 from scipy.optimize import root
 
 from fingerlike_cli import api
-from fingerlike_cli.branch_types import tendon_force
+from fingerlike_cli.network.branch_types import tendon_force
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -304,8 +304,8 @@ def test_inputs_are_checked(hood):
 # -- the bundled nonlinear finger ------------------------------------------------------
 
 def test_the_nonlinear_bundled_networks_are_the_listed_ones():
-    from fingerlike_cli.resources import bundled_networks
-    from fingerlike_cli.torques import network_tableau, nonlinear_branches
+    from fingerlike_cli.core.resources import bundled_networks
+    from fingerlike_cli.solver.torques import network_tableau, nonlinear_branches
     from helpers.networks import NONLINEAR_BUNDLED
 
     found = tuple(p.stem for p in bundled_networks()
@@ -441,7 +441,7 @@ def test_a_motion_of_the_nonlinear_finger_is_solved_sample_by_sample():
 def test_a_tendon_law_is_written_in_its_between_order(tmp_path):
     """Written [a, m] it is stretched by the muscle's pull; written [m, a] the tool directs it
     a -> m all the same (flipped), so its law is negated there: it is stretched by a push."""
-    from fingerlike_cli.torques import network_tableau
+    from fingerlike_cli.solver.torques import network_tableau
 
     forward = series(tmp_path, "tendon", ", stiffness: K, toe_length: d")
     backward = str(tmp_path / "backward.yaml")
@@ -480,7 +480,7 @@ def test_a_motions_min_norm_inputs_are_stationary_points_of_the_norm():
 def test_newton_started_from_a_neighbouring_solution_finds_the_same_one():
     """The SQP's solves start from the point solved before, where the network's solution
     is proved unique (buchner_toe): the same solution as from the linearized network."""
-    from fingerlike_cli.nonlinear import NonlinearForces
+    from fingerlike_cli.analyses.nonlinear_forces import NonlinearForces
 
     forces = NonlinearForces(api.load("buchner_toe"), {})
     assert forces.system.monotone
@@ -506,7 +506,7 @@ def test_newton_started_from_a_neighbouring_solution_finds_the_same_one():
 def test_a_network_not_proved_unique_starts_every_solve_from_the_linearized_network(hood):
     """Another start might find another solution of a network whose laws are not shown
     monotone: there each solve starts where a lone solve would."""
-    from fingerlike_cli.nonlinear import NonlinearForces
+    from fingerlike_cli.analyses.nonlinear_forces import NonlinearForces
 
     forces = NonlinearForces(api.load(str(hood)), {})
     forces.system.__dict__["monotone"] = None  # as for a law not shown monotone

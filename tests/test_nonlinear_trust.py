@@ -403,7 +403,7 @@ def test_round_off_below_zero_is_shown_as_zero_and_a_real_push_stays_infeasible(
     push, so no input keeps it taut."""
     import numpy
 
-    from fingerlike_cli.analysis import NumericNetwork, force_distribution
+    from fingerlike_cli.analyses.analysis import NumericNetwork, force_distribution
 
     numeric = NumericNetwork(numpy.array([[1.0]]), numpy.array([0.0]), ("c",),
                              numpy.array([constant]), numpy.array([[0.0]]))
@@ -515,7 +515,7 @@ def test_a_trajectory_csv_refuses_numbers_a_network_file_refuses(tmp_path, cell,
 def no_iterations(monkeypatch):
     """HiGHS's iteration limit lowered to 0 (a fresh instance reads it): every LP and QP
     that needs HiGHS stops at once, as a stuck one stops at the real limit."""
-    from fingerlike_cli import analysis, linear_programs
+    from fingerlike_cli.analyses import analysis, linear_programs
 
     monkeypatch.setattr(linear_programs, "ITERATION_LIMIT", 0)
     monkeypatch.setattr(analysis, "_LINEAR_PROGRAMS", None)

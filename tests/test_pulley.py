@@ -14,9 +14,9 @@ import pytest
 import sympy
 
 from fingerlike_cli.errors import NetworkError
-from fingerlike_cli.loader import load_text
-from fingerlike_cli.model import build_network
-from fingerlike_cli.torques import actuator_torques, network_tableau
+from fingerlike_cli.network.loader import load_text
+from fingerlike_cli.network.model import build_network
+from fingerlike_cli.solver.torques import actuator_torques, network_tableau
 
 from test_graph import HOOK
 
@@ -230,7 +230,7 @@ def test_bad_pulleys_are_located_errors(change, message):
 
 
 def test_the_pulley_is_one_entry_in_the_branch_table():
-    from fingerlike_cli.branch_types import BRANCH_TYPES
+    from fingerlike_cli.network.branch_types import BRANCH_TYPES
 
     pulley = BRANCH_TYPES["pulley"]
     assert pulley.node_keys == ("axle",) and pulley.sides is not None

@@ -1,7 +1,7 @@
 """The route form of `geometry`: lengths stated once, whatever tree the tool picks.
 
 Routes are physical paths with lengths; the tool derives the attachments and loop
-entries of the tree it picks (:mod:`fingerlike_cli.routes`).  Checked here: the
+entries of the tree it picks (:mod:`fingerlike_cli.geometry.routes`).  Checked here: the
 Buchner finger written with routes reproduces the memo's printed G and S; every
 bundled undirected network, rewritten with routes computed from its own solution,
 gives the same G and S for every admissible choice of closing branches; and bad
@@ -16,11 +16,11 @@ import pytest
 import sympy
 
 from fingerlike_cli.errors import NetworkError, SourceLocation
-from fingerlike_cli.graphs import UnionFind
-from fingerlike_cli.loader import load_text
-from fingerlike_cli.model import build_network, load_network
-from fingerlike_cli.routes import Route
-from fingerlike_cli.torques import actuator_torques, network_tableau
+from fingerlike_cli.solver.graphs import UnionFind
+from fingerlike_cli.network.loader import load_text
+from fingerlike_cli.network.model import build_network, load_network
+from fingerlike_cli.geometry.routes import Route
+from fingerlike_cli.solver.torques import actuator_torques, network_tableau
 from helpers.networks import affine_bundled
 
 UNDIRECTED = [p for p in affine_bundled() if p.parent.name == "networks"]
@@ -277,7 +277,7 @@ def test_closing_needs_routes_and_must_close_a_loop():
 
 
 def test_solve_shows_each_length_with_its_tree_path_and_routes():
-    from fingerlike_cli.render import solve_text
+    from fingerlike_cli.outputs.render import solve_text
 
     network = load_network(str(next(p for p in UNDIRECTED if p.stem == "buchner_routes")))
     text = solve_text(network, actuator_torques(network))
@@ -286,8 +286,8 @@ def test_solve_shows_each_length_with_its_tree_path_and_routes():
 
 
 def test_json_and_draw_show_the_routes_too():
-    from fingerlike_cli.draw import diagram
-    from fingerlike_cli.render import solve_json
+    from fingerlike_cli.outputs.draw import diagram
+    from fingerlike_cli.outputs.render import solve_json
 
     network = load_network(str(next(p for p in UNDIRECTED if p.stem == "buchner_routes")))
     lengths = solve_json(network, actuator_torques(network))["summary"]["graph"]["lengths"]
@@ -300,7 +300,7 @@ def test_json_and_draw_show_the_routes_too():
 
 
 def test_routes_and_their_points_are_bounded(monkeypatch):
-    from fingerlike_cli import route_section
+    from fingerlike_cli.network import route_section
 
     monkeypatch.setattr(route_section, "MAX_ROUTES", 1)
     text = routes_case("direct: {path: [m, s], length: r*q}\nround: {path: [m, t, u], length: r*q + 1}\n")

@@ -59,9 +59,9 @@ from hypothesis import strategies as st
 
 from fingerlike_cli.check import check_file
 from fingerlike_cli.errors import IllPosedError, NetworkError, SourceLocation
-from fingerlike_cli.graph import augmented_network
-from fingerlike_cli.model import load_network
-from fingerlike_cli.torques import actuator_torques
+from fingerlike_cli.solver.graph import augmented_network
+from fingerlike_cli.network.model import load_network
+from fingerlike_cli.solver.torques import actuator_torques
 
 REFERENCE = "o"
 

@@ -13,9 +13,9 @@ import sympy
 from benchmarks.scale_networks import (FINGER, chain_document, fingers_within, hand_document,
                                        hand_network, load_finger, network_of, text_of)
 from fingerlike_cli.check import tellegen_problems
-from fingerlike_cli.model import MAX_BRANCHES, load_network
-from fingerlike_cli.solve import node_compliance, solve_tableau
-from fingerlike_cli.torques import actuator_torques, network_tableau
+from fingerlike_cli.network.model import MAX_BRANCHES, load_network
+from fingerlike_cli.solver.solve import node_compliance, solve_tableau
+from fingerlike_cli.solver.torques import actuator_torques, network_tableau
 
 
 @pytest.fixture(scope="module")
@@ -136,7 +136,7 @@ def test_eliminating_a_chain_is_linear_work(monkeypatch):
     """The pivot search looks at an entry again only when its row or column changed: the
     entries examined grow as the chain does (they grew as its square when every remaining
     row was scanned for every pivot: 4× for twice the springs)."""
-    from fingerlike_cli import solve
+    from fingerlike_cli.solver import solve
 
     examined = []
     original = solve.RationalField.is_constant

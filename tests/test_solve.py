@@ -77,8 +77,8 @@ _VARIANT_DIR = tempfile.TemporaryDirectory(prefix="fingerlike-test-")  # removed
 
 @functools.cache
 def _build_case(name, listing_network, listing_torques):
-    from fingerlike_cli.model import load_network
-    from fingerlike_cli.torques import actuator_torques, network_tableau
+    from fingerlike_cli.network.model import load_network
+    from fingerlike_cli.solver.torques import actuator_torques, network_tableau
 
     if name in VARIANTS:
         path = Path(_VARIANT_DIR.name) / f"{name}.yaml"
@@ -286,7 +286,7 @@ def test_theorem2_torque_from_numeric_forces_and_path_length_derivatives(case, s
 
 
 def test_torque_branch_displacements_are_the_files_path_lengths(case):
-    from fingerlike_cli.torques import fingerlike_extensions
+    from fingerlike_cli.solver.torques import fingerlike_extensions
 
     solution, independent = case["solution"], case["independent"]
     branches = independent.torque_branches
@@ -333,7 +333,7 @@ def test_theorem2_from_lemma1_parts(listing):
 
 
 def test_mathematica_equivalents_give_G_and_S(listing):
-    from fingerlike_cli.torques import fingerlike_matrices, fingerlike_torques
+    from fingerlike_cli.solver.torques import fingerlike_matrices, fingerlike_torques
 
     network, solution, torques = listing["network"], listing["solution"], listing["torques"]
     tau = fingerlike_torques(solution, network.torque_branches, network.configuration_symbols)
@@ -345,7 +345,7 @@ def test_mathematica_equivalents_give_G_and_S(listing):
 
 
 def test_fingerlike_matrices_splits_an_affine_tau():
-    from fingerlike_cli.torques import fingerlike_matrices
+    from fingerlike_cli.solver.torques import fingerlike_matrices
 
     a, b, t, u1, u2 = sympy.symbols("a b t u1 u2")
     G, S = fingerlike_matrices([a * u1 + t * (u2 + 1), b * u2 - t ** 2], [u1, u2])

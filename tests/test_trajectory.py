@@ -11,7 +11,7 @@ import numpy
 import pytest
 
 from fingerlike_cli.errors import NetworkError
-from fingerlike_cli.trajectory import (Trajectory, TrajectoryError, flex_extend, load_csv,
+from fingerlike_cli.analyses.trajectory import (Trajectory, TrajectoryError, flex_extend, load_csv,
                                        parse_spec)
 
 NAMES = ("phi1", "phi2", "phi3")
@@ -350,7 +350,7 @@ def test_angles_too_large_to_differentiate_are_an_error_not_zeros(tmp_path):
 def test_help_states_the_true_defaults_without_breaking_a_word():
     from click.testing import CliRunner
 
-    from fingerlike_cli import trajectory as module
+    from fingerlike_cli.analyses import trajectory as module
     from fingerlike_cli.cli import main, trajectory as command
 
     default = module.parse_spec("flex-extend", ("q1",), {"q1": -1.0})
@@ -368,7 +368,7 @@ def test_help_states_the_true_defaults_without_breaking_a_word():
 @pytest.fixture(scope="module")
 def finger_motion():
     from fingerlike_cli import api
-    from fingerlike_cli.motion import chain_points, default_amplitudes, follow
+    from fingerlike_cli.analyses.motion import chain_points, default_amplitudes, follow
 
     buchner = api.solve("buchner")
     network = buchner.network
@@ -380,7 +380,7 @@ def finger_motion():
 def figures(finger_motion):
     import matplotlib.pyplot
 
-    from fingerlike_cli.plots import (angles_torques_figure, configurations_figure,
+    from fingerlike_cli.outputs.plots import (angles_torques_figure, configurations_figure,
                                       forces_figure, sensitivity_figure)
 
     network, motion, points = finger_motion
@@ -462,7 +462,7 @@ def test_the_log_axis_ticks_are_plain_numbers(figures):
         assert "times" not in label and "^" not in label and "$" not in label, label
         float(label)
     # far from 1 the powers of ten stay scientific, and read as such
-    from fingerlike_cli.plots import _plain_log_formatter
+    from fingerlike_cli.outputs.plots import _plain_log_formatter
 
     formatter = _plain_log_formatter()
     formatter.set_axis(axis.yaxis)
@@ -471,7 +471,7 @@ def test_the_log_axis_ticks_are_plain_numbers(figures):
 
 
 def test_rows_and_bytes_are_bounded_by_the_reader(tmp_path, monkeypatch):
-    from fingerlike_cli import trajectory as module
+    from fingerlike_cli.analyses import trajectory as module
 
     t = numpy.linspace(0, 1, 12)
     path = write_csv(tmp_path, ["t", "phi1"], t, numpy.zeros((12, 1)))
@@ -520,7 +520,7 @@ def test_measuring_once_changes_no_byte_of_the_trajectory_figures(finger_motion)
     (a log axis with minor labels among them); plain Matplotlib gives the same bytes."""
     from pathlib import Path
 
-    from fingerlike_cli.plots import (angles_torques_figure, configurations_figure,
+    from fingerlike_cli.outputs.plots import (angles_torques_figure, configurations_figure,
                                       forces_figure, rendered, sensitivity_figure,
                                       trajectory_figures)
 

@@ -31,10 +31,10 @@ from hypothesis import strategies as st
 
 from helpers.listings import LISTING_NAMES, assert_matrix_equal, paper_GS, rename_text, user_names
 from fingerlike_cli.errors import NetworkError
-from fingerlike_cli.expr import RESERVED_NAMES
-from fingerlike_cli.loader import load_text
-from fingerlike_cli.model import build_network
-from fingerlike_cli.torques import actuator_torques, network_tableau
+from fingerlike_cli.core.expr import RESERVED_NAMES
+from fingerlike_cli.network.loader import load_text
+from fingerlike_cli.network.model import build_network
+from fingerlike_cli.solver.torques import actuator_torques, network_tableau
 
 NETWORKS = Path(__file__).resolve().parent.parent / "networks"
 NAMES = LISTING_NAMES  # example1, example2, example3, buchner

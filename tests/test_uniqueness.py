@@ -1,4 +1,4 @@
-"""Global uniqueness of a nonlinear network's solution (fingerlike_cli.uniqueness).
+"""Global uniqueness of a nonlinear network's solution (fingerlike_cli.solver.uniqueness).
 
 The statement is Duffin's argument (Tellegen's theorem for the difference of two
 solutions, every law a source or nondecreasing in its own x and f).  Checked here:
@@ -17,8 +17,8 @@ import sympy
 from scipy.optimize import root
 
 from fingerlike_cli import api
-from fingerlike_cli.branch_types import tendon_force
-from fingerlike_cli.uniqueness import _nonnegative_everywhere
+from fingerlike_cli.network.branch_types import tendon_force
+from fingerlike_cli.solver.uniqueness import _nonnegative_everywhere
 
 from test_nonlinear import VALUES, hood, series  # noqa: F401 (hood: a fixture)
 

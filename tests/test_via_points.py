@@ -6,7 +6,7 @@ kinematics in NumPy (world coordinates of every point), straight-segment distanc
 and for each joint pulley the tangent points found from the geometry (the two
 tangents from a point to a circle, the one the tendon's sense of travel takes) with
 the arc between them, differentiated by central differences with Richardson
-extrapolation.  Nothing of :mod:`fingerlike_cli.via_points` is used for it: only the
+extrapolation.  Nothing of :mod:`fingerlike_cli.geometry.via_points` is used for it: only the
 file's numbers, read with PyYAML.  Then the exact cases (a route on one body, a
 joint pulley's ±r) and the located errors of bad points, through the CLI as a user
 runs it.

@@ -166,7 +166,7 @@ def operations(torques) -> dict:
     """``sympy.count_ops`` of NAME_GS and of NAME_GS_batch (per configuration, once)."""
     import sympy
 
-    from fingerlike_cli import codegen
+    from fingerlike_cli.outputs import codegen
 
     lay = codegen.layout(torques.network)
     blocks = codegen._blocks(torques, lay)
@@ -216,7 +216,8 @@ def main(argv=None) -> int:
     import numpy
     import sympy
 
-    from fingerlike_cli import __version__, export
+    from fingerlike_cli import __version__
+    from fingerlike_cli.outputs import export
 
     args = parse_args(argv)
     found = compiler_and_finger("bench_batch")

@@ -148,8 +148,8 @@ def agree(a, b) -> float:
 
 def compiler_and_finger(program: str):
     """(the C compiler, the solved Buchner finger), or None (said on stderr) without gcc."""
-    from fingerlike_cli.model import load_network
-    from fingerlike_cli.torques import actuator_torques
+    from fingerlike_cli.network.model import load_network
+    from fingerlike_cli.solver.torques import actuator_torques
 
     gcc = shutil.which("gcc") or shutil.which("cc")
     if gcc is None:
@@ -162,7 +162,8 @@ def main(argv=None) -> int:
     import numpy
     import sympy
 
-    from fingerlike_cli import __version__, export
+    from fingerlike_cli import __version__
+    from fingerlike_cli.outputs import export
 
     args = parse_args(argv)
     found = compiler_and_finger("bench_export")

@@ -7,7 +7,7 @@ base to a point on the last link (:func:`segment_network`).  For each n the scri
 times, in this process, after one warm-up run (imports):
 
 * ``load``: reading the file, which derives ℓ(θ) from the points
-  (:mod:`fingerlike_cli.via_points`) and checks that the segment never shrinks to
+  (:mod:`fingerlike_cli.geometry.via_points`) and checks that the segment never shrinks to
   nothing over the joints' ranges (sampled and minimised);
 * ``check``: everything ``fingerlike check`` does (load, solve G = −(∂ℓ/∂θ)ᵀ, the
   mechanism's checks).
@@ -117,7 +117,7 @@ def exponent(ns, times) -> float:
 
 def measure(n: int, folder: Path) -> dict:
     from fingerlike_cli.check import check_file
-    from fingerlike_cli.model import load_network
+    from fingerlike_cli.network.model import load_network
 
     path = folder / f"segment{n}.yaml"
     path.write_text(segment_network(n), encoding="utf-8")

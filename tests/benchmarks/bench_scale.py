@@ -69,7 +69,7 @@ def linsolve_torques(network):
     """(seconds, G, S) with ``sympy.linsolve`` on the dense tableau."""
     import sympy
 
-    from fingerlike_cli.torques import network_tableau
+    from fingerlike_cli.solver.torques import network_tableau
 
     def run():
         tableau = network_tableau(network)
@@ -83,7 +83,7 @@ def linsolve_torques(network):
 
 
 def measure(finger, n: int, args) -> dict:
-    from fingerlike_cli.torques import actuator_torques
+    from fingerlike_cli.solver.torques import actuator_torques
 
     text = text_of(hand_document(finger, n))
     row = {"fingers": n, "load_s": None, "solve_s": None, "dense_lu_s": None,
@@ -104,7 +104,7 @@ def measure(finger, n: int, args) -> dict:
 def measure_chain(n: int, repeat: int) -> dict:
     import sympy
 
-    from fingerlike_cli.torques import actuator_torques
+    from fingerlike_cli.solver.torques import actuator_torques
 
     text = text_of(chain_document(n))
     row = {"springs": n}

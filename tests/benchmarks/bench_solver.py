@@ -59,7 +59,7 @@ def timed(function, *args):
 
 def ours(network, repeat: int):
     """(best seconds, G, S) of the structured solver."""
-    from fingerlike_cli.torques import actuator_torques
+    from fingerlike_cli.solver.torques import actuator_torques
 
     runs = [timed(actuator_torques, network) for _ in range(repeat)]
     seconds = min(s for s, _ in runs)
@@ -85,7 +85,7 @@ def naive_torques(tableau, w):
 
 def dense(network):
     """(LUsolve seconds, total seconds, G, S) of the naive dense baseline."""
-    from fingerlike_cli.torques import network_tableau
+    from fingerlike_cli.solver.torques import network_tableau
 
     def run():
         tableau = network_tableau(network)
@@ -131,7 +131,7 @@ def block_diagonal(single, G1, S1, hand, n: int):
 # -- the benchmark ----------------------------------------------------------------
 
 def measure(finger, single_result, n: int, args) -> dict:
-    from fingerlike_cli.torques import network_tableau
+    from fingerlike_cli.solver.torques import network_tableau
 
     network = hand_network(finger, n)
     layout = network_tableau(network).layout
@@ -204,8 +204,8 @@ def parse_args(argv):
 def main(argv=None) -> int:
     import sympy
 
-    from fingerlike_cli.model import load_network
-    from fingerlike_cli.torques import actuator_torques
+    from fingerlike_cli.network.model import load_network
+    from fingerlike_cli.solver.torques import actuator_torques
 
     args = parse_args(argv)
     finger = load_finger(FINGER)

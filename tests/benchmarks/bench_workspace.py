@@ -29,8 +29,8 @@ import numpy
 import sympy
 
 from fingerlike_cli import api
-from fingerlike_cli.analysis import compiled_network, grid_axes, numeric_network, workspace_metrics
-from fingerlike_cli.numeric import parse_ranges
+from fingerlike_cli.analyses.analysis import compiled_network, grid_axes, numeric_network, workspace_metrics
+from fingerlike_cli.core.numeric import parse_ranges
 
 
 def best(function, repeat):

@@ -147,9 +147,9 @@ def hand_text(n: int, finger_path: Path = FINGER) -> str:
 
 
 def network_of(text: str, path: str):
-    """The :class:`~fingerlike_cli.model.Network` of a generated file's text."""
-    from fingerlike_cli.loader import load_text
-    from fingerlike_cli.model import build_network
+    """The :class:`~fingerlike_cli.network.model.Network` of a generated file's text."""
+    from fingerlike_cli.network.loader import load_text
+    from fingerlike_cli.network.model import build_network
 
     return build_network(load_text(text, path), path)
 

@@ -48,7 +48,7 @@ def _warm() -> None:
     CLI imports SymPy and the pipeline lazily, for a quick ``--help``)."""
     import fingerlike_cli.api  # noqa: F401
     import fingerlike_cli.check  # noqa: F401
-    import fingerlike_cli.torques  # noqa: F401
+    import fingerlike_cli.solver.torques  # noqa: F401
     import sympy  # noqa: F401
 
 

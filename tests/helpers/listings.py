@@ -24,7 +24,7 @@ import sympy
 import yaml
 
 from fingerlike_cli.errors import SourceLocation
-from fingerlike_cli.expr import Source, parse_equation, parse_expression
+from fingerlike_cli.core.expr import Source, parse_equation, parse_expression
 
 ROOT = Path(__file__).resolve().parents[2]  # tests/helpers/listings.py -> the repository
 LISTINGS_DIR = ROOT / "networks" / "listings"
@@ -115,8 +115,8 @@ def assert_matrix_equal(got, expected, what=""):
 # --------------------------------------------------------------------------------
 
 def solve_file(path):
-    from fingerlike_cli.model import load_network
-    from fingerlike_cli.torques import actuator_torques
+    from fingerlike_cli.network.model import load_network
+    from fingerlike_cli.solver.torques import actuator_torques
 
     network = load_network(str(path))
     return network, actuator_torques(network)

@@ -7,7 +7,7 @@ every bundled network through the symbolic path take :func:`affine_bundled`.
 bundled networks with nonlinear laws.
 """
 
-from fingerlike_cli.resources import bundled_networks
+from fingerlike_cli.core.resources import bundled_networks
 
 NONLINEAR_BUNDLED = ("buchner_toe",)
 

@@ -1,0 +1,176 @@
+"""Joint torques (Theorem 2): τ = (D_θ P_a)ᵀ f_a = G(θ) u + S(θ).
+
+:func:`actuator_torques` is the main entry: it solves the tableau of a directed
+network and returns G and S, computed in the solver's exact field.  The three
+functions named after the memo's Mathematica package (appendix B.2) work on any
+:class:`~fingerlike_cli.solver.solve.Solution` and any set of branches:
+:func:`fingerlike_torques`, :func:`fingerlike_extensions`, :func:`fingerlike_matrices`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from ..core.collector import paused
+from .graph import augmented_network
+from ..network.laws import NonlinearLaw
+from .solve import Solution, derivative, needs_symbolic_derivative, solve_tableau
+from .tableau import Tableau, build_tableau
+
+
+@dataclass(frozen=True)
+class Torques:
+    """τ = G u + S at the network's torque branches, with the solution behind it."""
+
+    network: object
+    solution: Solution
+    G: object  # SymPy Matrix, one row per configuration variable, one column per input
+    S: object  # SymPy Matrix (column)
+    torque_branches: tuple
+
+    @property
+    def tau(self):
+        import sympy
+
+        u = sympy.Matrix(self.network.input_symbols)
+        return self.G * u + self.S if u.shape[0] else self.S
+
+
+def network_tableau(network) -> Tableau:
+    """The tableau of ``network``: of G* as written, or, for a network in the undirected
+    form, of the G* that direction assignment and augmentation make (:mod:`graph`)."""
+    if network.is_directed:
+        return build_tableau(network)
+    star, report = augmented_network(network)
+    return build_tableau(star, graph=report, source=network)
+
+
+@paused()
+def actuator_torques(network, tableau: Tableau | None = None) -> Torques:
+    """Build and solve the tableau of ``network``; G and S of Theorem 2."""
+    import sympy
+
+    tableau = tableau or network_tableau(network)
+    refuse_nonlinear(tableau)
+    theta = network.configuration_symbols
+    index = {t: i for i, t in enumerate(theta)}
+    displacement = {a: tableau.torque_displacement(a) for a in tableau.torque_branches}
+    # the configuration variables each displacement depends on, in θ's order: the
+    # Jacobian's other entries are zero and are never computed
+    depends = {a: sorted((t for t in P.free_symbols if t in index), key=index.get)
+               for a, P in displacement.items()}
+    extra = [(a, P) for a, P in displacement.items()]
+    for a, P in displacement.items():  # derivatives the ring cannot take itself
+        if needs_symbolic_derivative(P, depends[a]):
+            extra += [(a, derivative(P, t)) for t in depends[a]]
+    solution = solve_tableau(tableau, extra)
+    # τ = (D_θ P_a)ᵀ f_a: only the nonzero entries of the Jacobian and of Q_f are visited,
+    # so parts of the network that share no configuration variable cost nothing together
+    G_elements: dict = {}
+    S_elements: dict = {}
+    row_domain: dict = {}  # θ_i -> the field of its parts (parts sharing θ_i share a field)
+    for a, P_a in displacement.items():
+        domain = solution.domain_of("f", a)
+        P, Q = solution.affine("f", a)
+        for t in depends[a]:
+            i = index[t]
+            row_domain[i] = domain
+            d = domain.derivative(P_a, t)
+            if not d:
+                continue
+            if P:
+                S_elements[i] = S_elements.get(i, domain.zero) + d * P
+            for j, q in Q.items():
+                G_elements[i, j] = G_elements.get((i, j), domain.zero) + d * q
+    G = sympy.zeros(len(theta), len(network.inputs))
+    for (i, j), g in G_elements.items():
+        G[i, j] = row_domain[i].expression(g)
+    S = sympy.zeros(len(theta), 1)
+    for i, s in S_elements.items():
+        S[i] = row_domain[i].expression(s)
+    _check_printable(tableau, displacement, G, S)
+    return Torques(network, solution, G, S, tableau.torque_branches)
+
+
+def nonlinear_branches(tableau) -> list:
+    """The branches of ``tableau`` whose laws are not affine, in layout order."""
+    return [b for b in tableau.layout.branches if isinstance(tableau.laws[b], NonlinearLaw)]
+
+
+def refuse_nonlinear(tableau) -> None:
+    """The symbolic path (Lemma 1) needs affine laws: a located error naming the first other
+    (:mod:`nonlinear` solves such a network at a point, or its linearization)."""
+    from ..errors import Diagnostic, NetworkError
+
+    names = nonlinear_branches(tableau)
+    if not names:
+        return
+    network = tableau.source or tableau.network
+    raise NetworkError(Diagnostic(
+        branch_location(tableau, names[0]),
+        f"the law of branch `{names[0]}` is not affine"
+        + (f" (nor are those of {', '.join(f'`{n}`' for n in names[1:])})" if names[1:] else "")
+        + ": τ is not G(θ)u + S(θ) with G and S free of u, so there is no symbolic result",
+        code="nonlinear",
+        notes=(f"solve it at a point: fingerlike solve {network.name} --at NAME=VALUE,... "
+               "--inputs INPUT=VALUE,... (Newton's method)",)))
+
+
+def branch_location(tableau, branch):
+    """Where ``branch`` was written (the file's start for a branch the tool added)."""
+    from ..errors import SourceLocation
+
+    for net in (tableau.source, tableau.network):
+        if net is not None and branch in {b.name for b in net.branches}:
+            return net.branch(branch).loc
+    return SourceLocation(tableau.network.path, 1, 1)
+
+
+def _check_printable(tableau, displacement, G, S) -> None:
+    """Every number of G and S must print (the parser bounds the file's numbers, but the
+    solution multiplies them: a 3000-digit stiffness times a 3000-digit moment arm)."""
+    from ..errors import Diagnostic, NetworkError, SourceLocation
+    from ..core.expr import MAX_NUMBER_BITS, _bits
+
+    network = tableau.network
+    theta = network.configuration_symbols
+    for name, matrix in (("G", G), ("S", S)):
+        for (i, j), entry in sorted(matrix.todok().items()):
+            big = [a for a in entry.atoms() if a.is_Rational and _bits(a) > MAX_NUMBER_BITS]
+            if not big:
+                continue
+            where = next((b for b, P in displacement.items() if theta[i] in P.free_symbols),
+                         None)
+            loc = network.branch(where).loc if where is not None else \
+                SourceLocation(network.path, 1, 1)
+            index = f"{i + 1},{j + 1}" if name == "G" else f"{i + 1}"
+            raise NetworkError(Diagnostic(loc, f"{name}[{index}] holds a number too large to "
+                                          f"print (more than {MAX_NUMBER_BITS} bits): the "
+                                          "solution multiplies the file's numbers; choose "
+                                          "smaller units"))
+
+
+def fingerlike_extensions(solution: Solution, branches) -> list:
+    """The displacements x of ``branches`` (``FingerlikeExtensions``)."""
+    return [solution.x[b] for b in branches]
+
+
+def fingerlike_torques(solution: Solution, branches, configuration) -> list:
+    """τ = (D_θ x_B)ᵀ f_B over the given branches (``FingerlikeTorques``)."""
+    import sympy
+
+    x = sympy.Matrix([solution.x[b] for b in branches])
+    f = sympy.Matrix([solution.f[b] for b in branches])
+    jacobian = sympy.Matrix([[derivative(e, t) for t in configuration] for e in x])
+    return list(jacobian.T * f)
+
+
+def fingerlike_matrices(tau, inputs):
+    """Split τ into G and S with τ = S + G u (``FingerlikeMatrices``)."""
+    import sympy
+
+    inputs = list(inputs)
+    rows = [sympy.expand(t) for t in tau]
+    G = sympy.Matrix([[sympy.diff(t, u) for u in inputs] for t in rows])
+    S = sympy.Matrix([t.xreplace({u: sympy.S.Zero for u in inputs}) for t in rows])
+    return G, S
