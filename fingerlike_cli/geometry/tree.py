@@ -10,8 +10,10 @@ same motion:
 
 * **Frames.** The base (MuJoCo's world body) has the identity frame.  A body's frame,
   with all its joints at 0, is its parent's frame moved by ``pos`` and turned by
-  ``rotation`` (a 3×3 rotation matrix, rows in the parent's frame; the file's
-  quaternion, axis-angle, Euler angles or z-axis are turned into it when read).
+  ``rotation``: a point p of the body is at ``pos`` + R p in the parent's frame, R the
+  3×3 rotation matrix (a tuple of its rows; its columns are the body's axes in the
+  parent's frame).  The file's quaternion, axis-angle, Euler angles or z-axis are
+  turned into R when read (:mod:`rotations`).
 * **Joints.** A body's joints act in the order given, each in the body's frame as the
   joints before it left it: a hinge turns the frame by its variable (rad, right hand
   about ``axis``) about the line through ``pos`` along ``axis``; a slide moves it by its
@@ -56,7 +58,7 @@ class Body:
     name: str
     parent: str | None  # the parent body's name; None: the base
     pos: tuple  # 3 numbers, the body's origin in the parent's frame (m)
-    rotation: tuple  # 3 rows of 3: the body's axes in the parent's frame
+    rotation: tuple  # R, 3 rows of 3: a body point p is at pos + R p in the parent's frame
     joints: tuple  # TreeJoint, in the order they act
     loc: SourceLocation
     inertial: Inertial | None = None  # None: massless (a frame that carries others)
