@@ -28,9 +28,8 @@ from pathlib import Path
 import pytest
 
 from helpers.cli_process import fingerlike
+from helpers.paths import BAD_FILES, REPO_ROOT
 
-REPO_ROOT = Path(__file__).resolve().parents[1]
-BAD_DIR = Path(__file__).resolve().parent / "data" / "bad"
 TIMEOUT = 300  # seconds for one CLI run: a guard against hangs, not a speed test
 
 EXPECT_PREFIX = "# expect: "
@@ -95,7 +94,7 @@ def assert_rejected(path: Path, expected: list[str]) -> None:
 
 def _bad_files():
     params = []
-    for path in sorted(BAD_DIR.glob("*.yaml")):
+    for path in sorted(BAD_FILES.glob("*.yaml")):
         marks = ()
         if path.stem in XFAIL:
             marks = (pytest.mark.xfail(reason=XFAIL[path.stem], strict=True),)
@@ -103,10 +102,10 @@ def _bad_files():
     return params
 
 
-BAD_FILES = _bad_files()
+BAD_CASES = _bad_files()
 
 
-@pytest.mark.parametrize("path", BAD_FILES)
+@pytest.mark.parametrize("path", BAD_CASES)
 def test_bad_file_is_rejected_with_located_errors(path):
     expected = expected_lines(path)
     assert expected, f"{path.name} has no `# expect:` line at the top"
@@ -115,10 +114,10 @@ def test_bad_file_is_rejected_with_located_errors(path):
 
 def test_corpus_is_consistent():
     """Every XFAIL entry names a file, and every file's expectations name it by `{path}`."""
-    stems = {p.stem for p in BAD_DIR.glob("*.yaml")}
+    stems = {p.stem for p in BAD_FILES.glob("*.yaml")}
     assert len(stems) >= 20
     assert set(XFAIL) <= stems, sorted(set(XFAIL) - stems)
-    for path in BAD_DIR.glob("*.yaml"):
+    for path in BAD_FILES.glob("*.yaml"):
         for line in expected_lines(path):
             assert line.startswith("{path}:") and ": error: " in line, (path.name, line)
 
@@ -136,7 +135,7 @@ def test_invalid_utf8_written_at_setup(tmp_path):
     assert_rejected(path, ["{path}:2:8: error: the file is not valid UTF-8 (byte 0xe9)"])
 
 
-ILL_POSED = [p for p in BAD_FILES if p.values[0].stem.startswith("ill_posed_")]
+ILL_POSED = [p for p in BAD_CASES if p.values[0].stem.startswith("ill_posed_")]
 
 
 @pytest.mark.parametrize("path", [pytest.param(p.values[0], id=p.id) for p in ILL_POSED])

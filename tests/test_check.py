@@ -12,6 +12,7 @@ from fingerlike_cli.network.model import load_network
 from fingerlike_cli.core.resources import bundled_networks
 from fingerlike_cli.network.schema import network_schema
 from fingerlike_cli.solver.torques import actuator_torques
+from helpers.paths import BAD_FILES, REPO_ROOT
 
 BUNDLED = bundled_networks()
 
@@ -139,7 +140,7 @@ def test_a_cable_that_can_only_push_is_a_warning(tmp_path):
 
 
 def test_report_formats(tmp_path):
-    bad = Path(__file__).parent / "data" / "bad" / "unknown_name.yaml"
+    bad = BAD_FILES / "unknown_name.yaml"
     reports = [check_file(str(BUNDLED[0])), check_file(str(bad))]
     text = format_text(reports)
     assert text.splitlines()[-1] == "checked 2 files: 1 passed, 1 failed (1 error, 0 warnings)"
@@ -166,7 +167,7 @@ def test_check_command_exit_codes_and_formats():
     assert result.stdout.splitlines()[-1] == (f"checked {len(good)} files: {len(good)} passed, "
                                               "0 failed (0 errors, 2 warnings)")  # example 3, both forms
     assert run_cli("check", *good, "--strict").exit_code == 1
-    bad = str(Path(__file__).parent / "data" / "bad" / "unknown_name.yaml")
+    bad = str(BAD_FILES / "unknown_name.yaml")
     result = run_cli("check", good[0], bad, "--format", "github")
     assert result.exit_code == 1
     assert result.stdout.splitlines()[0] == \
@@ -184,16 +185,16 @@ def test_schema_command_prints_the_schema():
 
 
 def test_pre_commit_hook_runs_check():
-    hooks = yaml.safe_load((Path(__file__).parents[1] / ".pre-commit-hooks.yaml").read_text())
+    hooks = yaml.safe_load((REPO_ROOT / ".pre-commit-hooks.yaml").read_text())
     (hook,) = hooks
     assert hook["id"] == "fingerlike-check" and hook["entry"] == "fingerlike check"
 
 
-BAD = Path(__file__).parent / "data" / "bad"
 
 
-@pytest.mark.parametrize("path", sorted(BAD.glob("*.yaml")) + sorted((BAD / "check").glob("*.yaml")),
-                         ids=lambda p: p.relative_to(BAD).as_posix())
+@pytest.mark.parametrize("path", sorted(BAD_FILES.glob("*.yaml"))
+                         + sorted((BAD_FILES / "check").glob("*.yaml")),
+                         ids=lambda p: p.relative_to(BAD_FILES).as_posix())
 def test_check_reports_every_bad_file_with_its_exact_errors(path):
     """`check` gives the same located errors as `solve` on the corpus, and its own on bad/check/."""
     import re

@@ -11,14 +11,14 @@ import os
 import subprocess
 import sys
 from pathlib import Path
+from helpers.paths import REPO_ROOT
 
-ROOT = Path(__file__).resolve().parents[1]
 DESIGN_ARGS = ["design", "example1", "--grid", "3", "--range", "theta=-1:1",
                "--at", "R1=0.01,R2=0.012,R2p=0.001,K=2000,L1=0.3,L2=0.3"]
 
 
 def run_module(args, cwd, **streams):
-    env = {**os.environ, "PYTHONPATH": str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", "")}
+    env = {**os.environ, "PYTHONPATH": str(REPO_ROOT) + os.pathsep + os.environ.get("PYTHONPATH", "")}
     return subprocess.run([sys.executable, "-m", "fingerlike_cli.cli", *args], cwd=cwd, env=env,
                           timeout=600, **streams)
 
@@ -40,7 +40,7 @@ def test_on_a_terminal_the_progress_bar_is_drawn(tmp_path):
         process = subprocess.Popen(
             [sys.executable, "-m", "fingerlike_cli.cli", *DESIGN_ARGS, "-o", "out"], cwd=tmp_path,
             stdout=subprocess.PIPE, stderr=follower,
-            env={**os.environ, "PYTHONPATH": str(ROOT), "COLUMNS": "100"})
+            env={**os.environ, "PYTHONPATH": str(REPO_ROOT), "COLUMNS": "100"})
         os.close(follower)
         seen = b""
         while True:
@@ -225,8 +225,8 @@ def range_location(path: Path, joint: str) -> str:
     raise AssertionError(f"no range for {joint}")
 
 
-VIA_FINGER = ROOT / "networks" / "via_finger.yaml"
-BUCHNER = ROOT / "networks" / "buchner.yaml"
+VIA_FINGER = REPO_ROOT / "networks" / "via_finger.yaml"
+BUCHNER = REPO_ROOT / "networks" / "buchner.yaml"
 
 
 def warnings_of(result) -> list:
@@ -276,7 +276,7 @@ def test_forces_and_a_point_solve_warn_too():
     assert forces.exit_code == 0, forces.output
     assert [w.split(" warning: ")[1] for w in warnings_of(forces)] == [
         "`phi1` = 0.1 is outside its joint's range [-1.571, 0] rad"]
-    toe = ROOT / "networks" / "buchner_toe.yaml"
+    toe = REPO_ROOT / "networks" / "buchner_toe.yaml"
     point = cli("solve", toe, "--at", "phi1=-0.3,phi2=-0.5,phi3=2", "--inputs", "F1=0.5,F2=2")
     assert point.exit_code == 0, point.output
     assert warnings_of(point) == [f"{range_location(toe, 'phi3')}: warning: `phi3` = 2 is outside "
@@ -285,7 +285,7 @@ def test_forces_and_a_point_solve_warn_too():
 
 def test_a_reader_that_stops_reading_is_not_a_bug(tmp_path):
     """`fingerlike examples | head -1`: the pipe closes under the command; no traceback."""
-    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    env = {**os.environ, "PYTHONPATH": str(REPO_ROOT)}
     process = subprocess.Popen([sys.executable, "-m", "fingerlike_cli.cli", "examples"],
                                cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                                env=env)

@@ -13,7 +13,8 @@ import sys
 import pytest
 from click.testing import CliRunner
 
-from helpers.listings import LISTING_NAMES, ROOT, assert_matrix_equal, paper_GS
+from helpers.listings import LISTING_NAMES, assert_matrix_equal, paper_GS
+from helpers.paths import REPO_ROOT
 
 JSON_KEYS = ("configuration", "inputs", "parameters", "parameter_values", "G", "S",
              "torque_branches", "well_posed")
@@ -26,7 +27,7 @@ def run(*args):
 
 
 def run_subprocess(args, cwd, code=None):
-    env = dict(os.environ, PYTHONPATH=str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", ""))
+    env = dict(os.environ, PYTHONPATH=str(REPO_ROOT) + os.pathsep + os.environ.get("PYTHONPATH", ""))
     command = [sys.executable, "-c", code] if code else [sys.executable, "-m", "fingerlike_cli.cli", *args]
     return subprocess.run(command, cwd=cwd, env=env, capture_output=True, text=True, timeout=120)
 
@@ -102,7 +103,7 @@ def test_solve_bundled_name_with_yaml_suffix(tmp_path, monkeypatch):
 
 
 def test_a_file_path_is_not_reported_as_bundled():
-    result = run("solve", str(ROOT / "networks" / "listings" / "example1.yaml"))
+    result = run("solve", str(REPO_ROOT / "networks" / "listings" / "example1.yaml"))
     assert result.exit_code == 0, result.output
     assert "bundled" not in result.stderr
 
@@ -245,7 +246,7 @@ def test_solve_help_does_not_import_sympy(tmp_path):
 # -- JSON round trip of non-polynomial results, --at with file values, ill-posed ----
 
 def _example1_with(tmp_path, old, new, filename="variant.yaml"):
-    text = (ROOT / "networks" / "listings" / "example1.yaml").read_text()
+    text = (REPO_ROOT / "networks" / "listings" / "example1.yaml").read_text()
     text = text.split("\nexpect:")[0] + "\n"
     assert old in text
     path = tmp_path / filename

@@ -37,9 +37,10 @@ import pytest
 import yaml
 from click.testing import CliRunner
 
-ROOT = Path(__file__).resolve().parents[1]
-README = ROOT / "README.md"
-PAGES = [README, *sorted((ROOT / "docs").glob("*.md"))]
+from helpers.paths import REPO_ROOT
+
+README = REPO_ROOT / "README.md"
+PAGES = [README, *sorted((REPO_ROOT / "docs").glob("*.md"))]
 BLOCK = re.compile(r"```(\w*)\n(.*?)```", flags=re.S)
 NEEDS_DOT = re.compile(r"\bdraw\b.*-o\s+\S+\.(svg|png|pdf)\b")
 SKIPPED = {  # commands that need what only the reader has
@@ -90,7 +91,7 @@ def shows(shown: list, printed_text: str) -> bool:
 
 
 def page_id(page: Path) -> str:
-    return str(page.relative_to(ROOT))
+    return str(page.relative_to(REPO_ROOT))
 
 
 def commands():
@@ -137,7 +138,7 @@ def test_every_command_runs_and_prints_what_the_page_shows(empty_folder, page, c
     if NEEDS_DOT.search(command) and shutil.which("dot") is None:
         pytest.skip("Graphviz `dot` is not installed")
     if clone:
-        (empty_folder / "networks").symlink_to(ROOT / "networks")
+        (empty_folder / "networks").symlink_to(REPO_ROOT / "networks")
     result = run_shown(command)
     assert result.exit_code == 0, f"{page_id(page)}: `{command}` exited {result.exit_code}" \
                                   f"{'' if clone else ' (run outside a clone)'}:\n{result.output}"
@@ -229,7 +230,7 @@ def claimed_files():
             if body.startswith("fingerlike: 1") and name and bundled_file(name.group(1)):
                 yield page, body, bundled_file(name.group(1))
             elif named and sentence.endswith(":"):
-                yield page, body, ROOT / "networks" / f"{named[-1]}.yaml"
+                yield page, body, REPO_ROOT / "networks" / f"{named[-1]}.yaml"
 
 
 CLAIMED = list(claimed_files())
@@ -261,10 +262,10 @@ def test_the_file_format_pages_first_network_is_the_bundled_example1():
     from fingerlike_cli.network.model import build_network, load_network
     from fingerlike_cli.solver.torques import actuator_torques
 
-    page = ROOT / "docs" / "network-file.md"
+    page = REPO_ROOT / "docs" / "network-file.md"
     body = next(b for p, b in network_blocks() if p == page and "name: example1_routes" in b)
     shown = actuator_torques(build_network(load_text(body, page_id(page)), page_id(page)))
-    bundled = actuator_torques(load_network(str(ROOT / "networks" / "example1.yaml")))
+    bundled = actuator_torques(load_network(str(REPO_ROOT / "networks" / "example1.yaml")))
     by_name = {s.name: s for s in bundled.G.free_symbols | bundled.S.free_symbols}
     rename = {s: by_name.get(s.name, s) for s in shown.G.free_symbols | shown.S.free_symbols}
     assert shown.G.xreplace(rename) == bundled.G and shown.S.xreplace(rename) == bundled.S
@@ -274,7 +275,7 @@ def test_the_file_format_page_documents_every_mechanism_key():
     """Each key of `mechanism:` and of a link, in the tables of its section, with its unit."""
     from fingerlike_cli.network.mechanism_section import LINK_KEYS, MECHANISM_KEYS
 
-    text = (ROOT / "docs" / "network-file.md").read_text(encoding="utf-8")
+    text = (REPO_ROOT / "docs" / "network-file.md").read_text(encoding="utf-8")
     section = text.split("### The mechanism\n", 1)[1].split("\n### ", 1)[0]
     tables = re.findall(r"((?:^\|.*\|\n)+)", section, flags=re.M)
     assert len(tables) == 2, "the section has a table of the section's keys and one of a link's"
@@ -312,7 +313,7 @@ def test_readme_links_every_page_in_docs():
 
 
 def test_readme_lists_every_dependency_pip_installs():
-    pyproject = (ROOT / "pyproject.toml").read_text()  # no tomllib on Python 3.10
+    pyproject = (REPO_ROOT / "pyproject.toml").read_text()  # no tomllib on Python 3.10
     lists = re.findall(r"^(?:dependencies|test) = \[(.*?)\]", pyproject, flags=re.S | re.M)
     wanted = [name for block in lists for name in re.findall(r'"([A-Za-z0-9_.-]+)', block)]
     assert "matplotlib" in wanted and "hypothesis" in wanted
@@ -322,7 +323,7 @@ def test_readme_lists_every_dependency_pip_installs():
 
 
 def test_ci_runs_the_readme_test_command_and_the_long_fuzz_run():
-    ci = (ROOT / ".ci" / "run").read_text()
+    ci = (REPO_ROOT / ".ci" / "run").read_text()
     assert "pip install '.[test]' && pytest\n" in ci
     assert "--hypothesis-profile=long tests/test_fuzz.py" in ci
     assert "pytest --hypothesis-profile=long tests/test_fuzz.py" in README.read_text()
@@ -330,8 +331,8 @@ def test_ci_runs_the_readme_test_command_and_the_long_fuzz_run():
 
 
 def test_the_layout_names_every_module():
-    layout = (ROOT / "docs" / "development.md").read_text(encoding="utf-8")
-    package = ROOT / "fingerlike_cli"
+    layout = (REPO_ROOT / "docs" / "development.md").read_text(encoding="utf-8")
+    package = REPO_ROOT / "fingerlike_cli"
     modules = [p.stem for p in package.rglob("*.py") if not p.stem.startswith("_")]
     modules += [p.parent.name + "/" for p in package.glob("*/__init__.py")]
     missing = [m for m in modules if not re.search(rf"\b{re.escape(m)}(?!\w)", layout)]
@@ -350,12 +351,12 @@ def project_files() -> list:
     """Every file of the project: git's tracked and new files, or, without git, the tree."""
     try:
         listed = subprocess.run(["git", "ls-files", "-z", "--cached", "--others",
-                                 "--exclude-standard"], cwd=ROOT, capture_output=True,
+                                 "--exclude-standard"], cwd=REPO_ROOT, capture_output=True,
                                 check=True, timeout=60).stdout.decode().split("\0")
-        return sorted(ROOT / name for name in listed if name and (ROOT / name).is_file())
+        return sorted(REPO_ROOT / name for name in listed if name and (REPO_ROOT / name).is_file())
     except (OSError, subprocess.SubprocessError):
-        return sorted(path for path in ROOT.rglob("*") if path.is_file()
-                      and not NOT_PROJECT & set(path.relative_to(ROOT).parts)
+        return sorted(path for path in REPO_ROOT.rglob("*") if path.is_file()
+                      and not NOT_PROJECT & set(path.relative_to(REPO_ROOT).parts)
                       and not any(part.endswith(".egg-info") for part in path.parts))
 
 
@@ -372,7 +373,7 @@ def test_nothing_in_the_project_points_outside_it():
             continue  # a figure: binary
         for number, line in enumerate(text.splitlines(), 1):
             if OUTSIDE.search(line):
-                found.append(f"{path.relative_to(ROOT)}:{number}: {line.strip()}")
+                found.append(f"{path.relative_to(REPO_ROOT)}:{number}: {line.strip()}")
     assert len(project_files()) > 100  # the listing worked
     assert not found, "pointing outside the project:\n" + "\n".join(found)
 
@@ -382,7 +383,7 @@ def test_the_readme_gives_the_measured_suite_time_quiet_and_under_load():
     the two that docs/development.md records, on a quiet machine and under load."""
     duration = r"(\d+ min \d+ s)"
     readme = README.read_text(encoding="utf-8").split("## A tour")[0].replace("\n", " ")
-    development = (ROOT / "docs" / "development.md").read_text(encoding="utf-8").replace("\n", " ")
+    development = (REPO_ROOT / "docs" / "development.md").read_text(encoding="utf-8").replace("\n", " ")
     quiet = re.search(duration + r" (?:on an otherwise|with the machine otherwise) quiet", readme)
     loaded = re.search(duration + r" under a load average of [\d.]+ to [\d.]+", readme)
     assert quiet and loaded, "the README's set-up gives the suite's time quiet and under load"

@@ -16,11 +16,11 @@ from click.testing import CliRunner
 from fingerlike_cli.outputs import draw as draw_module
 from fingerlike_cli.network.model import load_network
 from fingerlike_cli.solver.torques import network_tableau
+from helpers.paths import REPO_ROOT
 
-ROOT = Path(__file__).resolve().parent.parent
-BUCHNER = ROOT / "networks" / "buchner.yaml"
-BUCHNER_LISTING = ROOT / "networks" / "listings" / "buchner.yaml"
-EXAMPLE1 = ROOT / "networks" / "example1.yaml"
+BUCHNER = REPO_ROOT / "networks" / "buchner.yaml"
+BUCHNER_LISTING = REPO_ROOT / "networks" / "listings" / "buchner.yaml"
+EXAMPLE1 = REPO_ROOT / "networks" / "example1.yaml"
 AUGMENTING = ("attach_n1", "attach_n2", "attach_n3", "attach_n4", "close_b10", "close_b13")
 
 _NODE = re.compile(r'^\s*"(?P<name>[^"]+)" \[(?P<attrs>.*)\];$')

@@ -7,7 +7,6 @@ file's name; a network without `mechanism:` is a located error (exit 1).
 """
 
 import json
-from pathlib import Path
 
 import pytest
 import sympy
@@ -17,9 +16,9 @@ from fingerlike_cli import api
 from fingerlike_cli.errors import SourceLocation
 from fingerlike_cli.core.expr import Source, parse_expression
 from fingerlike_cli.network.model import load_network
+from helpers.paths import REPO_ROOT
 
-ROOT = Path(__file__).resolve().parent.parent
-BUCHNER = ROOT / "networks" / "buchner.yaml"
+BUCHNER = REPO_ROOT / "networks" / "buchner.yaml"
 
 
 def run(*args):

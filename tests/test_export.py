@@ -30,8 +30,8 @@ from fingerlike_cli.network.model import load_network
 from fingerlike_cli.core.resources import bundled_directory, find_network
 from fingerlike_cli.solver.torques import actuator_torques
 from helpers.networks import affine_bundled
+from helpers.paths import REPO_ROOT
 
-ROOT = Path(__file__).resolve().parent.parent
 NETWORKS = affine_bundled()  # a nonlinear network has no symbolic export
 NETWORK_IDS = [str(p.relative_to(bundled_directory("networks")).with_suffix("")) for p in NETWORKS]
 GCC = shutil.which("gcc") or shutil.which("cc")
@@ -333,7 +333,7 @@ def test_c_compiles_strictly_and_matches_sympy(network_id, path, tmp_path, solve
 
 
 def test_c_text_multiplies_out_powers_and_prints_exact_doubles(solved, functions_path):
-    buchner = export_module.render_c(solved(ROOT / "networks" / "buchner.yaml"))
+    buchner = export_module.render_c(solved(REPO_ROOT / "networks" / "buchner.yaml"))
     source, header = buchner["buchner.c"], buchner["buchner.h"]
     assert "pow(" not in source  # phi2**3 and R12p**2 are multiplied out
     assert "(theta[1]*theta[1]*theta[1])" in source
@@ -360,7 +360,7 @@ def test_c_batch_computes_what_depends_on_p_alone_before_its_loop(solved):
     theta, G and S."""
     import re
 
-    source = export_module.render_c(solved(ROOT / "networks" / "buchner.yaml"))["buchner.c"]
+    source = export_module.render_c(solved(REPO_ROOT / "networks" / "buchner.yaml"))["buchner.c"]
     function = source[source.index("void buchner_GS_batch("):]
     function = function[:function.index("\n}\n")]
     head, loop = function.split("for (k = 0; k < n; ++k, theta += 3, G += 15, S += 3) {")
@@ -376,7 +376,7 @@ def symbolic_buchner(tmp_path) -> Path:
     """The Buchner finger with its parameter values taken out (every parameter `{}`)."""
     import re
 
-    text = (ROOT / "networks" / "buchner.yaml").read_text(encoding="utf-8")
+    text = (REPO_ROOT / "networks" / "buchner.yaml").read_text(encoding="utf-8")
     block = text[text.index("\nparameters:\n"):text.index("\ndefinitions:")]
     stripped = "\nparameters:\n" + "".join(
         f"  {name}: {{}}\n" for name in re.findall(r"^  (\w+):", block, flags=re.M))
@@ -387,7 +387,7 @@ def symbolic_buchner(tmp_path) -> Path:
 
 
 def test_c_header_gives_the_file_values_when_all_are_there(solved, tmp_path):
-    header = export_module.render_c(solved(ROOT / "networks" / "planar_arm.yaml"))["planar_arm.h"]
+    header = export_module.render_c(solved(REPO_ROOT / "networks" / "planar_arm.yaml"))["planar_arm.h"]
     assert "#define planar_arm_P_FILE { 0.012, 0.01, 0.012, 0.006, 0.01, 5000.0, " in header
     assert "P_FILE" not in export_module.render_c(solved(symbolic_buchner(tmp_path)))[
         "buchner.h"]
@@ -447,7 +447,7 @@ def test_python_single_and_batched_match_sympy(network_id, path, tmp_path, solve
 def test_python_defaults_to_the_file_values_and_names_the_missing_ones(tmp_path, solved):
     import numpy
 
-    arm = solved(ROOT / "networks" / "planar_arm.yaml")
+    arm = solved(REPO_ROOT / "networks" / "planar_arm.yaml")
     module = import_generated(export_module.export(arm, "python", tmp_path)[0], "planar_arm")
     values = [float(p.value) for p in arm.network.parameters]
     assert list(module.PARAMETER_VALUES.values()) == values
@@ -507,7 +507,7 @@ def test_exports_are_byte_identical_across_runs_and_hash_seeds(tmp_path):
         folder = tmp_path / f"seed{seed}"
         folder.mkdir()
         env = dict(os.environ, PYTHONHASHSEED=str(seed),
-                   PYTHONPATH=str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", ""))
+                   PYTHONPATH=str(REPO_ROOT) + os.pathsep + os.environ.get("PYTHONPATH", ""))
         result = subprocess.run([sys.executable, "-c", EXPORT_ALL, str(folder)], cwd=tmp_path,
                                 env=env, capture_output=True, text=True, timeout=300)
         assert result.returncode == 0, result.stderr
@@ -564,7 +564,7 @@ def test_the_regeneration_line_names_the_network_as_given_and_works(fmt, given, 
     monkeypatch.chdir(tmp_path)
     if given == "path":  # a relative path with a space: quoted for the shell
         (tmp_path / "my nets").mkdir()
-        source = ROOT / "networks" / "listings" / "example1.yaml"
+        source = REPO_ROOT / "networks" / "listings" / "example1.yaml"
         (tmp_path / "my nets" / "one.yaml").write_text(source.read_text(encoding="utf-8"))
         given = "my nets/one.yaml"
     result = run("export", given, f"--{fmt}", "-o", "first")
@@ -675,7 +675,7 @@ def test_a_failing_user_template_is_a_user_error(tmp_path):
 def test_a_failed_write_leaves_no_partial_file(tmp_path, monkeypatch, solved):
     from fingerlike_cli.core import files
 
-    torques = solved(ROOT / "networks" / "example1.yaml")
+    torques = solved(REPO_ROOT / "networks" / "example1.yaml")
     (tmp_path / "example1.py").write_text("old\n")
 
     def failing_replace(src, dst):
@@ -705,7 +705,7 @@ def test_latex_names_are_the_memos(name, latex):
 def test_latex_key_of_a_parameter_wins(solved):
     from fingerlike_cli.core.printing import latex_names
 
-    names = latex_names(solved(ROOT / "networks" / "example1.yaml").network)
+    names = latex_names(solved(REPO_ROOT / "networks" / "example1.yaml").network)
     assert names["R2p"] == "R'_2" and names["R1"] == "R_{1}" and names["theta"] == r"\theta"
 
 
@@ -783,7 +783,7 @@ int main(void)
 def mechanism_path(tmp_path_factory):
     """Buchner with mechanism numbers that are parameters (p moves M, C, N) and its
     configuration shuffled (rows follow `configuration`, not the links)."""
-    text = (ROOT / "networks" / "buchner.yaml").read_text(encoding="utf-8")
+    text = (REPO_ROOT / "networks" / "buchner.yaml").read_text(encoding="utf-8")
     for old, new in (("configuration: [phi1, phi2, phi3]", "configuration: [phi2, phi3, phi1]"),
                      ("parameters:\n", "parameters:\n  L1m: 0.0436\n  m1: 1.55e-2\n  I3: 1.7e-7\n"
                       "  gx: 0\n  gy: -9.81\n  c2: 0.5\n"),
@@ -836,7 +836,7 @@ def dynamics_cases(network, seed, count=CASES):
 @pytest.mark.skipif(GCC is None, reason="no C compiler")
 @pytest.mark.parametrize("which", ["buchner", "mechanism"])
 def test_c_dynamics_match_sympy(which, tmp_path, solved, mechanism_path):
-    torques = solved(ROOT / "networks" / "buchner.yaml" if which == "buchner" else mechanism_path)
+    torques = solved(REPO_ROOT / "networks" / "buchner.yaml" if which == "buchner" else mechanism_path)
     network = torques.network
     compile_c(torques, tmp_path)  # the strict compile of NAME.c, and the G/S driver
     name = network.name
@@ -869,7 +869,7 @@ def test_c_dynamics_match_sympy(which, tmp_path, solved, mechanism_path):
 def test_python_dynamics_single_and_batched_match_sympy(which, tmp_path, solved, mechanism_path):
     import numpy
 
-    torques = solved(ROOT / "networks" / "buchner.yaml" if which == "buchner" else mechanism_path)
+    torques = solved(REPO_ROOT / "networks" / "buchner.yaml" if which == "buchner" else mechanism_path)
     network = torques.network
     module = import_generated(export_module.export(torques, "python", tmp_path)[0],
                               network.name + which)
@@ -889,7 +889,7 @@ def test_python_dynamics_single_and_batched_match_sympy(which, tmp_path, solved,
 
 
 def test_networks_without_a_mechanism_export_no_dynamics(solved):
-    arm = solved(ROOT / "networks" / "planar_arm.yaml")
+    arm = solved(REPO_ROOT / "networks" / "planar_arm.yaml")
     assert arm.network.mechanism is None
     source = export_module.render_c(arm)["planar_arm.c"]
     module = export_module.render_python(arm)["planar_arm.py"]

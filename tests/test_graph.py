@@ -9,6 +9,7 @@ from fingerlike_cli.errors import NetworkError
 from fingerlike_cli.network.loader import load_text
 from fingerlike_cli.network.model import build_network
 from fingerlike_cli.solver.torques import actuator_torques, network_tableau
+from helpers.paths import BAD_FILES
 
 
 def network_of(text, path="g.yaml"):
@@ -146,12 +147,11 @@ def test_fixed_branches_are_never_flipped():
 
 
 def test_a_floating_part_of_a_directed_file_suggests_its_hinge():
-    from pathlib import Path
 
     from fingerlike_cli.errors import IllPosedError
     from fingerlike_cli.network.model import load_network
 
-    path = Path(__file__).parent / "data" / "bad" / "ill_posed_disconnected.yaml"
+    path = BAD_FILES / "ill_posed_disconnected.yaml"
     with pytest.raises(IllPosedError) as info:
         actuator_torques(load_network(str(path)))
     (diagnostic,) = info.value.diagnostics

@@ -20,8 +20,8 @@ from fingerlike_cli.network import loader
 from fingerlike_cli.check import check_file
 from fingerlike_cli.errors import NetworkError, SourceLocation
 from fingerlike_cli.core.expr import Source, parse_expression, symbol
+from helpers.paths import REPO_ROOT
 
-REPO_ROOT = Path(__file__).resolve().parents[1]
 EXAMPLE1 = (REPO_ROOT / "networks" / "listings" / "example1.yaml").read_text(encoding="utf-8")
 
 

@@ -22,7 +22,6 @@ from helpers.cli_process import fingerlike
 from fingerlike_cli import api
 from fingerlike_cli.errors import FingerlikeError
 
-ROOT = Path(__file__).resolve().parents[1]
 
 
 def cli(*args, cwd=None):

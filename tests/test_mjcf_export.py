@@ -25,6 +25,7 @@ import yaml
 from click.testing import CliRunner
 
 from helpers.cli_process import fingerlike
+from helpers.paths import REPO_ROOT
 
 mujoco = pytest.importorskip("mujoco", reason="the `mujoco` package is not installed "
                              "(pip install '.[test]' installs it)")
@@ -34,7 +35,6 @@ from fingerlike_cli import api  # noqa: E402
 from fingerlike_cli.cli import main  # noqa: E402
 from fingerlike_cli.core.resources import bundled_networks  # noqa: E402
 
-REPO_ROOT = Path(__file__).resolve().parents[1]
 VIA_FINGER = (REPO_ROOT / "networks" / "via_finger.yaml").read_text(encoding="utf-8")
 EXPORTABLE_BUNDLED = ("via_finger",)  # every other bundled network is refused, at a place
 

@@ -26,6 +26,7 @@ mujoco = pytest.importorskip("mujoco", reason="the `mujoco` package is not insta
 from fingerlike_cli import api  # noqa: E402
 from fingerlike_cli.cli import main  # noqa: E402
 from helpers.mujoco_witness import moment_arms, network_G  # noqa: E402
+from helpers.paths import REPO_ROOT  # noqa: E402
 
 CHAIN = """<mujoco model="chain3">
   <compiler angle="radian"/>
@@ -232,7 +233,7 @@ def test_export_then_import_gives_back_G(tmp_path):
 
 
 def test_a_spring_in_series_cannot_be_exported(tmp_path):
-    text = (Path(__file__).parents[1] / "networks" / "via_finger.yaml").read_text()
+    text = (REPO_ROOT / "networks" / "via_finger.yaml").read_text()
     text = text.replace("Tf: {type: displacement, value: 0, between: [af, nf]}",
                         "Tf: {type: spring, stiffness: 1000, between: [af, nf]}")
     text = text.split("expect:")[0]

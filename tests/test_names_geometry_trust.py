@@ -30,8 +30,8 @@ import sympy
 from helpers.cli_process import fingerlike
 from benchmarks.bench_geometry import cse_ops, segment_network
 from fingerlike_cli import api
+from helpers.paths import REPO_ROOT
 
-REPO_ROOT = Path(__file__).resolve().parents[1]
 
 
 def cli(*args, cwd=REPO_ROOT):

@@ -25,10 +25,10 @@ import sympy
 from fingerlike_cli.solver.expectations import compare_expectation
 from fingerlike_cli.network.model import load_network
 from fingerlike_cli.solver.nonlinear import symbolic_torques
+from helpers.paths import REPO_ROOT
 
-ROOT = Path(__file__).resolve().parent.parent
-NETWORK_FILES = sorted((ROOT / "networks").glob("*.yaml")) + sorted(
-    (ROOT / "networks" / "listings").glob("*.yaml"))
+NETWORK_FILES = sorted((REPO_ROOT / "networks").glob("*.yaml")) + sorted(
+    (REPO_ROOT / "networks" / "listings").glob("*.yaml"))
 HAND_MODELLED = ("planar_arm", "hood_split", "tendon_loop")
 
 _cache: dict = {}
@@ -44,7 +44,7 @@ def solved(path: Path):
 
 
 def bundled(name: str) -> Path:
-    return ROOT / "networks" / f"{name}.yaml"
+    return REPO_ROOT / "networks" / f"{name}.yaml"
 
 
 def s(names: str):

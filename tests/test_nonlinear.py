@@ -31,8 +31,8 @@ from scipy.optimize import root
 
 from fingerlike_cli import api
 from fingerlike_cli.network.branch_types import tendon_force
+from helpers.paths import REPO_ROOT
 
-ROOT = Path(__file__).resolve().parent.parent
 
 VALUES = dict(Ka=2000, Kb=1500, Ko=800, rc=0.002, rl=0.007, ro=0.001, tc=0.0005, tb=0.0008,
               to=0.0004, Rc1=0.004, Rl1=0.003, Rl2=0.002, Rl2p=0.0005, Ro1=0.002, Rp1=0.006,
@@ -49,7 +49,7 @@ def run(*args):
 @pytest.fixture(scope="module")
 def hood(tmp_path_factory):
     """hood_split with nonlinear bands, the parameters given values in the file."""
-    text = (ROOT / "networks" / "hood_split.yaml").read_text(encoding="utf-8")
+    text = (REPO_ROOT / "networks" / "hood_split.yaml").read_text(encoding="utf-8")
     text = text[:text.index("\nexpect:")] + "\n"
     text = text.replace(
         "  b2: {type: spring, stiffness: Ka, rest_length: rc, between: [s, na], label: central slip spring}",
@@ -178,7 +178,7 @@ def test_the_cli_prints_the_point_solution_as_text_and_json(hood):
 
 def test_an_affine_network_gives_exactly_todays_numbers():
     at, inputs = "phi1=-0.3,phi2=-0.5,phi3=-0.2", "F1=10,F2=3,F3=1,F4=2,F5=1"
-    buchner = str(ROOT / "networks" / "buchner.yaml")
+    buchner = str(REPO_ROOT / "networks" / "buchner.yaml")
     today = json.loads(run("solve", buchner, "--at", at, "--format", "json").output)
     point = json.loads(run("solve", buchner, "--at", at, "--inputs", inputs,
                            "--format", "json").output)
@@ -414,7 +414,7 @@ def test_forces_of_a_nonlinear_network_make_the_torque_with_cables_taut():
 
 
 def test_the_forces_command_says_the_answer_is_local():
-    result = run("forces", str(ROOT / "networks" / "buchner_toe.yaml"), "--at",
+    result = run("forces", str(REPO_ROOT / "networks" / "buchner_toe.yaml"), "--at",
                  "phi1=-0.3,phi2=-0.5,phi3=-0.2", "--torque", "0.01,0.005,0.002",
                  "--format", "json")
     assert result.exit_code == 0, result.output

@@ -21,7 +21,6 @@ from __future__ import annotations
 import copy
 import functools
 import keyword
-from pathlib import Path
 
 import pytest
 import sympy
@@ -30,13 +29,14 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from helpers.listings import LISTING_NAMES, assert_matrix_equal, paper_GS, rename_text, user_names
+from helpers.paths import REPO_ROOT
 from fingerlike_cli.errors import NetworkError
 from fingerlike_cli.core.expr import RESERVED_NAMES
 from fingerlike_cli.network.loader import load_text
 from fingerlike_cli.network.model import build_network
 from fingerlike_cli.solver.torques import actuator_torques, network_tableau
 
-NETWORKS = Path(__file__).resolve().parent.parent / "networks"
+NETWORKS = REPO_ROOT / "networks"
 NAMES = LISTING_NAMES  # example1, example2, example3, buchner
 RAW = {name: yaml.safe_load((NETWORKS / f"{name}.yaml").read_text()) for name in NAMES}
 

@@ -27,8 +27,8 @@ import sympy
 import yaml
 
 from fingerlike_cli import api
+from helpers.paths import REPO_ROOT
 
-REPO_ROOT = Path(__file__).resolve().parents[1]
 FINGER = REPO_ROOT / "networks" / "via_finger.yaml"
 RTOL, ATOL = 1e-9, 1e-12  # G entries are moment arms of a few mm (1e-3 m)
 

@@ -20,9 +20,9 @@ import subprocess
 import sys
 import time
 import warnings
-from pathlib import Path
 
-REPO_ROOT = Path(__file__).resolve().parents[2]
+from .paths import REPO_ROOT
+
 TIMEOUT = 300  # seconds: a guard against hangs, not a speed test
 
 

@@ -26,8 +26,9 @@ import yaml
 from fingerlike_cli.errors import SourceLocation
 from fingerlike_cli.core.expr import Source, parse_equation, parse_expression
 
-ROOT = Path(__file__).resolve().parents[2]  # tests/helpers/listings.py -> the repository
-LISTINGS_DIR = ROOT / "networks" / "listings"
+from .paths import REPO_ROOT
+
+LISTINGS_DIR = REPO_ROOT / "networks" / "listings"
 LISTING_NAMES = ("example1", "example2", "example3", "buchner")
 
 
