@@ -13,7 +13,7 @@ from fingerlike_cli.analyses.analysis import (controllability, controllability_m
 from fingerlike_cli.cli import main
 from fingerlike_cli.outputs.plots import workspace_figure
 from fingerlike_cli.solver.torques import actuator_torques
-from test_analysis import EXAMPLE1, TWO_TENDONS, example1_at, network
+from helpers.analysis import EXAMPLE1, TWO_TENDONS, example1_at, network
 
 BUCHNER_RANGES = [(-1.5, 0.0), (-1.7, 0.0), (-1.3, 0.0)]
 

@@ -9,30 +9,12 @@ from fingerlike_cli.errors import NetworkError
 from fingerlike_cli.network.loader import load_text
 from fingerlike_cli.network.model import build_network
 from fingerlike_cli.solver.torques import actuator_torques, network_tableau
+from helpers.networks import HOOK
 from helpers.paths import BAD_FILES
 
 
 def network_of(text, path="g.yaml"):
     return build_network(load_text(textwrap.dedent(text), path), path)
-
-
-HOOK = """
-    fingerlike: 1
-    name: hook
-    configuration: [theta]
-    inputs: [F]
-    parameters: {R: {}, K2: {}, K3: {}}
-    nodes:
-      o: reference
-      h: {actuator: [[b1], [b2, b3]]}   # both ends of the loop on one side: the hook
-      p: {actuator: [[b2], [b3]]}       # the cable passes round p
-    branches:
-      b1: {type: force, value: F, between: [o, h], cable: true}
-      b2: {type: spring, stiffness: K2, between: [h, p]}
-      b3: {type: spring, stiffness: K3, between: [p, h]}
-    geometry:
-      loops: {b3: R*theta}              # the pulley's directed distance C(theta)
-    """
 
 
 def test_figure_10_hook_constraint_and_tensions():

@@ -13,7 +13,11 @@ import numpy as np
 import pytest
 import sympy
 
+from benchmarks.bench_geometry import chain_mjcf, segment_network
 from helpers.cli_process import fingerlike
+from helpers.files import write
+from helpers.mjcf_models import fifo_only, needs_mujoco, refused, two
+from helpers.mujoco_witness import moment_arms
 from fingerlike_cli import api
 from fingerlike_cli import check as check_module
 from fingerlike_cli.network import loader
@@ -21,6 +25,7 @@ from fingerlike_cli.check import check_file
 from fingerlike_cli.errors import NetworkError, SourceLocation
 from fingerlike_cli.core.expr import Source, parse_expression, symbol
 from helpers.paths import REPO_ROOT
+from helpers.via_points import small
 
 EXAMPLE1 = (REPO_ROOT / "networks" / "listings" / "example1.yaml").read_text(encoding="utf-8")
 
@@ -132,8 +137,6 @@ def test_default_file_size_limit_reads_in_megabytes():
 def test_a_via_point_far_out_is_a_located_error(tmp_path, coordinate):
     """At 1e200 the squared length overflowed (an internal error), at 1e300 `check` hung in
     trigsimp: a coordinate beyond via_points.MAX_COORDINATE (m) is refused where it is."""
-    from test_via_points import small  # its two-link network, with these points
-
     path = small(tmp_path, f"- {{body: base, at: [-0.02, -0.004]}}\n- {{body: two, at: "
                            f"[{coordinate}, -0.003]}}")
     lines = path.read_text(encoding="utf-8").splitlines()
@@ -176,13 +179,6 @@ def test_a_motion_too_fast_for_highs_ends_at_its_limit_naming_the_sample(tmp_pat
 
 
 # -- geometry and models that hung: a segment across many joints, FIFOs -------------------
-# (their helpers live beside the other cases of their kind)
-
-from benchmarks.bench_geometry import chain_mjcf, segment_network  # noqa: E402
-from test_import_trust import fifo_only, needs_mujoco, refused, two  # noqa: E402
-from helpers.mujoco_witness import moment_arms  # noqa: E402
-from test_names_geometry_trust import write  # noqa: E402
-
 
 def test_check_of_a_12_link_straight_segment_passes(tmp_path):
     """A straight segment from the base to the tip of 12 links (`check` took 505 s at 6, all

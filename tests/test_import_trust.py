@@ -10,7 +10,6 @@ runs in a subprocess for each kind of message.
 from __future__ import annotations
 
 import importlib.util
-import os
 import re
 from pathlib import Path
 
@@ -19,6 +18,7 @@ import pytest
 import sympy
 
 from helpers.cli_process import fingerlike
+from helpers.mjcf_models import assert_located_error, needs_mujoco, position, refused, two, write_model
 from fingerlike_cli import api
 from fingerlike_cli.errors import FingerlikeError
 
@@ -27,19 +27,6 @@ from fingerlike_cli.errors import FingerlikeError
 def cli(*args, cwd=None):
     """``fingerlike ARGS`` in a process of its own, as the user runs it."""
     return fingerlike(*args, cwd=cwd)
-
-
-def assert_located_error(result, where: str, message: str, output=None):
-    """Exit 1, no traceback, an error at ``where`` (``file:line:col``) saying ``message``,
-    and no output file."""
-    assert result.returncode == 1, result.stderr
-    assert "Traceback" not in result.stderr and "internal error" not in result.stderr
-    errors = [line for line in result.stderr.splitlines() if ": error: " in line]
-    assert any(line.startswith(f"{where}: error: ") and message in line for line in errors), \
-        result.stderr
-    assert all(re.match(r"[^:]+:\d+:\d+: error: ", line) for line in errors), result.stderr
-    if output is not None:
-        assert not Path(output).exists()
 
 
 # -- measured moment arms: the held-out rows ----------------------------------------
@@ -159,69 +146,11 @@ def test_many_joints_are_refused_at_once_not_enumerated(tmp_path):
 
 
 # -- MJCF models -----------------------------------------------------------------------
-
-needs_mujoco = pytest.mark.skipif(importlib.util.find_spec("mujoco") is None,
-                                  reason="the `mujoco` package is not installed "
-                                  "(pip install '.[test]' installs it)")
-
-TWO = """<mujoco model="two">
-  <compiler angle="radian"/>
-  <worldbody>
-    <site name="o" pos="-0.05 -0.01 0"/>
-    <body name="b1">
-      <joint name="q1" axis="0 0 1" range="-1 1"/>
-      <geom type="capsule" fromto="0 0 0 0.04 0 0" size="0.005" mass="0.02"/>
-      <site name="s1" pos="0.02 -0.008 0"/>
-      <body name="b2" pos="0.04 0 0">
-        <joint name="q2" axis="0 0 1" range="-1 1"/>
-        <geom type="capsule" fromto="0 0 0 0.03 0 0" size="0.004" mass="0.01"/>
-        <site name="s2" pos="0.015 -0.006 0"/>
-      </body>
-    </body>
-  </worldbody>
-  <tendon>
-    <fixed name="fx"><joint joint="q1" coef="0.01"/><joint joint="q2" coef="-0.004"/></fixed>
-    <spatial name="flex"><site site="o"/><site site="s1"/><site site="s2"/></spatial>
-  </tendon>
-  EXTRA
-</mujoco>
-"""
-
-
-def position(text: str, needle, path) -> str:
-    """``path:line:col`` of the first character of ``needle`` in ``text`` (or of the
-    character at ``needle``, an index), found here."""
-    at = needle if isinstance(needle, int) else text.index(needle)
-    line = text.count("\n", 0, at) + 1
-    return f"{path}:{line}:{at - (text.rfind(chr(10), 0, at) + 1) + 1}"
-
+# (the model TWO, two(), refused() and position(): helpers.mjcf_models, test_hostile's too)
 
 def element_of(text: str, name: str) -> int:
     """Where the element with ``name="NAME"`` starts in ``text``."""
     return text.rindex("<", 0, text.index(f'name="{name}"'))
-
-
-def write_model(folder, text, name="model.xml"):
-    path = Path(folder) / name
-    path.write_text(text)
-    return path
-
-
-def refused(folder, text, joints, tendons, at, message, *options):
-    """Import ``text`` through the CLI: exit 1 with an error at ``at`` (a string in the
-    text, or an index) saying ``message``, nothing written.  The result, for more."""
-    model = write_model(folder, text)
-    out = Path(folder) / "out.yaml"
-    result = cli("import", model, "--joints", joints, "--tendons", tendons, *options, "-o", out)
-    assert_located_error(result, position(text, at, model), message, out)
-    return result
-
-
-def two(extra="", **replace):
-    text = TWO.replace("EXTRA", extra)
-    for old, new in replace.items():
-        text = text.replace(old, new)
-    return text
 
 
 def exact_G_matches_mujoco(model, out, joints, tendons, held=None, ranges=None):
@@ -382,10 +311,6 @@ def test_an_equality_constraint_that_does_not_tie_the_import_is_no_error(tmp_pat
 
 
 # -- 5. FIFOs and devices ------------------------------------------------------------------
-
-fifo_only = pytest.mark.skipif(not hasattr(os, "mkfifo"), reason="no FIFOs here")
-
-
 
 @needs_mujoco
 def test_includes_are_read_as_mujoco_splices_them_and_bounded(tmp_path):

@@ -21,7 +21,6 @@ No test here times anything.
 
 from __future__ import annotations
 
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -30,18 +29,13 @@ import sympy
 from helpers.cli_process import fingerlike
 from benchmarks.bench_geometry import cse_ops, segment_network
 from fingerlike_cli import api
+from helpers.files import write
 from helpers.paths import REPO_ROOT
 
 
 
 def cli(*args, cwd=REPO_ROOT):
     return fingerlike(*args, cwd=cwd)
-
-
-def write(tmp_path, text, name="net.yaml") -> Path:
-    path = tmp_path / name
-    path.write_text(text, encoding="utf-8")
-    return path
 
 
 # -- an independent forward kinematics -----------------------------------------------------

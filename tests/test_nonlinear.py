@@ -26,52 +26,12 @@ from pathlib import Path
 import numpy
 import pytest
 import sympy
-from click.testing import CliRunner
 from scipy.optimize import root
 
 from fingerlike_cli import api
 from fingerlike_cli.network.branch_types import tendon_force
+from helpers.nonlinear import VALUES, run, series
 from helpers.paths import REPO_ROOT
-
-
-VALUES = dict(Ka=2000, Kb=1500, Ko=800, rc=0.002, rl=0.007, ro=0.001, tc=0.0005, tb=0.0008,
-              to=0.0004, Rc1=0.004, Rl1=0.003, Rl2=0.002, Rl2p=0.0005, Ro1=0.002, Rp1=0.006,
-              Rp2=0.004, Dc=0.05, Dl=0.07, Do=0.033, Dp=0.08, Lc=0.045, Ll=0.03, Lt=0.03,
-              Lp=0.075)
-
-
-def run(*args):
-    from fingerlike_cli.cli import main
-
-    return CliRunner().invoke(main, list(args), catch_exceptions=False)
-
-
-@pytest.fixture(scope="module")
-def hood(tmp_path_factory):
-    """hood_split with nonlinear bands, the parameters given values in the file."""
-    text = (REPO_ROOT / "networks" / "hood_split.yaml").read_text(encoding="utf-8")
-    text = text[:text.index("\nexpect:")] + "\n"
-    text = text.replace(
-        "  b2: {type: spring, stiffness: Ka, rest_length: rc, between: [s, na], label: central slip spring}",
-        "  b2: {type: tendon, stiffness: Ka, slack_length: rc, toe_length: tc, between: [s, na]}")
-    text = text.replace(
-        "  b4: {type: spring, stiffness: Kb, rest_length: rl, between: [s, nb], label: lateral band spring}",
-        '  b4: {type: law, law: "f() == Kb*tb*(exp((x() - rl)/tb) - 1)", between: [s, nb]}')
-    text = text.replace(
-        "  b7: {type: spring, stiffness: Ko, rest_length: ro, between: [base, h], label: oblique retinacular ligament}",
-        "  b7: {type: tendon, stiffness: Ko, slack_length: ro, toe_length: to, between: [base, h]}")
-    lines = []
-    for line in text.splitlines():
-        name = line.strip().split(":")[0]
-        if name in VALUES and "unit:" in line:
-            line = line.replace("{unit:", f"{{value: {VALUES[name]}, unit:")
-        lines.append(line)
-    params = "parameters:\n" + "".join(
-        f"  {n}: {{value: {VALUES[n]}, unit: m}}\n" for n in ("tc", "tb", "to"))
-    text = "\n".join(lines).replace("parameters:\n", params, 1) + "\n"
-    path = tmp_path_factory.mktemp("hood") / "hood_nl.yaml"
-    path.write_text(text, encoding="utf-8")
-    return path
 
 
 # -- the independent model: no library code -------------------------------------------
@@ -212,34 +172,6 @@ def test_the_tendon_law_has_a_continuous_first_derivative():
 
 
 # -- errors ----------------------------------------------------------------------------
-
-SERIES = """\
-fingerlike: 1
-name: series
-configuration: [q]
-inputs: [F]
-parameters:
-  R: {{value: 0.01}}
-  K: {{value: 1000}}
-  d: {{value: 0.001}}
-nodes:
-  ground: reference
-  m: mechanical
-  a: {{actuator: [[muscle], [element]]}}
-branches:
-  muscle: {{type: force, value: F, between: [ground, a], cable: true}}
-  element: {{type: {kind}, between: [a, m]{keys}}}
-geometry:
-  attachments:
-    m: R*q
-"""
-
-
-def series(tmp_path, kind, keys):
-    path = tmp_path / "series.yaml"
-    path.write_text(SERIES.format(kind=kind, keys=keys), encoding="utf-8")
-    return str(path)
-
 
 def assert_located_error(result, path, *words):
     assert result.exit_code == 1, result.output

@@ -16,7 +16,7 @@ import sympy
 
 from fingerlike_cli import api
 
-from test_nonlinear import SERIES, run, series  # noqa: F401
+from helpers.nonlinear import SERIES, run, series
 
 
 def checked(path):

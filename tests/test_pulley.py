@@ -18,7 +18,7 @@ from fingerlike_cli.network.loader import load_text
 from fingerlike_cli.network.model import build_network
 from fingerlike_cli.solver.torques import actuator_torques, network_tableau
 
-from test_graph import HOOK
+from helpers.networks import HOOK
 
 
 def network_of(text, path="p.yaml"):

@@ -20,7 +20,7 @@ from fingerlike_cli import api
 from fingerlike_cli.network.branch_types import tendon_force
 from fingerlike_cli.solver.uniqueness import _nonnegative_everywhere
 
-from test_nonlinear import VALUES, hood, series  # noqa: F401 (hood: a fixture)
+from helpers.nonlinear import series
 
 X = sympy.Dummy("x", real=True)
 

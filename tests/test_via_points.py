@@ -28,6 +28,7 @@ import yaml
 
 from fingerlike_cli import api
 from helpers.paths import REPO_ROOT
+from helpers.via_points import BASE, small
 
 FINGER = REPO_ROOT / "networks" / "via_finger.yaml"
 RTOL, ATOL = 1e-9, 1e-12  # G entries are moment arms of a few mm (1e-3 m)
@@ -232,38 +233,6 @@ def test_the_flexor_moment_arms_vary_and_grow_in_flexion(finger):
 
 
 # -- small networks: exact cases ----------------------------------------------------------
-
-BASE = """\
-fingerlike: 1
-name: vp
-configuration: [q1, q2]
-inputs: [F]
-nodes:
-  o: reference
-  n: mechanical
-  a: {actuator: [[M], [T]]}
-branches:
-  M: {type: force, value: F, between: [o, a], cable: true}
-  T: {type: displacement, value: 0, between: [a, n]}
-geometry:
-  routes:
-    t:
-      path: [M, T]
-      points:
-POINTS
-mechanism:
-  links:
-    - {name: one, joint: q1, length: 0.04, mass: 0.01, com: 0.02, inertia: 1e-6, range: [-1, 0]}
-    - {name: two, joint: q2, length: 0.03, mass: 0.01, com: 0.015, inertia: 1e-6, range: [-1.5, 0.5]}
-"""
-
-
-def small(tmp_path, points: str, text: str = BASE, name: str = "vp.yaml") -> Path:
-    body = "\n".join("        " + line.strip() for line in points.strip().splitlines())
-    path = tmp_path / name
-    path.write_text(text.replace("POINTS", body), encoding="utf-8")
-    return path
-
 
 def route_t(path):
     network = api.load(str(path))
