@@ -1,14 +1,14 @@
 # MyoHand's index finger (MyoSuite's MyoHand model, Apache-2.0; MyoSuite 3.0.0 and
 # myo-sim 0.2.4 from PyPI), made by `fingerlike import` and not edited since.  The
 # model file `myohand.xml` is a wrapper of our own, since MyoSuite's scene files rely
-# on path rewriting at import time (tests/test_mujoco.py::myohand_model writes it):
+# on path rewriting at import time (myohand_model in tests/helpers/myohand.py writes it):
 #   <mujoco model="myohand">
 #     <include file="SITE/myosuite/envs/myo/assets/hand/assets/myohand_assets.xml"/>
 #     <compiler meshdir="SITE/myo_sim/models" texturedir="SITE/myo_sim/models"/>
 #     <worldbody><include file="SITE/myosuite/envs/myo/assets/hand/assets/myohand_body.xml"/></worldbody>
 #   </mujoco>
 # (SITE: where `pip install --no-deps myosuite myo-sim` put the packages).  The
-# correctness witness is MuJoCo itself: tests/test_mujoco.py compares this file's G
+# correctness witness is MuJoCo itself: tests/interop/test_mujoco.py compares this file's G
 # with MuJoCo's moment arms on fresh poses (within 3% RMS of each tendon's largest).
 #
 # Imported from a MuJoCo model by `fingerlike import` (fingerlike 0.1.0, MuJoCo 4.1.0):
@@ -83,7 +83,7 @@ mechanism:
        com: 0.0, inertia: 0.0001, range: [0.0, 1.5708]}
 # The tool's own G and S, written by `fingerlike import --expect`: a guard against
 # regressions, NOT a check of correctness (the witness of that is MuJoCo itself:
-# tests/test_mujoco.py compares G with MuJoCo's moment arms).
+# tests/interop/test_mujoco.py compares G with MuJoCo's moment arms).
 expect:
   G:
     - ["-13903441467*mcp2_flexion**2/400000000000000 + 263375234251*mcp2_flexion*md2_flexion/2500000000000000 - 564600818189*mcp2_flexion*pm2_flexion/5000000000000000 + 2091953647*mcp2_flexion/500000000000 - 200505104679*md2_flexion**2/10000000000000000 + 430482514157*md2_flexion*pm2_flexion/10000000000000000 - 348838060349*md2_flexion/5000000000000000 + 73407722453*pm2_flexion**2/10000000000000000 + 345752404467*pm2_flexion/10000000000000000 + 8660486073/1000000000000", "-596570997*mcp2_flexion**2/250000000000 + 18275577061*mcp2_flexion*md2_flexion/5000000000000000 + 129523227683*mcp2_flexion*pm2_flexion/5000000000000000 + 872578763*mcp2_flexion/125000000000 + 98587020759*md2_flexion**2/10000000000000000 - 67238363669*md2_flexion*pm2_flexion/10000000000000000 - 17222993119*md2_flexion/2000000000000000 + 422408800499*pm2_flexion**2/10000000000000000 - 199043425999*pm2_flexion/2500000000000000 + 1694693773/200000000000", "-2993706147*mcp2_flexion**2/1000000000000 - 194285138039*mcp2_flexion*md2_flexion/1000000000000000 - 72292982929*mcp2_flexion*pm2_flexion/1000000000000000 + 726425159*mcp2_flexion/125000000000 + 19533466053*md2_flexion**2/2000000000000000 - 133563328859*md2_flexion*pm2_flexion/10000000000000000 + 789633113*md2_flexion/5000000000000 + 54030033641*pm2_flexion**2/5000000000000000 + 16977829537*pm2_flexion/312500000000000 - 9714998843/1000000000000", "-21994521807*mcp2_flexion**2/10000000000000 - 541922937*mcp2_flexion*md2_flexion/78125000000000 + 3552689539*mcp2_flexion*pm2_flexion/1250000000000000 + 704645803*mcp2_flexion/250000000000 - 14721976447*md2_flexion**2/5000000000000000 + 92087848523*md2_flexion*pm2_flexion/10000000000000000 + 30629345239*md2_flexion/5000000000000000 - 27996186217*pm2_flexion**2/10000000000000000 - 21083703989*pm2_flexion/5000000000000000 + 579932331/200000000000", "-21850396047*mcp2_flexion**2/10000000000000 - 14027422467*mcp2_flexion*md2_flexion/2500000000000000 + 3989140999*mcp2_flexion*pm2_flexion/1250000000000000 + 296749459*mcp2_flexion/250000000000 + 34701109*md2_flexion**2/400000000000000 + 1203345771*md2_flexion*pm2_flexion/625000000000000 + 2923952309*md2_flexion/1250000000000000 - 21234632677*pm2_flexion**2/10000000000000000 - 4226928381*pm2_flexion/10000000000000000 + 3590341219/1000000000000"]

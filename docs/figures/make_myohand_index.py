@@ -4,7 +4,7 @@ MuJoCo's against those of the bundled networks/myohand_index.yaml (its degree-3 
 Run from the repository: ``python docs/figures/make_myohand_index.py``.  Needs
 `mujoco`, matplotlib and MyoHand's model files (``pip install --no-deps myosuite
 myo-sim``); the model wrapper and MuJoCo's moment arms (read from ``data.ten_J``)
-are tests/test_mujoco.py's own.
+are the tests' own (tests/helpers/myohand.py, tests/helpers/mujoco_witness.py).
 """
 
 import sys
@@ -19,7 +19,8 @@ import numpy as np  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "tests"))
-from test_mujoco import INDEX_JOINTS, INDEX_TENDONS, moment_arms, myohand_model, network_G  # noqa: E402
+from helpers.mujoco_witness import moment_arms, network_G  # noqa: E402
+from helpers.myohand import INDEX_JOINTS, INDEX_TENDONS, myohand_model  # noqa: E402
 
 from fingerlike_cli import api  # noqa: E402
 

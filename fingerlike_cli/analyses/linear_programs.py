@@ -8,8 +8,8 @@ much as HiGHS's solve itself (and importing ``scipy.optimize`` costs more than a
 once and hands it each problem as linprog does (the rows A_ub then A_eq, the matrix
 column by column without its zeros, presolve on, dual simplex), so HiGHS solves every
 problem from scratch and gives linprog's answer; the answer is then checked against the
-constraints with linprog's tolerance.  ``tests/test_analysis.py`` compares the two on
-random problems.
+constraints with linprog's tolerance.  ``tests/analyses/test_analysis.py`` compares the
+two on random problems.
 
 The same instance solves the least-norm problems of the force distribution
 (:meth:`LinearPrograms.least_norm`, section 4.4's taut-cable inputs) as convex QPs with

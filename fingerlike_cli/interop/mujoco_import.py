@@ -883,7 +883,7 @@ def _expect_block(torques) -> str:
 
     lines = ["# The tool's own G and S, written by `fingerlike import --expect`: a guard against",
              "# regressions, NOT a check of correctness (the witness of that is MuJoCo itself:",
-             "# tests/test_mujoco.py compares G with MuJoCo's moment arms).", "expect:", "  G:"]
+             "# tests/interop/test_mujoco.py compares G with MuJoCo's moment arms).", "expect:", "  G:"]
     for row in torques.G.tolist():
         lines.append("    - [" + ", ".join(f'"{file_syntax(e)}"' for e in row) + "]")
     lines.append("  S: [" + ", ".join(f'"{file_syntax(e)}"' for e in torques.S) + "]")

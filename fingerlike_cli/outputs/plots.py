@@ -93,8 +93,8 @@ def _measurements_kept():
     still say what that answer left them saying (working the ticks out sets them: a
     call at another place in between, as when a figure is drawn again for the next
     metric, leaves other ticks behind).  The files are byte for byte what Matplotlib
-    writes without this (``tests/test_design.py``).  A Matplotlib without these methods
-    keeps nothing.
+    writes without this (``tests/analyses/test_design.py``).  A Matplotlib without these
+    methods keeps nothing.
     """
     from matplotlib.axis import Axis
     from matplotlib.text import Text
@@ -308,7 +308,7 @@ class _PanelFigure:
     The four metrics share everything else (axes, ticks, labels, the footnote), so
     `design` makes that once and draws the metrics on it in turn; each is laid out
     afresh, from the panels' places in the grid, so its files are byte for byte those
-    of a figure made for it alone (``tests/test_design.py``).
+    of a figure made for it alone (``tests/analyses/test_design.py``).
     """
 
     def __init__(self, metrics, angles=None):

@@ -3,11 +3,12 @@
 A network with nonlinear laws has no symbolic G(θ) and S(θ) (section 3.4): it is
 exported by nobody and checked through its linearized network; the tests that run
 every bundled network through the symbolic path take :func:`affine_bundled`.
-``tests/test_nonlinear.py`` checks that :data:`NONLINEAR_BUNDLED` names exactly the
+``tests/solver/test_nonlinear.py`` checks that :data:`NONLINEAR_BUNDLED` names exactly the
 bundled networks with nonlinear laws.
 
 :data:`HOOK` is the memo's figure-10 hook (both ends of a loop on one side, appendix A),
-the case of ``test_graph.py`` and, in pulley form, of ``test_pulley.py``.
+the case of ``tests/solver/test_graph.py`` and, in pulley form, of
+``tests/network/test_pulley.py``.
 """
 
 from fingerlike_cli.core.resources import bundled_networks

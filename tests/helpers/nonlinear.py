@@ -1,7 +1,7 @@
 """Nonlinear networks of the tests: the hood's values, a one-element series network.
 
 ``VALUES``: the parameter values the nonlinear hood is given (the fixture ``hood`` of
-``conftest.py`` writes them into its file); :data:`SERIES` and
+``tests/solver/conftest.py`` writes them into its file); :data:`SERIES` and
 :func:`series`: a muscle in series with one element of a given kind and keys, the
 network of the nonlinear laws' error cases; :func:`run`: the CLI in this process.
 """

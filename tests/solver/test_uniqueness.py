@@ -41,7 +41,7 @@ def test_the_slope_proof_accepts_and_refuses_what_it_should(slope, proved):
     assert _nonnegative_everywhere(slope, X) is proved
 
 
-def test_a_monotone_network_has_no_other_solution_from_any_start(hood):  # noqa: F811
+def test_a_monotone_network_has_no_other_solution_from_any_start(hood):
     """The nonlinear hood (tendons and an exponential band): said unique, and 40 random
     starts of a root finder on its residuals find its solution or nothing else."""
     system = api.newton_system(str(hood))

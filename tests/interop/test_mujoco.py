@@ -11,9 +11,7 @@ must fit within 3% RMS.
 
 from __future__ import annotations
 
-import importlib.util
 import re
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -26,6 +24,7 @@ mujoco = pytest.importorskip("mujoco", reason="the `mujoco` package is not insta
 from fingerlike_cli import api  # noqa: E402
 from fingerlike_cli.cli import main  # noqa: E402
 from helpers.mujoco_witness import moment_arms, network_G  # noqa: E402
+from helpers.myohand import INDEX_JOINTS, INDEX_TENDONS, myohand_model  # noqa: E402
 from helpers.paths import REPO_ROOT  # noqa: E402
 
 CHAIN = """<mujoco model="chain3">
@@ -250,30 +249,7 @@ def test_a_network_without_points_cannot_be_exported(tmp_path):
     assert result.exit_code == 1 and "MuJoCo" in result.output
 
 
-# -- MyoHand ---------------------------------------------------------------------------
-
-INDEX_TENDONS = ["FDP2", "FDS2", "EDC2", "LU_RB2", "UI_UB2"]
-INDEX_JOINTS = ["mcp2_flexion", "pm2_flexion", "md2_flexion"]
-
-
-def myohand_model(folder: Path) -> Path:
-    """MyoHand's assets and body, wrapped in a model of our own with myo-sim's meshes."""
-    found = [importlib.util.find_spec(name) for name in ("myosuite", "myo_sim")]
-    if None in found:
-        pytest.skip("MyoHand's model files are not installed: pip install --no-deps myosuite "
-                    "myo-sim (as .ci/run does)")
-    myosuite, myo_sim = (Path(spec.submodule_search_locations[0]) for spec in found)
-    assets = myosuite / "envs" / "myo" / "assets" / "hand" / "assets"
-    meshes = myo_sim / "models"
-    wrapper = folder / "myohand.xml"
-    wrapper.write_text(f"""<mujoco model="myohand">
-  <include file="{assets / 'myohand_assets.xml'}"/>
-  <compiler meshdir="{meshes}" texturedir="{meshes}"/>
-  <worldbody><include file="{assets / 'myohand_body.xml'}"/></worldbody>
-</mujoco>
-""")
-    return wrapper
-
+# -- MyoHand (its model: helpers.myohand) --------------------------------------------
 
 def test_myohand_index_finger_fits_within_3_percent(tmp_path):
     model = myohand_model(tmp_path)
