@@ -11,5 +11,6 @@ pytest's default (``prepend``) import mode puts ``tests/`` on ``sys.path`` when 
 imports ``tests/conftest.py`` (which has no package), before any test module of any
 folder: that makes ``helpers`` (and ``benchmarks``) importable from every folder, with
 pytest-xdist's workers too.  The test folders have no ``__init__.py``, so each test
-module is imported by its basename: basenames must be unique across folders.
+module is imported by its basename: basenames must be unique across folders
+(``tests/test_layout.py`` checks it, and that no test file imports another).
 """
