@@ -7,8 +7,9 @@ run.  Choose one with ``pytest --hypothesis-profile=long`` (or the environment
 variable ``HYPOTHESIS_PROFILE``); the fuzz tests scale their case counts from it.
 
 The fixtures ``listing_network`` and ``listing_torques``: the paper's bundled listings
-(``networks/listings/``) loaded and solved, each once a session.  Plain helpers the
-tests import by name are in ``tests/helpers/``.
+(``networks/listings/``) loaded and solved, each once a session, for tests of several
+folders.  A folder's own fixtures are in its ``conftest.py``; plain helpers the tests
+import by name are in ``tests/helpers/``.
 """
 
 import functools

@@ -9,29 +9,12 @@ from fingerlike_cli.errors import NetworkError
 from fingerlike_cli.network.loader import load_text
 from fingerlike_cli.network.model import build_network
 from fingerlike_cli.solver.torques import actuator_torques, network_tableau
+from helpers.networks import HOOK
+from helpers.paths import BAD_FILES
 
 
 def network_of(text, path="g.yaml"):
     return build_network(load_text(textwrap.dedent(text), path), path)
-
-
-HOOK = """
-    fingerlike: 1
-    name: hook
-    configuration: [theta]
-    inputs: [F]
-    parameters: {R: {}, K2: {}, K3: {}}
-    nodes:
-      o: reference
-      h: {actuator: [[b1], [b2, b3]]}   # both ends of the loop on one side: the hook
-      p: {actuator: [[b2], [b3]]}       # the cable passes round p
-    branches:
-      b1: {type: force, value: F, between: [o, h], cable: true}
-      b2: {type: spring, stiffness: K2, between: [h, p]}
-      b3: {type: spring, stiffness: K3, between: [p, h]}
-    geometry:
-      loops: {b3: R*theta}              # the pulley's directed distance C(theta)
-    """
 
 
 def test_figure_10_hook_constraint_and_tensions():
@@ -146,12 +129,11 @@ def test_fixed_branches_are_never_flipped():
 
 
 def test_a_floating_part_of_a_directed_file_suggests_its_hinge():
-    from pathlib import Path
 
     from fingerlike_cli.errors import IllPosedError
     from fingerlike_cli.network.model import load_network
 
-    path = Path(__file__).parent / "data" / "bad" / "ill_posed_disconnected.yaml"
+    path = BAD_FILES / "ill_posed_disconnected.yaml"
     with pytest.raises(IllPosedError) as info:
         actuator_torques(load_network(str(path)))
     (diagnostic,) = info.value.diagnostics
