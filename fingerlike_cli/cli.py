@@ -22,8 +22,8 @@ from . import __version__, api
 from .errors import FingerlikeError, IllPosedError, PartialOutputError, UsageError
 from .outputs.plots import trajectory_figures, workspace_figures
 from .outputs.render import (design_json, design_text, dynamics_json, dynamics_latex, dynamics_text,
-                     forces_json, forces_text, json_text, motion_csv, motion_json, motion_text,
-                     point_json, point_text, solve_json, solve_latex, solve_text)
+                             forces_json, forces_text, json_text, motion_csv, motion_json, motion_text,
+                             point_json, point_text, solve_json, solve_latex, solve_text)
 
 
 def _report_written(paths) -> None:

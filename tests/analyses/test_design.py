@@ -9,7 +9,7 @@ from click.testing import CliRunner
 
 from fingerlike_cli import api
 from fingerlike_cli.analyses.analysis import (controllability, controllability_margin, numeric_network,
-                                     workspace_metrics)
+                                              workspace_metrics)
 from fingerlike_cli.cli import main
 from fingerlike_cli.outputs.plots import workspace_figure
 from fingerlike_cli.solver.torques import actuator_torques

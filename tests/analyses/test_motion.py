@@ -13,7 +13,7 @@ from fingerlike_cli.analyses.analysis import compiled_network, force_distributio
 from fingerlike_cli.cli import main
 from fingerlike_cli.geometry.mechanics import derive_dynamics, numeric_model
 from fingerlike_cli.analyses.motion import (default_amplitudes, follow, inverse_dynamics_torques,
-                                   mechanism_values, scaled)
+                                            mechanism_values, scaled)
 from fingerlike_cli.outputs.plots import angles_torques_figure, configurations_figure, forces_figure
 from fingerlike_cli.core.resources import find_network
 from fingerlike_cli.analyses.trajectory import flex_extend

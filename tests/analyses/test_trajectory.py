@@ -12,7 +12,7 @@ import pytest
 
 from fingerlike_cli.errors import NetworkError
 from fingerlike_cli.analyses.trajectory import (Trajectory, TrajectoryError, flex_extend, load_csv,
-                                       parse_spec)
+                                                parse_spec)
 
 NAMES = ("phi1", "phi2", "phi3")
 DEFAULTS = (-1.2, -0.9, -0.6)
@@ -381,7 +381,7 @@ def figures(finger_motion):
     import matplotlib.pyplot
 
     from fingerlike_cli.outputs.plots import (angles_torques_figure, configurations_figure,
-                                      forces_figure, sensitivity_figure)
+                                              forces_figure, sensitivity_figure)
 
     network, motion, points = finger_motion
     made = {"7": configurations_figure(points, motion.trajectory.time, motion.trajectory.angles),
@@ -521,8 +521,8 @@ def test_measuring_once_changes_no_byte_of_the_trajectory_figures(finger_motion)
     from pathlib import Path
 
     from fingerlike_cli.outputs.plots import (angles_torques_figure, configurations_figure,
-                                      forces_figure, rendered, sensitivity_figure,
-                                      trajectory_figures)
+                                              forces_figure, rendered, sensitivity_figure,
+                                              trajectory_figures)
 
     network, motion, points = finger_motion
     kept = trajectory_figures(motion, network.configuration, points, Path("t"), "relative")

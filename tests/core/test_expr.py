@@ -6,9 +6,9 @@ import sympy
 from fingerlike_cli.errors import SourceLocation
 from fingerlike_cli.core import expr as expr_module
 from fingerlike_cli.core.expr import (MAX_EXPANDED_TERMS, MAX_NUMBER_BITS, MAX_SYMBOLIC_EXPONENT,
-                                 MAX_TREE_NODES, ExpressionError, Source, branch_variable,
-                                 parse_equation, parse_expression, parse_number, size_problem,
-                                 symbol)
+                                      MAX_TREE_NODES, ExpressionError, Source, branch_variable,
+                                      parse_equation, parse_expression, parse_number, size_problem,
+                                      symbol)
 
 NAMES = {n: symbol(n) for n in ("a", "b", "theta", "K", "R12p")}
 a, b, theta, K = (NAMES[n] for n in ("a", "b", "theta", "K"))

@@ -1,7 +1,7 @@
 """The graph routines every search of the package uses (:mod:`fingerlike_cli.solver.graphs`)."""
 
 from fingerlike_cli.solver.graphs import (UnionFind, adjacency, components, forest_path, search_tree,
-                                   tree_path_between, walk)
+                                          tree_path_between, walk)
 
 #   r --a-- x --b-- y        z (alone)
 #           |  \
