@@ -12,9 +12,9 @@ This module owns the maths of the exported functions; the templates in
   a block of entries.  There are three blocks: G alone, S alone, and G and S
   together (the ``NAME_GS`` function, whose temporaries serve both); with a
   `mechanism:` section M, C and N too, one block each (:mod:`dynamics`).
-* **Printers**: SymPy's C99 printer (``CPrinter``: small integer powers
-  multiplied out, rationals and number constants as exact doubles, only
-  ``<math.h>``) and its NumPy printer (``NumPyModulePrinter``: the module
+* **Printers**: SymPy's C99 printer (``CPrinter``: roots as ``sqrt`` and small
+  powers multiplied out, :mod:`c_powers`; rationals and number constants as exact
+  doubles, only ``<math.h>``) and its NumPy printer (``NumPyModulePrinter``: the module
   imports numpy only).  Symbols are printed as array elements (``theta[0]``,
   ``p[3]``), so a network name can never clash with a C or Python name.
 * **Functions** (:func:`c_functions`, :func:`python_functions`): every block
@@ -27,6 +27,7 @@ from dataclasses import dataclass
 from fractions import Fraction
 from typing import NamedTuple
 
+from .c_powers import power_printer_class
 from .templating import ExportError
 
 
@@ -49,7 +50,6 @@ FUNCTIONS = {
                    "Coriolis and centrifugal terms, C theta_dot"),
     "N": Signature(("theta", "p"), ("N",), "gravity, dV/dtheta"),
 }
-SMALL_POWER = 8  # |n| up to this: x**n is printed as x*x*...*x in C
 _EXACT_INTEGER = 2 ** 53  # integers below this are exact doubles
 
 
@@ -270,16 +270,16 @@ def _exact_double(p: int, q: int = 1) -> str:
 
 
 def _printer_classes():
-    from sympy.printing.c import C99CodePrinter
     from sympy.printing.numpy import NumPyPrinter
 
-    class CPrinter(C99CodePrinter):
+    class CPrinter(power_printer_class()):
         """C99 for the generated functions: symbols as array elements, only <math.h>.
 
         ``x**n`` for a small integer n is the product ``(x*x*...)`` (a division for
-        n < 0); a rational is the quotient of two exact doubles (``1.0/3.0``), an
-        integer too large for ``int`` an exact double; π and e are their nearest
-        doubles (``M_PI`` is not C99).
+        n < 0), ``x**(-1/2)`` is ``(1.0/sqrt(x))``, ``x**(3/2)`` ``(x*sqrt(x))``
+        (:mod:`c_powers`); a rational is the quotient of two exact doubles
+        (``1.0/3.0``), an integer too large for ``int`` an exact double; π and e are
+        their nearest doubles (``M_PI`` is not C99).
         """
 
         def __init__(self, names: dict):
@@ -288,14 +288,6 @@ def _printer_classes():
 
         def _print_Symbol(self, expr):
             return self.names[expr]
-
-        def _print_Pow(self, expr):
-            exponent = expr.exp
-            if exponent.is_Integer and 2 <= abs(exponent) <= SMALL_POWER:
-                base = self.parenthesize(expr.base, 60, strict=True)  # PRECEDENCE["Pow"]
-                product = "*".join([base] * abs(int(exponent)))
-                return f"({product})" if exponent > 0 else f"(1.0/({product}))"
-            return super()._print_Pow(expr)
 
         def _print_Rational(self, expr):
             return _exact_double(int(expr.p), int(expr.q))

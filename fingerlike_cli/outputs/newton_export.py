@@ -30,6 +30,7 @@ from dataclasses import dataclass
 
 from ..errors import Diagnostic, NetworkError, SourceLocation
 from ..solver.torques import actuator_torques, network_tableau, nonlinear_branches
+from .c_powers import power_printer_class
 
 TOLERANCE = 1e-13  # a step at most this times (|w| + 1) ends the iteration
 
@@ -144,9 +145,7 @@ class _C:
 
     @staticmethod
     def code(e):
-        import sympy
-
-        return sympy.ccode(e, standard="c99")
+        return power_printer_class()().doprint(e)  # sympy.ccode's C99, sqrt for roots
 
     @staticmethod
     def temporary(s, text):
