@@ -227,3 +227,17 @@ def test_every_command_body_is_short():
         body = node.body[1:] if ast.get_docstring(node) else node.body
         lines = body[-1].end_lineno - body[0].lineno + 1
         assert lines <= MAX_COMMAND_LINES, f"`{node.name}` is {lines} lines long"
+
+
+def test_the_public_names_stay_where_users_import_them():
+    """The README's imports: ``fingerlike_cli.api`` and the memo's functions in
+    ``fingerlike_cli.torques``, the very objects the solver defines."""
+    import fingerlike_cli.solver.torques as solver_torques
+    from fingerlike_cli import api, torques
+
+    for name in torques.__all__:
+        assert getattr(torques, name) is getattr(solver_torques, name)
+    for name in ("fingerlike_torques", "fingerlike_extensions", "fingerlike_matrices"):
+        assert name in torques.__all__
+    for name in ("load", "solve", "evaluate", "dynamics", "export_network"):
+        assert callable(getattr(api, name))
