@@ -7,8 +7,8 @@
 # cores.  Usage, from anywhere:
 #
 #     bash tests/benchmarks/golden_outputs.sh CHECKOUT OUTDIR
-#     git worktree add /tmp/before REV && bash tests/benchmarks/golden_outputs.sh /tmp/before /tmp/a
-#     bash tests/benchmarks/golden_outputs.sh . /tmp/b && diff -r /tmp/a /tmp/b
+#     git worktree add ../before REV && bash tests/benchmarks/golden_outputs.sh ../before ../a
+#     bash tests/benchmarks/golden_outputs.sh . ../b && diff -r ../a ../b
 set -u
 REPO=$(cd "$1" && pwd); mkdir -p "$2"; OUT=$(cd "$2" && pwd); rm -rf "${OUT:?}"/*
 cd "$REPO"
