@@ -92,13 +92,14 @@ def mechanism_warnings(network) -> list:
     if mechanism is None:
         return []
     from .analyses.motion import mechanism_values
+    from .geometry.mechanism import Mechanism
 
     values = {network.symbols[name]: v for name, v in mechanism_values(network).items()}
     found = [Diagnostic(loc, f"{part} uses " + ", ".join(f"`{n}`" for n in names)
                         + " without a value: `trajectory` needs one (a `value`, or --at)",
                         severity="warning", code="mechanism-no-value")
              for loc, part, names in mechanism.without_values({s.name for s in values})]
-    if found:
+    if found or not isinstance(mechanism, Mechanism):  # a tree: its dynamics are not built yet
         return found
     for link in mechanism.links:
         numbers = {key: getattr(link, key).xreplace(values)

@@ -349,7 +349,7 @@ def design(network, points, ranges, at, inputs, directory):
     with _Progress("workspace") as progress:
         metrics = api.workspace(model, ranges, points, at, progress, inputs)
     summary = design_json(model, metrics, points)
-    angles = model.mechanism.angles if model.mechanism is not None else None
+    angles = getattr(model.mechanism, "angles", None)  # a planar chain's sign convention
     _write_then_report({"design.json": _json_bytes(summary),
                         **workspace_figures(metrics, Path(), angles)},
                        directory, design_text(summary))

@@ -14,15 +14,23 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 
+def has_dynamics(network) -> bool:
+    """Whether the network's M, C and N can be derived (and exported): a planar chain's can;
+    a tree's (`bodies:`) not yet."""
+    from ..geometry.mechanism import Mechanism
+
+    return isinstance(network.mechanism, Mechanism)
+
+
 def network_dynamics(network):
     """The :class:`~mechanics.Dynamics` of ``network``, q = the file's `configuration`.
 
     A network without a `mechanism:` section is an error located at the file.
     """
     from ..geometry.mechanics import Dynamics, derive_dynamics
-    from .motion import require_mechanism
+    from .motion import require_chain
 
-    chain = derive_dynamics(require_mechanism(network), network.symbols)
+    chain = derive_dynamics(require_chain(network), network.symbols)
     order = [chain.coordinates.index(network.symbols[name]) for name in network.configuration]
 
     def permuted(matrix):

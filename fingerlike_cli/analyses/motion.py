@@ -68,7 +68,7 @@ def valued_mechanism(network, values: dict | None = None):
     """The mechanism and its parameter values; located errors for every value missing."""
     from ..errors import Diagnostic, EvaluationError
 
-    mechanism = require_mechanism(network)
+    mechanism = require_chain(network)
     known = mechanism_values(network, values)
     missing = mechanism.without_values(known)
     if missing:
@@ -89,6 +89,22 @@ def require_mechanism(network):
             SourceLocation(network.path, 1, 1), f"`{network.name}` has no `mechanism:` section: "
             "inverse dynamics needs the links' lengths, masses and inertias", code="no-mechanism"))
     return network.mechanism
+
+
+def require_chain(network):
+    """The network's planar chain (`links:`), whose dynamics are derived; a located error for
+    a network without a mechanism, or with a tree (`bodies:`), whose dynamics are not yet."""
+    from ..errors import Diagnostic, EvaluationError
+    from ..geometry.tree import Tree
+
+    mechanism = require_mechanism(network)
+    if isinstance(mechanism, Tree):
+        raise EvaluationError(Diagnostic(
+            mechanism.loc, "the dynamics of a tree mechanism (`bodies:`) are not available yet: "
+            "`dynamics`, `trajectory` and the dynamics of the exports need a planar chain "
+            "(`links:`); `solve`, `forces`, `design`, `check` and `export` of G and S work with "
+            "a tree", code="tree-dynamics"))
+    return mechanism
 
 
 def inverse_dynamics_torques(network, trajectory, values: dict | None = None):

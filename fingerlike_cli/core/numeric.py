@@ -123,18 +123,19 @@ def outside_ranges(network, values: dict) -> list:
     than 2π in size was probably meant in degrees, and the warning asks so."""
     mechanism = network.mechanism
     found = []
-    for link in mechanism.links if mechanism is not None else ():
-        if link.range is None or link.joint not in values:
+    for joint, bounds, loc, unit in mechanism.ranged_joints() if mechanism is not None else ():
+        if joint not in values:
             continue
-        value, (low, high) = float(values[link.joint]), (float(b) for b in link.range)
+        value, (low, high) = float(values[joint]), (float(b) for b in bounds)
         if low <= value <= high:
             continue
         degrees = (f" (degrees? its size passes 2π; angles are in radians: {value:g}° is "
                    f"{math.radians(value):.4g} rad, and the range is {math.degrees(low):.4g}° "
-                   f"to {math.degrees(high):.4g}°)" if abs(value) > 2 * math.pi else "")
+                   f"to {math.degrees(high):.4g}°)" if abs(value) > 2 * math.pi and unit == "rad"
+                   else "")
         found.append(Diagnostic(
-            link.range_loc or link.loc, f"`{link.joint}` = {value:g} is outside its joint's "
-            f"range [{low:.4g}, {high:.4g}] rad{degrees}", severity="warning", code="outside-range"))
+            loc, f"`{joint}` = {value:g} is outside its joint's "
+            f"range [{low:.4g}, {high:.4g}] {unit}{degrees}", severity="warning", code="outside-range"))
     return found
 
 

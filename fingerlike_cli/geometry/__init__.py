@@ -4,7 +4,8 @@
 ``via_points`` a route's length from points on the links (straight segments and joint
 pulleys, section 2.2's P_a(θ)); ``mechanism`` the planar chain's data (links, joints,
 ranges, inertia) and ``tree`` a spatial tree's (bodies, joints, inertia, couplings), its
-frames turned by ``rotations``;
+frames turned by ``rotations`` and composed body by body by ``tree_kinematics``;
+``tree_points`` a route's length from points on a tree's bodies;
 ``mechanics`` the chain's kinematics and dynamics, M(θ)θ̈ + C(θ, θ̇)θ̇ + N(θ) by
 Lagrange's equations.  Pure functions of numbers and expressions: they know nothing
 of network files, so the file's readers validate geometry with them.

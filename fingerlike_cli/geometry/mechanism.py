@@ -43,6 +43,11 @@ class Mechanism:
         return {link.joint: tuple(float(b) for b in link.range)
                 for link in self.links if link.range is not None}
 
+    def ranged_joints(self) -> list:
+        """(joint, (low, high), where the range is written, unit) for the links with a range."""
+        return [(link.joint, link.range, link.range_loc or link.loc, "rad")
+                for link in self.links if link.range is not None]
+
     def without_values(self, known) -> list:
         """[(location, part, names)] for every part using a symbol not in ``known`` (names).
 

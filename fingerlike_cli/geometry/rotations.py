@@ -15,12 +15,17 @@ def _is_symbolic(value) -> bool:
 
 
 def cos_sin(angle):
-    """(cos, sin) of ``angle``: SymPy's for an expression, math's for a number."""
+    """(cos, sin) of ``angle``: SymPy's for an expression, math's for a number, NumPy's
+    for an array (of samples)."""
     if _is_symbolic(angle):
         import sympy
 
         return sympy.cos(angle), sympy.sin(angle)
-    return math.cos(angle), math.sin(angle)
+    if isinstance(angle, (int, float)):
+        return math.cos(angle), math.sin(angle)
+    import numpy
+
+    return numpy.cos(angle), numpy.sin(angle)
 
 
 def rotation_about(axis, angle):

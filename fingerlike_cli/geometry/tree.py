@@ -92,3 +92,51 @@ class Tree:
     def coupled(self) -> dict:
         """Joint name -> its Coupling, for the joints that follow others."""
         return {c.joint: c for c in self.couplings}
+
+    def variables(self, symbols: dict) -> dict:
+        """Joint name -> its value as a function of θ: the configuration variable's symbol
+        (from ``symbols``, name -> Symbol), or the expression a coupled joint follows."""
+        coupled = self.coupled()
+        return {j.name: coupled[j.name].follows if j.name in coupled else symbols[j.name]
+                for j in self.joints()}
+
+    def ranges(self) -> dict:
+        """Joint -> (low, high) as floats, for the joints that give a `range` (coupled ones
+        too: they are not configuration variables, so a grid never runs over them)."""
+        return {j.name: tuple(float(b) for b in j.range) for j in self.joints()
+                if j.range is not None}
+
+    def ranged_joints(self) -> list:
+        """(joint, (low, high), where the range is written, unit) for the joints with a range."""
+        return [(j.name, j.range, j.range_loc or j.loc, "rad" if j.kind == "hinge" else "m")
+                for j in self.joints() if j.range is not None]
+
+    def without_values(self, known) -> list:
+        """[(location, part, names)] for every part using a symbol not in ``known`` (names).
+
+        ``part`` is "the body `palm`", "the coupling of `dip`" or "the mechanism's gravity".
+        """
+        found = []
+        for body in self.bodies:
+            numbers = [*body.pos, *(v for row in body.rotation for v in row)]
+            for joint in body.joints:
+                numbers += [*joint.axis, *joint.pos]
+            if body.inertial is not None:
+                numbers += [body.inertial.mass, *body.inertial.com,
+                            *(v for row in body.inertial.inertia for v in row)]
+            names = _names(*numbers) - set(known)
+            if names:
+                found.append((body.loc, f"the body `{body.name}`", sorted(names)))
+        joints = {j.name for j in self.joints()}  # a coupling follows the configuration
+        for coupling in self.couplings:
+            names = _names(coupling.follows) - set(known) - joints
+            if names:
+                found.append((coupling.loc, f"the coupling of `{coupling.joint}`", sorted(names)))
+        names = _names(*self.gravity) - set(known)
+        if names:
+            found.append((self.loc, "the mechanism's gravity", sorted(names)))
+        return found
+
+
+def _names(*exprs) -> set:
+    return {s.name for e in exprs for s in getattr(e, "free_symbols", ())}

@@ -262,11 +262,17 @@ def _check_segment(groups, mechanism, far, values, ranges):
         if refined.fun * largest < smallest:
             smallest, where = refined.fun * largest, refined.x
     if smallest < 1e-6 * largest:  # the length within 0.1% of nothing (largest > 0 above)
-        at = ", ".join(f"`{n}` = {q:.4g}" for n, q in zip(names, where))
-        raise ViaPointError(far.loc, f"the straight segment from the previous point to this one "
-                            f"shrinks to nothing near {at}, within the joints' ranges: the "
-                            "tendon would pass through itself there and its pull flip; move "
-                            "a point, or narrow the range")
+        raise shrinking_segment(far.loc, names, where)
+
+
+def shrinking_segment(loc, names, where) -> ViaPointError:
+    """The error of a straight segment that shrinks to nothing near ``where`` (the values of
+    the joints ``names``), located at the segment's far point ``loc``."""
+    at = ", ".join(f"`{n}` = {q:.4g}" for n, q in zip(names, where))
+    return ViaPointError(loc, f"the straight segment from the previous point to this one "
+                         f"shrinks to nothing near {at}, within the joints' ranges: the "
+                         "tendon would pass through itself there and its pull flip; move "
+                         "a point, or narrow the range")
 
 
 def _halton(count: int, dimensions: int):

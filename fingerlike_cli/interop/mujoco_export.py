@@ -47,6 +47,7 @@ import math
 import xml.etree.ElementTree as ET
 
 from ..errors import Diagnostic, FingerlikeError, SourceLocation
+from ..geometry.tree import Tree
 
 FULL_TURN = 2 * math.pi
 SIDE_MARGIN = 1e-6  # rad: how near ±π a side site's legs may come (floating point, not physics)
@@ -217,6 +218,9 @@ def mjcf_text(network) -> str:
     if mech is None:
         raise MjcfExportError(where, "a MuJoCo model needs the network's `mechanism:` section "
                               "(its bodies and joints)")
+    if isinstance(mech, Tree):
+        raise MjcfExportError(mech.loc, "`export --mjcf` of a tree mechanism (`bodies:`) is not "
+                              "available yet: it writes a planar chain's (`links:`)")
     if mech.angles != "relative":
         raise MjcfExportError(mech.loc, "MuJoCo's hinges measure relative angles: write the "
                               "mechanism with `angles: relative`")

@@ -4,7 +4,8 @@
 ``section_reader`` holds what every section's reader shares, and the readers read
 the file's sections into ``network_data``'s classes: ``names_section`` (names,
 parameters, configuration), ``nodes_section``, ``branches_section``,
-``geometry_section``, ``route_section`` and ``mechanism_section``; ``model``
+``geometry_section``, ``route_section`` and ``mechanism_section`` (``tree_section``
+its tree form, `bodies:`); ``model``
 assembles them into the network; ``branch_types`` is the table of branch types and ``laws`` their
 laws (Γ, Λ, Φ, μ and the nonlinear ones); ``schema`` the JSON Schema of the format.
 A new branch type goes in ``branch_types`` and ``laws``; a new section in a

@@ -15,7 +15,8 @@ Every number may be an expression of the file's parameters (never of the
 configuration or the inputs); a `range` needs their values.  A point's `body:` names
 `base`, a link's joint or its `name`, so those must name one body each.  This module
 is a mix-in of the model builder: it uses the builder's located accessors, so its
-errors join the file's others.
+errors join the file's others.  The spatial form, `bodies:` (a kinematic tree), is
+:mod:`tree_section`'s: this module sends a section that has `bodies` there.
 """
 
 from __future__ import annotations
@@ -26,7 +27,8 @@ from ..errors import did_you_mean
 from .loader import YMap, YScalar
 from ..geometry.mechanism import Link, Mechanism
 from ..core.printing import article, counted
-from .section_reader import SectionReader
+from .section_reader import typo_targets
+from .tree_section import TREE_KEYS, TreeSection
 from ..geometry.via_points import MAX_COORDINATE
 
 MECHANISM_KEYS = ("angles", "gravity", "base_angle", "links", "description")
@@ -47,16 +49,22 @@ def _is_number(text: str) -> bool:
     return True
 
 
-class MechanismSection(SectionReader):
+class MechanismSection(TreeSection):
     """The `mechanism:` part of the model builder (see :mod:`model`)."""
 
     def mechanism(self, configuration, parameters) -> Mechanism | None:
         spec = self.optional_mapping(self.tree, "mechanism", "`mechanism`")
         if spec is None:
             return None
-        self.check_keys(spec, MECHANISM_KEYS, "`mechanism`", ("links",))
         self.parameter_numbers = {self.symbols[p.name]: p.value for p in parameters
                                   if p.value is not None and p.name in self.symbols}
+        if spec.get("bodies") is not None:
+            if spec.get("links") is not None:
+                self.error(spec.key_node("links").loc, "`mechanism` gives both `links` (a planar "
+                           "serial chain) and `bodies` (a spatial tree): give one of them")
+                return None
+            return self.tree_mechanism(spec, configuration)
+        self.check_planar_keys(spec)
         if spec.get("description") is not None:
             self.text(spec.get("description"), "`mechanism.description`")
         angles = "relative"
@@ -72,6 +80,20 @@ class MechanismSection(SectionReader):
         if links is None or gravity is None:
             return None
         return Mechanism(tuple(links), angles, gravity, base, spec.loc)
+
+    def check_planar_keys(self, spec):
+        """The keys of the `links` form; a key of the tree form is named as one."""
+        tree_only = tuple(key for key in TREE_KEYS if key not in MECHANISM_KEYS)
+        for key, _ in spec.entries:
+            if key.text in tree_only:
+                self.error(key.loc, f"`{key.text}` belongs to the tree form of `mechanism` (a "
+                           "spatial tree, with `bodies`), not to a planar chain's `links`")
+        allowed = MECHANISM_KEYS + tree_only
+        self.check_keys(spec, allowed, "`mechanism`")
+        if spec.get("links") is None and "links" not in typo_targets(spec, allowed):
+            self.error(spec.loc, "`mechanism` is missing the required key `links`",
+                       notes=("or `bodies`, for a spatial tree (docs/network-file.md, \"The "
+                              "mechanism\")",))
 
     def constant(self, text):
         from ..core.expr import parse_number
@@ -243,30 +265,32 @@ class MechanismSection(SectionReader):
         if not value.is_real or not test(value):
             self.error(scalar.loc, f"a link's `{key}` must be {wanted}, not `{scalar.text}`")
 
-    def joint_range(self, value):
-        seq = self.sequence(value, "the link's `range`")
+    def joint_range(self, value, what="the link's `range`", unit="rad", turns=True):
+        """[low, high] of a joint (``unit``: rad for a hinge, at most a full turn wide when
+        ``turns``; m for a slide), as exact numbers at the parameters' values."""
+        seq = self.sequence(value, what)
         if seq is None:
             return None
         if len(seq.items) != 2:
-            self.error(seq.loc, f"the link's `range` must be [low, high], not "
+            self.error(seq.loc, f"{what} must be [low, high], not "
                        f"{counted(len(seq.items), 'entry', 'entries')}")
             return None
-        bounds = [self.mechanism_number(b, "the link's `range`") for b in seq.items]
+        bounds = [self.mechanism_number(b, what, length=not turns) for b in seq.items]
         if None in bounds:
             return None
         bounds = [b.xreplace(self.parameter_numbers) for b in bounds]
         if any(b.free_symbols or not b.is_real or not math.isfinite(float(b)) for b in bounds):
-            self.error(seq.loc, "the link's `range` must be two finite numbers (rad), its "
+            self.error(seq.loc, f"{what} must be two finite numbers ({unit}), its "
                        "parameters with values")
             return None
         if not bounds[0] < bounds[1]:
-            self.error(seq.loc, f"the link's `range` must be [low, high] with low < high, "
+            self.error(seq.loc, f"{what} must be [low, high] with low < high, "
                        f"not [{bounds[0]}, {bounds[1]}]")
             return None
-        if bounds[1] - bounds[0] > 2 * math.pi:  # a hinge of a planar chain turns at most once
+        if turns and bounds[1] - bounds[0] > 2 * math.pi:  # a hinge turns at most once
             low, high = (item.text for item in seq.items)
             radians = ", ".join(t if b == 0 else f"{t}*pi/180" for t, b in zip((low, high), bounds))
-            self.error(seq.loc, f"the link's `range` [{low}, {high}] is {float(bounds[1] - bounds[0]):g} "
+            self.error(seq.loc, f"{what} [{low}, {high}] is {float(bounds[1] - bounds[0]):g} "
                        f"rad wide, more than a full turn (2π): a range is in rad (degrees? write "
                        f"[{radians}])")
             return None

@@ -29,6 +29,8 @@ from __future__ import annotations
 from ..errors import did_you_mean
 from ..core.printing import counted
 from ..geometry.routes import Route
+from ..geometry.tree import Tree
+from ..geometry.tree_points import TreePoint, TreeRoutes, not_on_tree
 from ..geometry.via_points import JointPulley, ViaPoint, ViaPointError, path_length
 
 ROUTE_KEYS = ("path", "length", "points", "from", "description")
@@ -189,6 +191,8 @@ class RouteSection:
             self.error(seq.loc, f"route `{name}` has {len(seq.items)} points and pulleys; a route "
                        f"may have at most {MAX_ROUTE_POINTS}")
             return None
+        if isinstance(mechanism, Tree):
+            return self.tree_route_points(name, seq, mechanism)
         items = [self.route_point(name, item, mechanism) for item in seq.items]
         if None in items:
             return None
@@ -253,3 +257,52 @@ class RouteSection:
                        f"{did_you_mean(ident, names)}")
             return None
         return names.get(ident)
+
+    # -- points on a tree's bodies -----------------------------------------------------
+    def tree_route_points(self, name, seq, tree):
+        items = [self.tree_point(name, item, tree) for item in seq.items]
+        if None in items:
+            return None
+        if getattr(self, "tree_routes", None) is None:  # the tree's frames, once for all routes
+            self.tree_routes = TreeRoutes(tree, self.symbols, getattr(self, "parameter_numbers", {}),
+                                          tree.ranges())
+        try:
+            return self.tree_routes.length(items), tuple(items)
+        except ViaPointError as exc:
+            self.error(exc.loc, f"route `{name}`: {exc.message}")
+            return None
+
+    def tree_point(self, name, item, tree):
+        spec = self.mapping(item, f"a point of route `{name}`")
+        if spec is None:
+            return None
+        if spec.get("pulley") is not None:
+            error = not_on_tree(spec.key_node("pulley").loc)
+            self.error(error.loc, f"route `{name}`: {error.message}")
+            return None
+        self.check_keys(spec, POINT_KEYS, f"a point of route `{name}`", POINT_KEYS)
+        body = self.tree_route_body(name, spec.get("body"), tree) \
+            if spec.get("body") is not None else None
+        at = self.sequence(spec.get("at"), "a point's `at`") if spec.get("at") is not None else None
+        if at is not None and len(at.items) != 3:
+            self.error(at.loc, f"a point on a tree's body is [x, y, z] in its body's frame, not "
+                       f"{counted(len(at.items), 'number')}")
+            return None
+        coordinates = tuple(self.mechanism_number(c, "a point's `at`", length=True)
+                            for c in at.items) if at is not None else None
+        if body is None or coordinates is None or None in coordinates:
+            return None
+        return TreePoint(body[0], coordinates, spec.loc)
+
+    def tree_route_body(self, name, value, tree):
+        """(the body's name, or None for the base), or None with an error."""
+        ident = self.identifier(value, "a point's `body`")
+        if ident == "base":
+            return (None,)
+        names = [body.name for body in tree.bodies]
+        if ident is not None and ident not in names:
+            self.error(value.loc, f"route `{name}` has a point on unknown body `{ident}`; the "
+                       "bodies are `base` and the tree's bodies, by name"
+                       f"{did_you_mean(ident, names + ['base'])}")
+            return None
+        return (ident,) if ident is not None else None

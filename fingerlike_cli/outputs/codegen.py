@@ -90,10 +90,11 @@ def layout(network, named=None) -> Layout:
 
 
 def exported_dynamics(network):
-    """The network's :class:`dynamics.NamedDynamics`, or None without a `mechanism:`."""
-    from ..analyses.dynamics import named_dynamics
+    """The network's :class:`dynamics.NamedDynamics`, or None without a `mechanism:` (or
+    with a tree's, whose dynamics are not derived yet)."""
+    from ..analyses.dynamics import has_dynamics, named_dynamics
 
-    return named_dynamics(network) if network.mechanism is not None else None
+    return named_dynamics(network) if has_dynamics(network) else None
 
 
 class Entry(NamedTuple):

@@ -127,6 +127,8 @@ def _common_context(torques, argument: str | None = None) -> dict:
     :func:`network_argument`), for the line saying how to regenerate the file."""
     import shlex
 
+    from ..analyses.dynamics import has_dynamics
+
     network = torques.network
     lay = layout(network)
     table = _symbol_table(network, lay)
@@ -144,7 +146,7 @@ def _common_context(torques, argument: str | None = None) -> dict:
         "parameters": table["parameters"],
         "parameters_without_value": missing,
         "torque_branches": list(torques.torque_branches),
-        "dynamics": network.mechanism is not None,  # NAME_M, NAME_C, NAME_N are exported
+        "dynamics": has_dynamics(network),  # NAME_M, NAME_C, NAME_N are exported
         "network_argument": shlex.quote(argument or network_argument(network)),
     }
 
