@@ -125,12 +125,19 @@ class TreeRoutes:
             return
         from scipy.optimize import minimize
 
+        steps = numpy.vstack([numpy.eye(len(names)), -numpy.eye(len(names))]) * \
+            (1e-7 * numpy.maximum(high - low, 1e-300))
+
+        def scaled(q):  # the squared length over its largest, and its gradient: one batch
+            values = squared(numpy.vstack([q[None, :], q + steps])) / largest
+            ahead, behind = values[1:len(names) + 1], values[len(names) + 1:]
+            return values[0], (ahead - behind) / (2 * steps[:len(names)].diagonal())
+
         order = numpy.argsort(found)
         smallest, where = found[order[0]], points[order[0]]
         for start in order[:STARTS]:
-            refined = minimize(lambda q: squared(q[None, :])[0] / largest, points[start],
-                               method="L-BFGS-B", bounds=list(zip(low, high)),
-                               options={"ftol": 1e-15, "gtol": 1e-12})
+            refined = minimize(scaled, points[start], jac=True, method="L-BFGS-B",
+                               bounds=list(zip(low, high)), options={"ftol": 1e-15, "gtol": 1e-12})
             if refined.fun * largest < smallest:
                 smallest, where = refined.fun * largest, refined.x
         if smallest < 1e-6 * largest:  # the length within 0.1% of nothing

@@ -71,3 +71,65 @@ def random_tendons(rng, sites: dict, count: int, low: int = 2, high: int = 4) ->
     return {f"t{k}": [names[i] for i in rng.choice(len(names), size=int(rng.integers(low, high + 1)),
                                                    replace=False)]
             for k in range(1, count + 1)}
+
+
+def floated(expr):
+    """``expr`` with every number a double, mapped once per distinct subexpression (the
+    lengths of a tree share their frames: a plain ``xreplace`` would walk them again and
+    again)."""
+    import sympy
+
+    memo: dict = {}
+
+    def rebuilt(e):
+        found = memo.get(e)
+        if found is None:
+            if e.is_Number:
+                found = sympy.Float(float(e))
+            elif e.args:
+                found = e.func(*(rebuilt(a) for a in e.args))
+            else:
+                found = e
+            memo[e] = found
+        return found
+
+    return rebuilt(sympy.sympify(expr))
+
+
+def compiled(exprs, symbols):
+    """A NumPy function of ``symbols`` giving ``exprs`` (common subexpressions shared),
+    its numbers doubles, so that it also runs on complex arguments (the complex step)."""
+    import sympy
+
+    return sympy.lambdify(list(symbols), [floated(e) for e in exprs], modules="numpy", cse=True)
+
+
+def complex_step_gradient(function, x, h: float = 1e-30):
+    """∂f/∂x_i of a real-analytic ``function`` (a list of values) at ``x``, by the complex
+    step Im f(x + ih e_i)/h: exact to rounding, no difference of nearby values."""
+    x = np.asarray(x, dtype=float)
+    columns = [np.imag(np.array(function(*(x + 1j * h * np.eye(len(x))[i])), dtype=complex)) / h
+               for i in range(len(x))]
+    return np.array(columns).T  # rows: the functions, columns: the variables
+
+
+def mujoco_tendons(model, data, pose: dict, joints, tendons):
+    """MuJoCo's tendon lengths and ∂L/∂q at ``pose`` (joint name -> value, every joint of
+    the model): (lengths of ``tendons``, their rows of ten_J over the dofs of ``joints``)."""
+    import mujoco
+
+    data.qpos[:] = 0
+    for name, value in pose.items():
+        data.qpos[model.jnt_qposadr[model.joint(name).id]] = value
+    mujoco.mj_forward(model, data)
+    dense = np.zeros((model.ntendon, model.nv))
+    flat = np.asarray(data.ten_J).ravel()
+    if hasattr(model, "ten_J_rownnz"):  # sparse in recent MuJoCo
+        for t in range(model.ntendon):
+            a, n = model.ten_J_rowadr[t], model.ten_J_rownnz[t]
+            dense[t, model.ten_J_colind[a:a + n]] = flat[a:a + n]
+    else:
+        dense = flat.reshape(model.ntendon, model.nv)
+    rows = [model.tendon(t).id for t in tendons]
+    columns = [model.jnt_dofadr[model.joint(j).id] for j in joints]
+    return np.array(data.ten_length[rows]), dense[np.ix_(rows, columns)]
