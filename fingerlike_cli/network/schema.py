@@ -15,6 +15,8 @@ from .mechanism_section import (ANGLE_CONVENTIONS, LINK_KEYS, LINK_REQUIRED_KEYS
 from .model import (BRANCH_COMMON_KEYS, NODE_KINDS, PARAMETER_KEYS,
                     REQUIRED_TOP_KEYS, TOP_KEYS)
 from .route_section import POINT_KEYS, PULLEY_KEYS, ROUTE_KEYS, TURNS
+from .tree_section import (BODY_KEYS, COUPLING_KEYS, INERTIAL_KEYS, JOINT_TYPES,
+                           ORIENTATION_KEYS, ORIENTATION_SIZES, TREE_JOINT_KEYS, TREE_KEYS)
 
 NAME = {"type": "string", "pattern": "^[A-Za-z_][A-Za-z0-9_]*$"}
 EXPRESSION = {"description": "an expression: numbers, names, + - * / **, whitelisted functions",
@@ -57,16 +59,60 @@ def _mechanism_schema() -> dict:
                       "type": "object", "properties": link, "additionalProperties": False,
                       "required": list(LINK_REQUIRED_KEYS)}}}
     assert set(properties) == set(MECHANISM_KEYS)
+    return {"oneOf": [
+        {"type": "object", "properties": properties, "additionalProperties": False,
+         "required": ["links"],
+         "description": "a planar serial chain driven by the network (Corollary 1)"},
+        _tree_schema()]}
+
+
+def _numbers(count: int) -> dict:
+    return {"type": "array", "items": EXPRESSION, "minItems": count, "maxItems": count}
+
+
+def _tree_schema() -> dict:
+    """The tree form: `bodies` (MJCF's terms), `couplings`, 3-D `gravity`."""
+    joint = {"name": NAME, "type": {"enum": list(JOINT_TYPES)}, "axis": _numbers(3),
+             "pos": _numbers(3), "range": _numbers(2), "description": {"type": "string"}}
+    assert set(joint) == set(TREE_JOINT_KEYS)
+    inertial = {"mass": EXPRESSION, "pos": _numbers(3), "diaginertia": _numbers(3),
+                "fullinertia": _numbers(6)}
+    assert set(inertial) == set(INERTIAL_KEYS)
+    body = {"name": NAME, "parent": NAME, "pos": _numbers(3),
+            **{key: _numbers(ORIENTATION_SIZES[key]) for key in ORIENTATION_KEYS},
+            "joints": {"type": "array", "items": {
+                "type": "object", "properties": joint, "additionalProperties": False,
+                "required": ["name"]}},
+            "inertial": {"type": "object", "properties": inertial, "additionalProperties": False,
+                         "required": ["mass"], "oneOf": [{"required": ["diaginertia"]},
+                                                         {"required": ["fullinertia"]}]},
+            "description": {"type": "string"}}
+    assert set(body) == set(BODY_KEYS)
+    one_orientation = {"not": {"anyOf": [{"required": [a, b]} for i, a in enumerate(ORIENTATION_KEYS)
+                                         for b in ORIENTATION_KEYS[i + 1:]]}}
+    coupling = {"joint": NAME, "follows": EXPRESSION, "description": {"type": "string"}}
+    assert set(coupling) == set(COUPLING_KEYS)
+    properties = {
+        "bodies": {"type": "array", "minItems": 1, "items": {
+            "type": "object", "properties": body, "additionalProperties": False,
+            "required": ["name"], **one_orientation}},
+        "gravity": _numbers(3), "eulerseq": {"type": "string", "pattern": "^[xyzXYZ]{3}$"},
+        "couplings": {"type": "array", "items": {
+            "type": "object", "properties": coupling, "additionalProperties": False,
+            "required": ["joint", "follows"]}},
+        "description": {"type": "string"}}
+    assert set(properties) == set(TREE_KEYS)
     return {"type": "object", "properties": properties, "additionalProperties": False,
-            "required": ["links"],
-            "description": "a planar serial chain driven by the network (Corollary 1)"}
+            "required": ["bodies"],
+            "description": "a spatial kinematic tree (MJCF's bodies, joints and inertia)"}
 
 
 def _route_schema() -> dict:
     pair = {"type": "array", "items": EXPRESSION, "minItems": 2, "maxItems": 2}
     point = {"type": "object", "additionalProperties": False, "required": list(POINT_KEYS),
-             "properties": {"body": NAME, "at": pair},
-             "description": "a point fixed in `base` or a link (by name or joint), [x, y] in its frame"}
+             "properties": {"body": NAME, "at": {**pair, "maxItems": 3}},
+             "description": "a point fixed in `base`, a link (by name or joint) or a tree's "
+                            "body: [x, y] (a link) or [x, y, z] (a body) in its frame"}
     pulley = {"type": "object", "additionalProperties": False, "required": list(PULLEY_KEYS),
               "properties": {"pulley": NAME, "radius": EXPRESSION, "turn": {"enum": list(TURNS)}},
               "description": "a circular pulley centred on a joint, passed counterclockwise or clockwise"}

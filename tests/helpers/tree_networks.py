@@ -37,11 +37,12 @@ def body_lines(body) -> list:
 
 
 def tree_network(tree, sites: dict, tendons: dict, couplings: dict | None = None,
-                 name: str = "random_tree") -> str:
+                 name: str = "random_tree", order=None) -> str:
     """The network file: one input F_k and one route per tendon (name -> site names), each
-    pulled by a force through a cable; ``couplings``: joint -> its `follows` text."""
+    pulled by a force through a cable; ``couplings``: joint -> its `follows` text;
+    ``order``: the joints in the order `configuration` lists them (default: the tree's)."""
     couplings = couplings or {}
-    configuration = [j.name for j in tree.joints() if j.name not in couplings]
+    configuration = [j for j in order or [j.name for j in tree.joints()] if j not in couplings]
     inputs = [f"F_{t}" for t in tendons]
     nodes = ["  o: reference"]
     branches, routes = [], []
@@ -68,9 +69,9 @@ def tree_network(tree, sites: dict, tendons: dict, couplings: dict | None = None
 def random_tendons(rng, sites: dict, count: int, low: int = 2, high: int = 4) -> dict:
     """``count`` tendons, each through ``low`` to ``high`` distinct random sites."""
     names = sorted(sites)
-    return {f"t{k}": [names[i] for i in rng.choice(len(names), size=int(rng.integers(low, high + 1)),
-                                                   replace=False)]
-            for k in range(1, count + 1)}
+    sizes = [min(int(rng.integers(low, high + 1)), len(names)) for _ in range(count)]
+    return {f"t{k}": [names[i] for i in rng.choice(len(names), size=size, replace=False)]
+            for k, size in enumerate(sizes, start=1)}
 
 
 def floated(expr):
