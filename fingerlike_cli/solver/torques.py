@@ -134,10 +134,10 @@ def _check_printable(tableau, displacement, G, S) -> None:
 
     network = tableau.network
     theta = network.configuration_symbols
+    memo: dict = {}  # subexpression -> whether it holds a big number, across all entries
     for name, matrix in (("G", G), ("S", S)):
         for (i, j), entry in sorted(matrix.todok().items()):
-            big = [a for a in entry.atoms() if a.is_Rational and _bits(a) > MAX_NUMBER_BITS]
-            if not big:
+            if not _holds(entry, lambda a: a.is_Rational and _bits(a) > MAX_NUMBER_BITS, memo):
                 continue
             where = next((b for b, P in displacement.items() if theta[i] in P.free_symbols),
                          None)
@@ -148,6 +148,29 @@ def _check_printable(tableau, displacement, G, S) -> None:
                                           f"print (more than {MAX_NUMBER_BITS} bits): the "
                                           "solution multiplies the file's numbers; choose "
                                           "smaller units"))
+
+
+def _holds(expr, test, memo: dict) -> bool:
+    """Whether an atom of ``expr`` passes ``test``, each distinct subexpression looked at
+    once (``memo``): the lengths of a spatial tree share their frames, so walking them as
+    trees (``atoms()``) would visit a shared part once for every path to it."""
+    stack = [expr]
+    while stack:
+        node = stack[-1]
+        if node in memo:
+            stack.pop()
+            continue
+        if not node.args:
+            memo[node] = bool(test(node))
+            stack.pop()
+            continue
+        pending = [a for a in node.args if a not in memo]
+        if pending:
+            stack.extend(pending)
+            continue
+        memo[node] = any(memo[a] for a in node.args)
+        stack.pop()
+    return memo[expr]
 
 
 def fingerlike_extensions(solution: Solution, branches) -> list:
