@@ -230,16 +230,24 @@ class RouteSection:
             return JointPulley(joints.index(joint) + 1, radius, TURNS[turn], spec.loc)
         self.check_keys(spec, POINT_KEYS, f"a point of route `{name}`", POINT_KEYS)
         body = self.route_body(name, spec.get("body"), mechanism)
-        at = self.sequence(spec.get("at"), "a point's `at`") if spec.get("at") is not None else None
-        if at is not None and len(at.items) != 2:
-            self.error(at.loc, f"a point's `at` is its [x, y] in its body's frame, not "
-                       f"{counted(len(at.items), 'number')}")
-            return None
-        coordinates = tuple(self.mechanism_number(c, "a point's `at`", length=True)
-                            for c in at.items) if at is not None else None
-        if body is None or coordinates is None or None in coordinates:
+        coordinates = self.point_at(spec.get("at"), 2, "a point's `at` is its [x, y] in its "
+                                    "body's frame") if spec.get("at") is not None else None
+        if body is None or coordinates is None:
             return None
         return ViaPoint(body, coordinates, spec.loc)
+
+    def point_at(self, value, size, meaning):
+        """A point's ``size`` coordinates (expressions of parameters, m), or None with an error
+        (``meaning``: what `at` is, for the error of a list of another length)."""
+        at = self.sequence(value, "a point's `at`")
+        if at is None:
+            return None
+        if len(at.items) != size:
+            self.error(at.loc, f"{meaning}, not {counted(len(at.items), 'number')}")
+            return None
+        coordinates = tuple(self.mechanism_number(c, "a point's `at`", length=True)
+                            for c in at.items)
+        return None if None in coordinates else coordinates
 
     def route_body(self, name, value, mechanism):
         if value is None:
@@ -283,14 +291,9 @@ class RouteSection:
         self.check_keys(spec, POINT_KEYS, f"a point of route `{name}`", POINT_KEYS)
         body = self.tree_route_body(name, spec.get("body"), tree) \
             if spec.get("body") is not None else None
-        at = self.sequence(spec.get("at"), "a point's `at`") if spec.get("at") is not None else None
-        if at is not None and len(at.items) != 3:
-            self.error(at.loc, f"a point on a tree's body is [x, y, z] in its body's frame, not "
-                       f"{counted(len(at.items), 'number')}")
-            return None
-        coordinates = tuple(self.mechanism_number(c, "a point's `at`", length=True)
-                            for c in at.items) if at is not None else None
-        if body is None or coordinates is None or None in coordinates:
+        coordinates = self.point_at(spec.get("at"), 3, "a point on a tree's body is [x, y, z] in "
+                                    "its body's frame") if spec.get("at") is not None else None
+        if body is None or coordinates is None:
             return None
         return TreePoint(body[0], coordinates, spec.loc)
 

@@ -110,6 +110,18 @@ class TreeSection(SectionReader):
         norm = sympy.sqrt(squared)
         return tuple(v / norm for v in vector)
 
+    def entry(self, item, where, what, keys, required, noun):
+        """``item`` as a mapping (``where``: "each entry of `mechanism.bodies`") of ``keys``
+        (``what``: "a body of `mechanism.bodies`"), its `description` a text (the ``noun``'s);
+        None with an error when it is no mapping."""
+        spec = self.mapping(item, where)
+        if spec is None:
+            return None
+        self.check_keys(spec, keys, what, required)
+        if spec.get("description") is not None:
+            self.text(spec.get("description"), f"the {noun}'s `description`")
+        return spec
+
     # -- the form's keys ---------------------------------------------------------------
     def euler_sequence(self, value):
         if value is None:
@@ -132,14 +144,10 @@ class TreeSection(SectionReader):
             return None
         found: dict = {}
         for item in seq.items:
-            spec = self.mapping(item, "each entry of `mechanism.couplings`")
-            if spec is None:
-                continue
-            self.check_keys(spec, COUPLING_KEYS, "a coupling of `mechanism.couplings`",
-                            ("joint", "follows"))
-            if spec.get("description") is not None:
-                self.text(spec.get("description"), "the coupling's `description`")
-            if spec.get("joint") is None:
+            spec = self.entry(item, "each entry of `mechanism.couplings`", "a coupling of "
+                              "`mechanism.couplings`", COUPLING_KEYS, ("joint", "follows"),
+                              "coupling")
+            if spec is None or spec.get("joint") is None:
                 continue
             name = self.identifier(spec.get("joint"), "a coupling's `joint`")
             if name is None:
@@ -200,6 +208,7 @@ class TreeSection(SectionReader):
             self.error(seq.loc, f"`mechanism.bodies` has {len(seq.items)} bodies; this fingerlike "
                        f"reads at most {MAX_BODIES}")
             return None
+        errors = len(self.sink.diagnostics)
         written = self.body_names(seq)
         bodies, joints, previous, ok = [], {}, None, True
         for index, item in enumerate(seq.items):
@@ -213,6 +222,8 @@ class TreeSection(SectionReader):
         self.check_body_joint_names(written, joints)
         if not ok or self.names_incomplete or coupled is None:
             return None
+        if any(d.severity == "error" for d in self.sink.diagnostics[errors:]):
+            return None  # a misspelt `joints` would only be reported again as a missing joint
         missing = [name for name in configuration if name not in joints]
         if missing:
             self.error(seq.loc, f"`mechanism.bodies` has no joint for the configuration "
@@ -252,12 +263,10 @@ class TreeSection(SectionReader):
                            f"{joints[name].line}): bodies and joints are named apart; rename one")
 
     def tree_body(self, item, index, written, previous, joints, coupled) -> Body | None:
-        spec = self.mapping(item, "each entry of `mechanism.bodies`")
+        spec = self.entry(item, "each entry of `mechanism.bodies`", "a body of `mechanism.bodies`",
+                          BODY_KEYS, ("name",), "body")
         if spec is None:
             return None
-        self.check_keys(spec, BODY_KEYS, "a body of `mechanism.bodies`", ("name",))
-        if spec.get("description") is not None:
-            self.text(spec.get("description"), "the body's `description`")
         name = written.get(index, (None,))[0]
         parent, ok = self.body_parent(spec.get("parent"), index, written, previous)
         pos = self.tree_vector(spec.get("pos"), 3, "a body's `pos`", "its origin [x, y, z] in "
@@ -290,11 +299,11 @@ class TreeSection(SectionReader):
         earlier = {n for i, (n, _) in written.items() if i < index}
         if name in earlier:
             return name, True
-        if name in {n for n, _ in written.values()}:
+        if written.get(index, (None,))[0] == name:
+            self.error(value.loc, f"the body `{name}` cannot be its own parent")
+        elif name in {n for n, _ in written.values()}:
             self.error(value.loc, f"the parent `{name}` comes later in `mechanism.bodies`: list "
                        "each parent before its children")
-        elif written.get(index, (None,))[0] == name:
-            self.error(value.loc, f"the body `{name}` cannot be its own parent")
         else:
             self.error(value.loc, f"the parent `{name}` is not a body of the mechanism (nor "
                        f"`base`){did_you_mean(name, earlier | {'base'})}")
@@ -397,12 +406,10 @@ class TreeSection(SectionReader):
         return None if None in found else found
 
     def tree_joint(self, item, joints, coupled) -> TreeJoint | None:
-        spec = self.mapping(item, "each joint of a body's `joints`")
+        spec = self.entry(item, "each joint of a body's `joints`", "a joint of a body",
+                          TREE_JOINT_KEYS, ("name",), "joint")
         if spec is None:
             return None
-        self.check_keys(spec, TREE_JOINT_KEYS, "a joint of a body", ("name",))
-        if spec.get("description") is not None:
-            self.text(spec.get("description"), "the joint's `description`")
         name = self.tree_joint_name(spec.get("name"), joints, coupled) \
             if spec.get("name") is not None else None
         kind = "hinge"

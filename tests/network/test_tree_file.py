@@ -256,6 +256,15 @@ def test_each_error_is_located_at_its_key(name):
     assert (first.location.line, first.location.col) == (line, column), first.format()
 
 
+def test_a_misspelt_joints_key_is_reported_once():
+    """Not again as a configuration variable without a joint (the joints were not read)."""
+    mechanism, configuration, points, _, message = BAD["unknown body key"]
+    with pytest.raises(NetworkError) as caught:
+        read(file_text(mechanism))
+    assert [d.message for d in caught.value.diagnostics] == [
+        "unknown key `joint` in a body of `mechanism.bodies` (did you mean `joints`?)"]
+
+
 def test_a_bad_tree_file_fails_cleanly_on_the_command_line(tmp_path):
     from helpers.cli_process import fingerlike
 
