@@ -344,3 +344,16 @@ def test_the_schema_takes_the_tree_form_and_rejects_two_orientations():
                                         "joints: [{name: q1}]}\n", TWO)))
     with pytest.raises(jsonschema.ValidationError):
         jsonschema.validate(bad, schema)
+
+
+def test_check_warns_of_a_tree_number_without_a_value(tmp_path):
+    from fingerlike_cli.check import check_file
+
+    text = file_text().replace("  L: {value: 0.03}", "  L: {}")
+    path = tmp_path / "tree.yaml"
+    path.write_text(text, encoding="utf-8")
+    report = check_file(str(path))
+    found = [d for d in report.diagnostics if d.code == "mechanism-no-value"]
+    assert [d.message for d in found] == ["the body `two` uses `L` without a value: `trajectory` "
+                                          "needs one (a `value`, or --at)"]
+    assert found[0].location.line == 29  # the body `two`
