@@ -1,8 +1,8 @@
 """Rotations of the tree's frames, exact: about an axis, and from a quaternion.
 
 Generic over the scalar: the functions take SymPy expressions (exact, for G and the
-generated code) or floats (the numeric witnesses), and import SymPy only for the
-trigonometric functions of a symbolic angle.  Matrices are tuples of rows.
+generated code), floats (the numeric witnesses) or NumPy arrays (many poses at once),
+and import SymPy or NumPy only for the trigonometric functions of such an angle.  Matrices are tuples of rows.
 """
 
 from __future__ import annotations
@@ -15,18 +15,27 @@ def _is_symbolic(value) -> bool:
 
 
 def cos_sin(angle):
-    """(cos, sin) of ``angle``: SymPy's for an expression, math's for a number."""
+    """(cos, sin) of ``angle``: SymPy's for an expression, NumPy's for an array (one angle
+    per pose, elementwise), math's for a number."""
     if _is_symbolic(angle):
         import sympy
 
         return sympy.cos(angle), sympy.sin(angle)
+    if getattr(angle, "ndim", 0):
+        import numpy
+
+        return numpy.cos(angle), numpy.sin(angle)
     return math.cos(angle), math.sin(angle)
 
 
 def rotation_about(axis, angle):
     """The rotation by ``angle`` (right hand) about the unit vector ``axis``: Rodrigues'
     formula R = cI + s[a]× + (1 − c) a aᵀ, with c, s = cos, sin of the angle."""
-    c, s = cos_sin(angle)
+    return rotation_cos_sin(axis, *cos_sin(angle))
+
+
+def rotation_cos_sin(axis, c, s):
+    """:func:`rotation_about` for an angle given by its cosine ``c`` and sine ``s``."""
     x, y, z = axis
     t = 1 - c
     return ((c + x * x * t, x * y * t - z * s, x * z * t + y * s),
