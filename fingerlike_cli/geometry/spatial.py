@@ -88,6 +88,12 @@ def transform_motion(x: Transform, m):
     return apply(x.E, w), apply(x.E, sub(v, cross(x.r, w)))
 
 
+def transform_motion_back(x: Transform, m):
+    """B_X_A⁻¹ m = A_X_B m: a motion vector of B's frame in A's: (Eᵀω, Eᵀv + r × Eᵀω)."""
+    w_a = apply_transposed(x.E, m[0])
+    return w_a, add(apply_transposed(x.E, m[1]), cross(x.r, w_a))
+
+
 def transform_force_back(x: Transform, f):
     """B_X_Aᵀ f = A_X*_B f: a force in B's frame moved to A's: (Eᵀn + r × Eᵀf, Eᵀf)."""
     n, lin = f

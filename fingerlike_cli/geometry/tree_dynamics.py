@@ -2,9 +2,9 @@
 
 Featherstone's recursive algorithms (*Rigid Body Dynamics Algorithms*, 2008) over a
 :class:`~tree.Tree`, in :mod:`spatial`'s algebra: the composite-rigid-body algorithm
-(ch. 6) for the joint-space mass matrix M, recursive Newton–Euler (ch. 5) for the
-inverse dynamics τ = M q̈ + b, gravity included (b is MuJoCo's ``qfrc_bias``, M its
-``mj_fullM``).  q is every joint of the tree in :meth:`Tree.joints` order.
+(ch. 6; its sums in the base frame's coordinates) for the joint-space mass matrix M,
+recursive Newton–Euler (ch. 5) for the inverse dynamics τ = M q̈ + b, gravity included
+(b is MuJoCo's ``qfrc_bias``, M its ``mj_fullM``).  q is every joint of the tree in :meth:`Tree.joints` order.
 
 Generic over the scalar, as :mod:`rotations`: the same recursion runs on floats (the
 numeric path), on NumPy arrays of one shape (many poses at once) and on SymPy symbols,
@@ -152,30 +152,41 @@ def _transforms(structure: _Structure, q, bind=_same) -> list:
 
 # -- the recursions ----------------------------------------------------------------------
 
-def _mass_matrix(structure: _Structure, transforms, bind=_same) -> list:
-    """The composite-rigid-body algorithm (RBDA table 6.2): each dof's composite inertia
-    (its subtree's, in its frame), then M_ij = S_jᵀ (the force I^c_i S_i carried from i's
-    frame down to j's), j an ancestor of i (or i itself)."""
+def _world(structure: _Structure, transforms, bind=_same) -> list:
+    """Each dof's frame from the base's: W_i = X_i W_parent."""
+    world = []
+    for x, dof in zip(transforms, structure.dofs):
+        world.append(x if dof.parent < 0 else bind(sp.compose(x, world[dof.parent])))
+    return world
+
+
+def _mass_matrix(structure: _Structure, transforms, bind=_same, world=None) -> list:
+    """The composite-rigid-body algorithm (RBDA section 6.2) in the base frame's
+    coordinates (as MuJoCo's ``mj_crb``): each joint's motion S_i and each body's
+    inertia carried to the base frame once, the composite inertias I^c_i (of i's
+    subtree) summed tips to base, then M_ij = S_jᵀ I^c_i S_i for j = i and each ancestor
+    j of i: 11 operations an entry, where the force I^c_i S_i carried down frame by frame
+    (RBDA table 6.2) costs some 50 a step."""
     dofs = structure.dofs
     n = len(dofs)
-    composite = list(structure.inertias)
+    world = world if world is not None else _world(structure, transforms, bind)
+    motions = [bind(sp.transform_motion_back(w, dof.subspace)) for w, dof in zip(world, dofs)]
+    composite = [None if inertia is None else bind(sp.inertia_back(w, inertia))
+                 for w, inertia in zip(world, structure.inertias)]
     for i in range(n - 1, -1, -1):
         parent = dofs[i].parent
         if parent >= 0 and composite[i] is not None:
-            moved = bind(sp.inertia_back(transforms[i], composite[i]))
-            composite[parent] = moved if composite[parent] is None else \
-                bind(sp.add_inertia(composite[parent], moved))
+            composite[parent] = composite[i] if composite[parent] is None else \
+                bind(sp.add_inertia(composite[parent], composite[i]))
     M = [[0] * n for _ in range(n)]
     for i in range(n):
         if composite[i] is None:  # nothing moves with this joint
             continue
-        force = bind(sp.inertia_times(composite[i], dofs[i].subspace))
-        M[i][i] = sp.dot_spatial(dofs[i].subspace, force)
+        force = bind(sp.inertia_times(composite[i], motions[i]))
         j = i
-        while dofs[j].parent >= 0:
-            force = bind(sp.transform_force_back(transforms[j], force))
+        while j >= 0:
+            M[i][j] = M[j][i] = sp.dot_spatial(motions[j], force)
             j = dofs[j].parent
-            M[i][j] = M[j][i] = sp.dot_spatial(dofs[j].subspace, force)
     return M
 
 
@@ -243,17 +254,18 @@ def _numbers(values):
 
 def _kept(values):
     """``number`` for the symbolic path: the constant as the tree gives it, with
-    ``values`` (if any) put in."""
-    if not values:
-        return lambda x: x
+    ``values`` (if any) put in; a float that is a whole number (an axis's 1.0, a 0.0) as
+    that integer, so that SymPy drops it from products as it does 1 and 0."""
     import sympy
 
-    by_name = {(k if isinstance(k, str) else k.name): v for k, v in values.items()}
+    by_name = {(k if isinstance(k, str) else k.name): v for k, v in (values or {}).items()}
 
     def number(x):
-        if _is_symbolic(x):
-            return x.xreplace({s: sympy.sympify(by_name[s.name]) for s in x.free_symbols
-                               if s.name in by_name})
+        if _is_symbolic(x) and x.free_symbols:
+            x = x.xreplace({s: sympy.sympify(by_name[s.name]) for s in x.free_symbols
+                            if s.name in by_name})
+        if isinstance(x, (float, sympy.Float)) and float(x).is_integer():
+            return int(x)
         return x
 
     return number
@@ -294,13 +306,12 @@ def mass_matrix_and_bias(tree: Tree, q, qd, values=None) -> tuple:
     return _mass_matrix(structure, transforms), _newton_euler(structure, transforms, qd)
 
 
-def _potential(structure: _Structure, transforms, bind=_same):
-    """V = −Σ g·(m_i p_i + R_iᵀ h_i), each dof's rigid mass at its frame's place (bodies
-    welded to the base: a constant, left out)."""
-    world, total = [], 0
-    for i, dof in enumerate(structure.dofs):
-        world.append(transforms[i] if dof.parent < 0 else
-                     bind(sp.compose(transforms[i], world[dof.parent])))
+def _potential(structure: _Structure, world, bind=_same):
+    """V = −Σ g·(m_i p_i + W_iᵀ h_i), each dof's rigid mass at its frame's place in the
+    base frame (``world``: :func:`_world`; bodies welded to the base: a constant, left
+    out)."""
+    total = 0
+    for i in range(len(structure.dofs)):
         inertia = structure.inertias[i]
         if inertia is not None:
             moment = sp.add(sp.scale(inertia.mass, world[i].r),
@@ -439,9 +450,10 @@ def _program(tree: Tree, q, qd, qdd, values, bind: _Program):
     """M, τ(q, q̇, q̈) and V of ``tree`` at the given expressions, recorded by ``bind``."""
     structure = _structure(tree, _kept(values), bind)
     transforms = _transforms(structure, q, bind)
-    return (_mass_matrix(structure, transforms, bind),
+    world = _world(structure, transforms, bind)
+    return (_mass_matrix(structure, transforms, bind, world),
             _newton_euler(structure, transforms, qd, qdd, bind=bind),
-            _potential(structure, transforms, bind))
+            _potential(structure, world, bind))
 
 
 def symbolic_dynamics(tree: Tree, symbols: dict | None = None, values=None) -> TreeDynamics:

@@ -2,7 +2,8 @@
 
 :func:`random_tree` draws a :class:`~fingerlike_cli.geometry.tree.Tree` (bodies that
 branch, hinge and slide joints on random axes, random orientations, inertia) and
-sites on its bodies; :func:`tree_mjcf` writes that tree as MJCF text, by MuJoCo's own
+sites on its bodies (:func:`random_chain`: the same, hung one from the next);
+:func:`tree_mjcf` writes that tree as MJCF text, by MuJoCo's own
 keys (``pos``, ``xyaxes``, ``<joint axis pos>``, ``<inertial fullinertia>``), so that
 MuJoCo's kinematics and dynamics of the model are an independent witness of ours.
 Every number is a float (MuJoCo reads floats); ``repr`` writes each exactly.
@@ -150,3 +151,12 @@ def check_rotation(matrix, tolerance=1e-12) -> None:
     r = np.array(matrix, dtype=float)
     assert np.allclose(r @ r.T, np.eye(3), atol=tolerance) and math.isclose(np.linalg.det(r), 1,
                                                                             abs_tol=tolerance)
+
+
+def random_chain(rng, bodies: int, **kwargs):
+    """A random serial chain: :func:`random_tree`'s bodies (``kwargs`` as there), each
+    hung from the one before it.  Returns (tree, sites)."""
+    tree, sites = random_tree(rng, bodies, **kwargs)
+    chain = tuple(Body(b.name, None if i == 0 else tree.bodies[i - 1].name, b.pos, b.rotation,
+                       b.joints, b.loc, b.inertial) for i, b in enumerate(tree.bodies))
+    return Tree(chain, tree.gravity, tree.couplings, tree.loc), sites
