@@ -379,12 +379,8 @@ class TreeDynamics:
         known = {*self.coordinates, *self.velocities, *(t for t, _ in self.temporaries)}
         return tuple(sorted(free - known, key=str))
 
-    def common_subexpressions(self, potential: bool = False) -> tuple:
-        """(temporaries, M entries row-major, b entries[, V]): the program with the
-        temporaries none of them needs left out, the shape of ``sympy.cse``'s answer
-        (what the exports print; the temporaries are Dummies named ``r<k>``)."""
-        outputs = [*self.M, *self.bias] + ([self.potential] if potential else [])
-        n = len(self.coordinates)
+    def _needed(self, outputs) -> list:
+        """The temporaries ``outputs`` need, in evaluation order."""
         needed = set().union(*(e.free_symbols for e in outputs))
         kept = []
         for symbol, value in reversed(self.temporaries):
@@ -392,7 +388,22 @@ class TreeDynamics:
                 kept.append((symbol, value))
                 needed |= value.free_symbols
         kept.reverse()
-        parts = (tuple(kept), tuple(outputs[:n * n]), tuple(outputs[n * n:n * n + n]))
+        return kept
+
+    def common_subexpressions(self, potential: bool = False) -> tuple:
+        """(temporaries, M entries row-major, b entries[, V]): the program, without the
+        temporaries none of these need, in the shape of ``sympy.cse``'s answer and of
+        the exports' blocks (``outputs/codegen.py``): the temporaries are Symbols named
+        ``cse r0``, ``cse r1``, … (a space: no name of a file is one of them)."""
+        import sympy
+
+        outputs = [*self.M, *self.bias] + ([self.potential] if potential else [])
+        kept = self._needed(outputs)
+        names = {t: sympy.Symbol(f"cse r{k}", real=True) for k, (t, _) in enumerate(kept)}
+        temporaries = tuple((names[t], v.xreplace(names)) for t, v in kept)
+        outputs = [sympy.sympify(e).xreplace(names) for e in outputs]
+        n = len(self.coordinates)
+        parts = (temporaries, tuple(outputs[:n * n]), tuple(outputs[n * n:n * n + n]))
         return parts + ((outputs[-1],) if potential else ())
 
     def operations(self) -> int:
@@ -400,8 +411,9 @@ class TreeDynamics:
         entries of :meth:`common_subexpressions`."""
         import sympy
 
-        temporaries, M, b = self.common_subexpressions()
-        return sum(sympy.count_ops(e) for e in (*(v for _, v in temporaries), *M, *b))
+        temporaries = self._needed([*self.M, *self.bias])
+        return sum(sympy.count_ops(e) for e in (*(v for _, v in temporaries), *self.M,
+                                                *self.bias))
 
     def expanded(self) -> tuple:
         """(M, b, V) with the temporaries substituted: whole expressions, which grow
@@ -614,9 +626,10 @@ class CompiledDynamics:
         if missing:
             raise ValueError("no place in p for: " + ", ".join(sorted(map(str, missing))))
         self.n = len(dynamics.coordinates)
-        temporaries, M, b = dynamics.common_subexpressions()
+        outputs = [*dynamics.M, *dynamics.bias]
+        temporaries = dynamics._needed(outputs)  # Dummies: never a name of the file's
         self._function = sympy.lambdify(
-            [*dynamics.coordinates, *dynamics.velocities, *self.parameters], [*M, *b],
+            [*dynamics.coordinates, *dynamics.velocities, *self.parameters], outputs,
             modules=[numpy if modules == "numpy" else math], dummify=True,
             cse=lambda exprs: (list(temporaries), exprs))
 

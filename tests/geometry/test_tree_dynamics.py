@@ -264,6 +264,15 @@ def test_as_dynamics_gives_the_planar_shape_with_the_same_torques():
     assert relative(model.torque(q, qd, qdd), lagrange.torque(q, qd, qdd)) < TOLERANCE
     _, b = td.compile_dynamics(program)(q, qd)
     assert relative(model.torque(q, qd, 0 * qd), b) < TOLERANCE
+    # the exports' shape: temporaries in order (Symbols `cse r<k>`), then the entries
+    temporaries, M_entries, b_entries = program.common_subexpressions()
+    assert all(t.name == f"cse r{k}" for k, (t, _) in enumerate(temporaries))
+    values = {**dict(zip(program.coordinates, q[0])), **dict(zip(program.velocities, qd[0]))}
+    for symbol, value in temporaries:
+        values[symbol] = value.xreplace(values)
+    assert relative([float(e.xreplace(values)) for e in M_entries],
+                    lagrange.mass_matrix(q[0]).ravel()) < TOLERANCE
+    assert relative([float(e.xreplace(values)) for e in b_entries], b[0]) < TOLERANCE
     at = dict(zip(dynamics.coordinates, q[0]))
     gradient = [float(dynamics.potential.diff(s).xreplace(at)) for s in dynamics.coordinates]
     assert relative(gradient, [float(x) for x in dynamics.N.xreplace(at)]) < TOLERANCE
