@@ -146,33 +146,42 @@ def _joint_transform(dof: _Dof, q, bind=_same) -> sp.Transform:
     return local if dof.tree is None else sp.compose(local, dof.tree)
 
 
-def _transforms(structure: _Structure, q, bind=_same) -> list:
-    return [bind(_joint_transform(dof, qi, bind)) for dof, qi in zip(structure.dofs, q)]
+class _Placed(NamedTuple):
+    """The tree at q, everything in the base frame's coordinates (as MuJoCo's ``cdof``
+    and ``cinert``): each dof's frame W_i (from the base's), its joint's motion S_i and
+    the inertia rigidly on it (None: none)."""
+
+    world: list  # Transform
+    motions: list  # (ω, v)
+    inertias: list  # Inertia or None
 
 
-# -- the recursions ----------------------------------------------------------------------
-
-def _world(structure: _Structure, transforms, bind=_same) -> list:
-    """Each dof's frame from the base's: W_i = X_i W_parent."""
+def _placed(structure: _Structure, q, bind=_same) -> _Placed:
+    """W_i = X_i W_parent (X_i the joint's transform from its parent's frame, its
+    constants folded: each entry linear in the joint's cos and sin), S_i and I_i carried
+    to the base frame."""
     world = []
-    for x, dof in zip(transforms, structure.dofs):
+    for dof, qi in zip(structure.dofs, q):
+        x = bind(_joint_transform(dof, qi, bind))
         world.append(x if dof.parent < 0 else bind(sp.compose(x, world[dof.parent])))
-    return world
+    motions = [bind(sp.transform_motion_back(w, dof.subspace))
+               for w, dof in zip(world, structure.dofs)]
+    inertias = [None if inertia is None else bind(sp.inertia_back(w, inertia))
+                for w, inertia in zip(world, structure.inertias)]
+    return _Placed(world, motions, inertias)
 
 
-def _mass_matrix(structure: _Structure, transforms, bind=_same, world=None) -> list:
+# -- the recursions, in the base frame's coordinates ---------------------------------------
+
+def _mass_matrix(structure: _Structure, placed: _Placed, bind=_same) -> list:
     """The composite-rigid-body algorithm (RBDA section 6.2) in the base frame's
-    coordinates (as MuJoCo's ``mj_crb``): each joint's motion S_i and each body's
-    inertia carried to the base frame once, the composite inertias I^c_i (of i's
-    subtree) summed tips to base, then M_ij = S_jᵀ I^c_i S_i for j = i and each ancestor
-    j of i: 11 operations an entry, where the force I^c_i S_i carried down frame by frame
-    (RBDA table 6.2) costs some 50 a step."""
+    coordinates (as MuJoCo's ``mj_crb``): the composite inertias I^c_i (of i's subtree)
+    summed tips to base, each a sum of 10 numbers, then M_ij = S_jᵀ I^c_i S_i for j = i
+    and each ancestor j of i: 11 operations an entry, where the force I^c_i S_i carried
+    down frame by frame (RBDA table 6.2) costs some 50 a step."""
     dofs = structure.dofs
     n = len(dofs)
-    world = world if world is not None else _world(structure, transforms, bind)
-    motions = [bind(sp.transform_motion_back(w, dof.subspace)) for w, dof in zip(world, dofs)]
-    composite = [None if inertia is None else bind(sp.inertia_back(w, inertia))
-                 for w, inertia in zip(world, structure.inertias)]
+    composite = list(placed.inertias)
     for i in range(n - 1, -1, -1):
         parent = dofs[i].parent
         if parent >= 0 and composite[i] is not None:
@@ -182,42 +191,44 @@ def _mass_matrix(structure: _Structure, transforms, bind=_same, world=None) -> l
     for i in range(n):
         if composite[i] is None:  # nothing moves with this joint
             continue
-        force = bind(sp.inertia_times(composite[i], motions[i]))
+        force = bind(sp.inertia_times(composite[i], placed.motions[i]))
         j = i
         while j >= 0:
-            M[i][j] = M[j][i] = sp.dot_spatial(motions[j], force)
+            M[i][j] = M[j][i] = sp.dot_spatial(placed.motions[j], force)
             j = dofs[j].parent
     return M
 
 
-def _newton_euler(structure: _Structure, transforms, qd, qdd=None, gravity: bool = True,
+def _newton_euler(structure: _Structure, placed: _Placed, qd, qdd=None, gravity: bool = True,
                   bind=_same) -> list:
-    """Recursive Newton–Euler (RBDA table 5.1): velocities and accelerations base to tips
-    (the base accelerating by −g stands for gravity), each frame's net force, then the
-    forces carried back tips to base; τ_i = S_iᵀ f_i.  ``qdd`` None: q̈ = 0 (the bias)."""
+    """Recursive Newton–Euler (RBDA table 5.1) in the base frame's coordinates (RBDA
+    section 5.3): velocities and accelerations base to tips, v_i = v_parent + S_i q̇_i,
+    a_i = a_parent + S_i q̈_i + v_i × S_i q̇_i (the base accelerating by −g stands for
+    gravity); each frame's net force f_i = I_i a_i + v_i ×* I_i v_i; the forces summed
+    tips to base; τ_i = S_iᵀ f_i.  ``qdd`` None: q̈ = 0 (the bias).  No transform: the
+    frames' own were spent once, in :func:`_placed`."""
     dofs = structure.dofs
     n = len(dofs)
-    base_acceleration = (sp.ZERO3, tuple(-g for g in structure.gravity)) if gravity else None
+    zero = (sp.ZERO3, sp.ZERO3)
+    base_acceleration = (sp.ZERO3, tuple(-g for g in structure.gravity)) if gravity else zero
     velocities, accelerations, forces = [], [], []
     for i, dof in enumerate(dofs):
-        x = transforms[i]
-        joint_velocity = (sp.scale(qd[i], dof.subspace[0]), sp.scale(qd[i], dof.subspace[1]))
+        motion = placed.motions[i]
+        joint_velocity = (sp.scale(qd[i], motion[0]), sp.scale(qd[i], motion[1]))
         if dof.parent >= 0:
-            carried = bind(sp.transform_motion(x, velocities[dof.parent]))
-            velocity = sp.add_spatial(carried, joint_velocity)
-            # v_i × S q̇_i = (X v_parent) × S q̇_i: S q̇_i × S q̇_i = 0
-            acceleration = sp.add_spatial(sp.transform_motion(x, accelerations[dof.parent]),
-                                          sp.cross_motion(carried, joint_velocity))
+            parent_velocity = velocities[dof.parent]
+            velocity = sp.add_spatial(parent_velocity, joint_velocity)
+            # v_i × S q̇_i = v_parent × S q̇_i: S q̇_i × S q̇_i = 0
+            acceleration = sp.add_spatial(accelerations[dof.parent],
+                                          sp.cross_motion(parent_velocity, joint_velocity))
         else:
-            velocity = joint_velocity
-            acceleration = (sp.transform_motion(x, base_acceleration)
-                            if base_acceleration is not None else (sp.ZERO3, sp.ZERO3))
+            velocity, acceleration = joint_velocity, base_acceleration
         if qdd is not None:
-            acceleration = sp.add_spatial(acceleration, (sp.scale(qdd[i], dof.subspace[0]),
-                                                         sp.scale(qdd[i], dof.subspace[1])))
+            acceleration = sp.add_spatial(acceleration, (sp.scale(qdd[i], motion[0]),
+                                                         sp.scale(qdd[i], motion[1])))
         velocities.append(bind(velocity))
         accelerations.append(bind(acceleration))
-        inertia = structure.inertias[i]
+        inertia = placed.inertias[i]
         forces.append(None if inertia is None else bind(sp.add_spatial(
             sp.inertia_times(inertia, accelerations[i]),
             sp.cross_force(velocities[i], bind(sp.inertia_times(inertia, velocities[i]))))))
@@ -225,12 +236,11 @@ def _newton_euler(structure: _Structure, transforms, qd, qdd=None, gravity: bool
     for i in range(n - 1, -1, -1):
         if forces[i] is None:
             continue
-        tau[i] = sp.dot_spatial(dofs[i].subspace, forces[i])
+        tau[i] = sp.dot_spatial(placed.motions[i], forces[i])
         parent = dofs[i].parent
         if parent >= 0:
-            moved = bind(sp.transform_force_back(transforms[i], forces[i]))
-            forces[parent] = moved if forces[parent] is None else \
-                bind(sp.add_spatial(forces[parent], moved))
+            forces[parent] = forces[i] if forces[parent] is None else \
+                bind(sp.add_spatial(forces[parent], forces[i]))
     return tau
 
 
@@ -284,39 +294,35 @@ def mass_matrix(tree: Tree, q, values=None) -> list:
     """M(q), n×n as a list of rows, q in :meth:`Tree.joints` order: floats, arrays (one
     entry per pose) or SymPy expressions, as q is; ``values`` gives the tree's symbols."""
     structure = _prepared(tree, values, q)
-    return _mass_matrix(structure, _transforms(structure, q))
+    return _mass_matrix(structure, _placed(structure, q))
 
 
 def bias(tree: Tree, q, qd, values=None) -> list:
     """b(q, q̇) = C(q, q̇)q̇ + N(q), gravity included (MuJoCo's ``qfrc_bias``): n entries."""
     structure = _prepared(tree, values, q, qd)
-    return _newton_euler(structure, _transforms(structure, q), qd)
+    return _newton_euler(structure, _placed(structure, q), qd)
 
 
 def inverse_dynamics(tree: Tree, q, qd, qdd, values=None) -> list:
     """τ = M(q)q̈ + b(q, q̇), by one Newton–Euler pass."""
     structure = _prepared(tree, values, q, qd, qdd)
-    return _newton_euler(structure, _transforms(structure, q), qd, qdd)
+    return _newton_euler(structure, _placed(structure, q), qd, qdd)
 
 
 def mass_matrix_and_bias(tree: Tree, q, qd, values=None) -> tuple:
     """(M, b), the transforms shared."""
     structure = _prepared(tree, values, q, qd)
-    transforms = _transforms(structure, q)
-    return _mass_matrix(structure, transforms), _newton_euler(structure, transforms, qd)
+    placed = _placed(structure, q)
+    return _mass_matrix(structure, placed), _newton_euler(structure, placed, qd)
 
 
-def _potential(structure: _Structure, world, bind=_same):
-    """V = −Σ g·(m_i p_i + W_iᵀ h_i), each dof's rigid mass at its frame's place in the
-    base frame (``world``: :func:`_world`; bodies welded to the base: a constant, left
-    out)."""
+def _potential(structure: _Structure, placed: _Placed, bind=_same):
+    """V = −g·Σ h_i: h_i = m_i c_i, the first moment of each dof's rigid mass in the base
+    frame (bodies welded to the base: a constant, left out)."""
     total = 0
-    for i in range(len(structure.dofs)):
-        inertia = structure.inertias[i]
+    for inertia in placed.inertias:
         if inertia is not None:
-            moment = sp.add(sp.scale(inertia.mass, world[i].r),
-                            sp.apply_transposed(world[i].E, inertia.h))
-            total = bind(total - sp.dot(structure.gravity, moment))
+            total = bind(total - sp.dot(structure.gravity, inertia.h))
     return total
 
 
@@ -461,11 +467,10 @@ def _velocity_symbols(names):
 def _program(tree: Tree, q, qd, qdd, values, bind: _Program):
     """M, τ(q, q̇, q̈) and V of ``tree`` at the given expressions, recorded by ``bind``."""
     structure = _structure(tree, _kept(values), bind)
-    transforms = _transforms(structure, q, bind)
-    world = _world(structure, transforms, bind)
-    return (_mass_matrix(structure, transforms, bind, world),
-            _newton_euler(structure, transforms, qd, qdd, bind=bind),
-            _potential(structure, world, bind))
+    placed = _placed(structure, q, bind)
+    return (_mass_matrix(structure, placed, bind),
+            _newton_euler(structure, placed, qd, qdd, bind=bind),
+            _potential(structure, placed, bind))
 
 
 def symbolic_dynamics(tree: Tree, symbols: dict | None = None, values=None) -> TreeDynamics:
@@ -592,9 +597,9 @@ def coupled_numeric(tree: Tree, theta, theta_dot, values=None, symbols=None) -> 
     qd = numpy.einsum("nij,nj->ni", J, theta_dot)
     columns = [list(a.T) for a in (q, qd, qdd)]
     structure = _structure(tree, number)
-    transforms = _transforms(structure, columns[0])
-    M = _mass_matrix(structure, transforms)
-    tau = _newton_euler(structure, transforms, columns[1], columns[2])
+    placed = _placed(structure, columns[0])
+    M = _mass_matrix(structure, placed)
+    tau = _newton_euler(structure, placed, columns[1], columns[2])
     batch = (theta.shape[0],)
     M = _stacked([x for row in M for x in row], (n, n), batch)
     tau = _stacked(tau, (n,), batch)

@@ -380,13 +380,13 @@ def operations(dynamics, part: str) -> int:
 @pytest.mark.parametrize("bodies", [1, 4, 12])
 def test_the_programs_size_grows_linearly_for_b_and_by_its_entries_for_M(bodies):
     """A chain of random hinges (dense axes, rotations and inertia: no zero to drop).
-    Measured (tests/benchmarks/bench_tree_dynamics.py): b 126 operations at 1 body, 5159
-    at 12, 11118 at 25, some 440 a body; M 569, 7980, 20095, about 11 n² + 540 n (each of
-    its n(n+1)/2 entries a 6-term dot product).  The bounds leave 20-30 % of room; the
-    force carried frame by frame (RBDA table 6.2's inner loop, 50 operations a step)
-    exceeds the one for M at 12 bodies."""
+    Measured (n = 1, 12, 25; each part with the frames, motions and inertias it shares
+    with the other): b 610, 9288, 19453 operations, some 780 a body; M 569, 7980, 20095,
+    about 11 n² + 540 n (each of its n(n+1)/2 entries a 6-term dot product); both 27666
+    at 25.  The bounds leave 20-30 % of room; the force carried frame by frame (RBDA
+    table 6.2's inner loop, 50 operations a step) exceeds the one for M at 12 bodies."""
     tree, _ = random_chain(np.random.default_rng(bodies), bodies, welded=0.0, two_joint=0.0,
                            slides=0.0)
     dynamics = td.symbolic_dynamics(tree)
-    assert operations(dynamics, "b") <= 550 * bodies + 200
+    assert operations(dynamics, "b") <= 950 * bodies + 300
     assert operations(dynamics, "M") <= 12 * bodies ** 2 + 650 * bodies
