@@ -1,16 +1,18 @@
 """The dynamics of a spatial tree: M(q) and the bias b(q, q̇) = C(q, q̇)q̇ + N(q).
 
 Featherstone's recursive algorithms (*Rigid Body Dynamics Algorithms*, 2008) over a
-:class:`~tree.Tree`, in :mod:`spatial`'s algebra: the composite-rigid-body algorithm
-(ch. 6; its sums in the base frame's coordinates) for the joint-space mass matrix M,
-recursive Newton–Euler (ch. 5) for the inverse dynamics τ = M q̈ + b, gravity included
-(b is MuJoCo's ``qfrc_bias``, M its ``mj_fullM``).  q is every joint of the tree in :meth:`Tree.joints` order.
+:class:`~tree.Tree`, in :mod:`spatial`'s algebra and in the base frame's coordinates
+(as MuJoCo computes them): the composite-rigid-body algorithm (ch. 6) for the
+joint-space mass matrix M, recursive Newton–Euler (ch. 5) for the inverse dynamics
+τ = M q̈ + b, gravity included (b is MuJoCo's ``qfrc_bias``, M its ``mj_fullM``).  q is
+every joint of the tree in :meth:`Tree.joints` order.
 
 Generic over the scalar, as :mod:`rotations`: the same recursion runs on floats (the
-numeric path), on NumPy arrays of one shape (many poses at once) and on SymPy symbols,
-where unrolled it gives M and b as expressions (:func:`symbolic_dynamics`), which
-``sympy.cse`` shares and :func:`compile_dynamics` turns into a NumPy function.  Nothing
-simplifies.
+numeric path, :func:`numeric_dynamics`), on NumPy arrays of one shape (many poses at
+once) and on SymPy symbols.  :func:`symbolic_dynamics` unrolls it into a straight-line
+program, each step's compound values bound to temporaries (its common subexpressions,
+``sympy.cse``'s shape), which :func:`compile_dynamics` turns into a NumPy function and
+the exports can print.  Nothing simplifies.
 
 The tree as the recursion sees it: every joint is a degree of freedom with its own
 frame, the body's frame after that joint and the ones before it (MuJoCo's order:
@@ -292,7 +294,9 @@ def _prepared(tree: Tree, values, *variables) -> _Structure:
 
 def mass_matrix(tree: Tree, q, values=None) -> list:
     """M(q), n×n as a list of rows, q in :meth:`Tree.joints` order: floats, arrays (one
-    entry per pose) or SymPy expressions, as q is; ``values`` gives the tree's symbols."""
+    entry per pose) or SymPy expressions, as q is (whole expressions, which grow fast
+    with the depth: :func:`symbolic_dynamics` keeps them small); ``values`` gives the
+    tree's symbols."""
     structure = _prepared(tree, values, q)
     return _mass_matrix(structure, _placed(structure, q))
 

@@ -179,8 +179,6 @@ def test_the_compiled_symbolic_program_has_mujocos_mass_matrix_and_bias(seed, bo
     assert dynamics.parameters == ()
     M, b = td.compile_dynamics(dynamics)(q, qd)
     assert relative(M, M_mj) < TOLERANCE and relative(b, b_mj) < TOLERANCE
-    scalar = td.compile_dynamics(dynamics, modules="math").raw(*q, *qd)
-    assert relative(scalar[:len(q) ** 2], M_mj.ravel()) < TOLERANCE
 
 
 def test_the_symbolic_program_keeps_the_trees_own_symbols_as_parameters():
@@ -238,13 +236,16 @@ def test_the_planar_finger_as_a_tree_has_the_lagrange_dynamics_of_mechanics():
     mechanism = network.mechanism
     lagrange = numeric_model(derive_dynamics(mechanism, network.symbols), {})
     tree = planar_tree(mechanism)
-    compiled = td.compile_dynamics(td.symbolic_dynamics(tree))
+    program = td.symbolic_dynamics(tree)
+    compiled = td.compile_dynamics(program)
     rng = np.random.default_rng(26)
     q = rng.uniform(-1.5, 0.2, (20, 3))
     qd = rng.normal(size=(20, 3)) * 3
     M_lagrange, b_lagrange = lagrange.mass_matrix(q), lagrange.torque(q, qd, 0 * qd)
     for M, b in (td.numeric_dynamics(tree, q, qd), compiled(q, qd)):
         assert relative(M, M_lagrange) < TOLERANCE and relative(b, b_lagrange) < TOLERANCE
+    one_pose = td.compile_dynamics(program, modules="math").raw(*q[0], *qd[0])  # floats
+    assert relative(one_pose, [*M_lagrange[0].ravel(), *b_lagrange[0]]) < TOLERANCE
     # and MuJoCo agrees with both (gravity in the plane)
     M_mj, b_mj = Witness(tree)(q[0], qd[0])
     assert relative(M_lagrange[0], M_mj) < TOLERANCE and relative(b_lagrange[0], b_mj) < TOLERANCE
@@ -390,3 +391,21 @@ def test_the_programs_size_grows_linearly_for_b_and_by_its_entries_for_M(bodies)
     dynamics = td.symbolic_dynamics(tree)
     assert operations(dynamics, "b") <= 950 * bodies + 300
     assert operations(dynamics, "M") <= 12 * bodies ** 2 + 650 * bodies
+
+
+def test_the_generic_functions_on_symbols_unroll_to_the_same_numbers():
+    """mass_matrix, bias and inverse_dynamics on SymPy symbols (no program: whole
+    expressions) give, with numbers put in, what they give on floats."""
+    network = load_network(find_network("buchner")[0])
+    tree = planar_tree(network.mechanism)
+    q, qd, qdd = (sympy.symbols(f"{x}1:4", real=True) for x in ("q", "v", "a"))
+    rng = np.random.default_rng(9)
+    at = [rng.uniform(-1, 1, 3) for _ in range(3)]
+    values = {s: float(x) for symbols, point in zip((q, qd, qdd), at) for s, x in zip(symbols, point)}
+    M = sympy.Matrix(td.mass_matrix(tree, q)).xreplace(values)
+    tau = sympy.Matrix(td.inverse_dynamics(tree, q, qd, qdd)).xreplace(values)
+    b = sympy.Matrix(td.bias(tree, q, qd)).xreplace(values)
+    M_float, b_float = td.numeric_dynamics(tree, at[0], at[1])
+    assert relative(np.array(M, dtype=float), M_float) < TOLERANCE
+    assert relative(np.array(b, dtype=float).ravel(), b_float) < TOLERANCE
+    assert relative(np.array(tau, dtype=float).ravel(), M_float @ at[2] + b_float) < TOLERANCE
